@@ -1,1 +1,18 @@
-//! placeholder
+//! pts: phase transfer sequences.
+//!
+//! The numeric core of the `pts` Python package: RSST change scores ([`rsst`]), peak picking
+//! ([`peaks`]), PTS encoding ([`encode`]), LCS ([`lcs`]) and DTW/ED baselines ([`dtw`],
+//! [`similarity`]). Pure Rust, no I/O; the Python binding (feature `python`) lives in one file.
+
+pub mod dtw;
+pub mod encode;
+pub mod error;
+pub mod lcs;
+pub mod peaks;
+pub mod rsst;
+pub mod similarity;
+
+#[cfg(feature = "python")]
+mod python;
+
+pub use error::{Error, Result};

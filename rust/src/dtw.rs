@@ -1,0 +1,137 @@
+//! Dynamic time warping (the TW baseline of paper eq. 10).
+//!
+//! Classic DTW with steps (1,0), (0,1), (1,1), an optional Sakoe–Chiba band |i − j| ≤ window,
+//! and two metrics: `Abs` (Σ|a−b| along the best path) and `Euclidean`
+//! (sqrt of the minimal Σ(a−b)², the value `dtaidistance.dtw.distance` returns).
+//! Memory is two rows; time O(|a|·|b|) or O(|a|·window).
+
+use crate::error::{ensure_finite, Error, Result};
+
+/// The local cost and how the path cost is reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    /// Sum of squared differences along the path, square-rooted at the end (default).
+    Euclidean,
+    /// Sum of absolute differences along the path.
+    Abs,
+}
+
+impl Metric {
+    /// Parses `euclidean | abs`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "euclidean" => Ok(Metric::Euclidean),
+            "abs" => Ok(Metric::Abs),
+            _ => Err(Error::invalid(format!(
+                "unknown metric '{s}'; allowed: 'euclidean', 'abs'"
+            ))),
+        }
+    }
+}
+
+/// Checks a pair of series and a window for [`dtw`].
+pub fn check(a: &[f64], b: &[f64], window: Option<usize>) -> Result<()> {
+    if a.is_empty() || b.is_empty() {
+        return Err(Error::invalid(format!(
+            "dtw needs non-empty series, got lengths {} and {}",
+            a.len(),
+            b.len()
+        )));
+    }
+    ensure_finite(a, "the first series")?;
+    ensure_finite(b, "the second series")?;
+    if let Some(w) = window {
+        let diff = a.len().abs_diff(b.len());
+        if w < diff {
+            return Err(Error::invalid(format!(
+                "window {w} is narrower than the length difference {diff}; no warping path fits"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The DTW distance between `a` and `b`.
+pub fn dtw(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> Result<f64> {
+    check(a, b, window)?;
+    Ok(dtw_unchecked(a, b, window, metric))
+}
+
+/// [`dtw`] for checked input.
+pub(crate) fn dtw_unchecked(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> f64 {
+    let (n, m) = (a.len(), b.len());
+    let w = window.unwrap_or(n.max(m));
+    let inf = f64::INFINITY;
+    // prev[j] / cur[j]: cost of the best path to (i, j-1), with column 0 the virtual origin.
+    let mut prev = vec![inf; m + 1];
+    let mut cur = vec![inf; m + 1];
+    prev[0] = 0.0;
+    for i in 1..=n {
+        let lo = i.saturating_sub(w).max(1);
+        let hi = (i + w).min(m);
+        cur.iter_mut().for_each(|v| *v = inf);
+        let ai = a[i - 1];
+        for j in lo..=hi {
+            let d = ai - b[j - 1];
+            let cost = match metric {
+                Metric::Euclidean => d * d,
+                Metric::Abs => d.abs(),
+            };
+            let best = prev[j - 1].min(prev[j]).min(cur[j - 1]);
+            cur[j] = cost + best;
+        }
+        std::mem::swap(&mut prev, &mut cur);
+        if i == 1 {
+            // The origin only feeds row 1.
+            prev[0] = inf;
+        }
+    }
+    let total = prev[m];
+    match metric {
+        Metric::Euclidean => total.sqrt(),
+        Metric::Abs => total,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(a: &[f64], b: &[f64], w: Option<usize>, metric: Metric) -> f64 {
+        let (n, m) = (a.len(), b.len());
+        let w = w.unwrap_or(usize::MAX);
+        let mut d = vec![vec![f64::INFINITY; m + 1]; n + 1];
+        d[0][0] = 0.0;
+        for i in 1..=n {
+            for j in 1..=m {
+                if i.abs_diff(j) > w {
+                    continue;
+                }
+                let c = match metric {
+                    Metric::Euclidean => (a[i - 1] - b[j - 1]).powi(2),
+                    Metric::Abs => (a[i - 1] - b[j - 1]).abs(),
+                };
+                d[i][j] = c + d[i - 1][j - 1].min(d[i - 1][j]).min(d[i][j - 1]);
+            }
+        }
+        match metric {
+            Metric::Euclidean => d[n][m].sqrt(),
+            Metric::Abs => d[n][m],
+        }
+    }
+
+    #[test]
+    fn equals_the_full_table() {
+        let a: Vec<f64> = (0..23).map(|i| (i as f64 * 0.4).sin()).collect();
+        let b: Vec<f64> = (0..31).map(|i| (i as f64 * 0.3).sin() * 1.3).collect();
+        for metric in [Metric::Euclidean, Metric::Abs] {
+            for w in [None, Some(8), Some(12), Some(40)] {
+                let got = dtw(&a, &b, w, metric).expect("valid");
+                assert!((got - brute(&a, &b, w, metric)).abs() < 1e-12);
+            }
+        }
+        assert_eq!(dtw(&a, &a, Some(0), Metric::Abs).expect("valid"), 0.0);
+        assert!(dtw(&a, &b, Some(7), Metric::Abs).is_err());
+        assert!(dtw(&[], &b, None, Metric::Abs).is_err());
+    }
+}

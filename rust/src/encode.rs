@@ -1,0 +1,196 @@
+//! PTS encoding (paper Algorithm 1): per-channel RSST → transitions → symbols sorted by time.
+//!
+//! A PTS is a sequence of channel indices (`u32` codes); rendering codes as the sensors'
+//! symbols is the caller's business, so any number of sensors is fine.
+
+use crate::error::{ensure_finite, Error, Result};
+use crate::peaks::{transitions_unchecked, PeakParams};
+use crate::rsst::{self, RsstParams};
+
+/// How one channel becomes transitions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelSpec {
+    /// RSST parameters of the channel.
+    pub rsst: RsstParams,
+    /// Peak-picking parameters of the channel.
+    pub peaks: PeakParams,
+}
+
+impl ChannelSpec {
+    /// Checks both parameter sets.
+    pub fn validate(&self) -> Result<()> {
+        self.rsst.validate()?;
+        self.peaks.validate()
+    }
+}
+
+/// The PTS of a recording and what it was made from.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Encoding {
+    /// Transition times (sample indices) of each channel, ascending.
+    pub times: Vec<Vec<usize>>,
+    /// The PTS: channel index of every transition, sorted by time, ties by channel order.
+    pub codes: Vec<u32>,
+    /// The time of each entry of `codes`.
+    pub event_times: Vec<usize>,
+    /// The normalised change score of each channel (length N each).
+    pub scores: Vec<Vec<f64>>,
+}
+
+fn check_inputs(channels: &[&[f64]], specs: &[ChannelSpec]) -> Result<usize> {
+    if specs.is_empty() {
+        return Err(Error::invalid("at least one channel spec is needed"));
+    }
+    if channels.len() != specs.len() {
+        return Err(Error::invalid(format!(
+            "got {} channels but {} specs; give one spec per channel",
+            channels.len(),
+            specs.len()
+        )));
+    }
+    let n = channels[0].len();
+    for (i, (c, s)) in channels.iter().zip(specs).enumerate() {
+        if c.len() != n {
+            return Err(Error::invalid(format!(
+                "channel {i} has {} samples, channel 0 has {n}; channels must have equal length",
+                c.len()
+            )));
+        }
+        ensure_finite(c, &format!("channel {i}"))?;
+        s.validate()
+            .map_err(|e| Error::invalid(format!("spec {i}: {e}")))?;
+    }
+    Ok(n)
+}
+
+/// Merges per-channel transition times into the PTS (stable: ties keep channel order).
+pub fn merge_events(times: &[Vec<usize>]) -> (Vec<u32>, Vec<usize>) {
+    let mut events: Vec<(usize, u32)> = times
+        .iter()
+        .enumerate()
+        .flat_map(|(c, ts)| ts.iter().map(move |&t| (t, c as u32)))
+        .collect();
+    events.sort_unstable();
+    events.into_iter().map(|(t, c)| (c, t)).unzip()
+}
+
+/// Score and transitions of one channel; a channel too short for its windows has none.
+fn channel_transitions(x: &[f64], spec: &ChannelSpec) -> Result<(Vec<f64>, Vec<usize>)> {
+    if spec.rsst.scored_range(x.len()).is_none() {
+        return Ok((vec![0.0; x.len()], Vec::new()));
+    }
+    let xhat = rsst::preliminary(x, &spec.rsst)?;
+    let y = rsst::finish(&xhat, x, &spec.rsst);
+    let t = transitions_unchecked(&y, &spec.peaks);
+    Ok((y, t))
+}
+
+/// Encodes a recording given as one slice per channel (equal lengths) with one spec each.
+pub fn encode(channels: &[&[f64]], specs: &[ChannelSpec]) -> Result<Encoding> {
+    check_inputs(channels, specs)?;
+    let mut times = Vec::with_capacity(specs.len());
+    let mut scores = Vec::with_capacity(specs.len());
+    for (x, spec) in channels.iter().zip(specs) {
+        let (y, t) = channel_transitions(x, spec)?;
+        scores.push(y);
+        times.push(t);
+    }
+    let (codes, event_times) = merge_events(&times);
+    Ok(Encoding { times, codes, event_times, scores })
+}
+
+/// The PTS codes of every prefix `x[..end]` for `end` in `ends`, equal to encoding each prefix,
+/// but with one RSST scan per channel: the preliminary score at t depends only on x[..t+span+g],
+/// so a prefix's x̂ is the full x̂ cut where the prefix's scored range ends.
+pub fn encode_prefixes(
+    channels: &[&[f64]],
+    specs: &[ChannelSpec],
+    ends: &[usize],
+) -> Result<Vec<Vec<u32>>> {
+    let n = check_inputs(channels, specs)?;
+    if let Some(&bad) = ends.iter().find(|&&e| e > n) {
+        return Err(Error::invalid(format!(
+            "prefix end {bad} is beyond the recording's {n} samples"
+        )));
+    }
+    let full: Vec<Option<Vec<f64>>> = channels
+        .iter()
+        .zip(specs)
+        .map(|(x, s)| {
+            s.rsst
+                .scored_range(n)
+                .map(|_| rsst::preliminary(x, &s.rsst))
+                .transpose()
+        })
+        .collect::<Result<_>>()?;
+    let mut out = Vec::with_capacity(ends.len());
+    let mut times = vec![Vec::new(); specs.len()];
+    for &end in ends {
+        for (c, (spec, xhat)) in specs.iter().zip(&full).enumerate() {
+            times[c].clear();
+            let (Some(xhat), Some((_, t_max))) = (xhat, spec.rsst.scored_range(end)) else {
+                continue;
+            };
+            let mut cut = xhat[..end].to_vec();
+            cut[t_max + 1..].iter_mut().for_each(|v| *v = 0.0);
+            let y = rsst::finish(&cut, &channels[c][..end], &spec.rsst);
+            times[c] = transitions_unchecked(&y, &spec.peaks);
+        }
+        out.push(merge_events(&times).0);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(n: usize) -> ChannelSpec {
+        ChannelSpec {
+            rsst: RsstParams::new(n, n),
+            peaks: PeakParams { window: n, threshold: 0.1 },
+        }
+    }
+
+    fn signal(n: usize, change: usize, phase: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64;
+                let base = (0.37 * t + phase).sin() + 0.05 * (1.7 * t).cos();
+                if i < change { base } else { 3.0 * (1.3 * t).sin() + 1.0 }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn merge_sorts_by_time_then_channel() {
+        let (codes, times) = merge_events(&[vec![1, 4], vec![2, 3], vec![4]]);
+        assert_eq!(codes, vec![0, 1, 1, 0, 2]);
+        assert_eq!(times, vec![1, 2, 3, 4, 4]);
+    }
+
+    #[test]
+    fn prefixes_equal_encoding_each_prefix() {
+        let a = signal(160, 60, 0.0);
+        let b = signal(160, 100, 1.0);
+        let chans: Vec<&[f64]> = vec![&a, &b];
+        let specs = vec![spec(6), spec(8)];
+        let ends = [0, 10, 30, 61, 90, 120, 159, 160];
+        let fast = encode_prefixes(&chans, &specs, &ends).expect("valid");
+        for (e, got) in ends.iter().zip(fast) {
+            let pre: Vec<&[f64]> = vec![&a[..*e], &b[..*e]];
+            assert_eq!(got, encode(&pre, &specs).expect("valid").codes, "end {e}");
+        }
+        assert!(!encode(&chans, &specs).expect("valid").codes.is_empty());
+    }
+
+    #[test]
+    fn mismatched_inputs_are_errors() {
+        let a = signal(50, 20, 0.0);
+        let b = signal(49, 20, 0.0);
+        assert!(encode(&[&a, &b], &[spec(4), spec(4)]).is_err());
+        assert!(encode(&[&a], &[spec(4), spec(4)]).is_err());
+        assert!(encode(&[&a], &[]).is_err());
+        assert!(encode_prefixes(&[&a], &[spec(4)], &[51]).is_err());
+    }
+}

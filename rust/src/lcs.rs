@@ -1,0 +1,267 @@
+//! Longest common subsequence of symbol sequences (paper eqs. 1–3, 11).
+//!
+//! Lengths use the bit-parallel algorithm of Allison–Dix / Hyyrö (2004): one pass over `b`
+//! with the match masks of `a` packed in 64-bit words, O(⌈|a|/64⌉·|b|). A 50-symbol PTS is one
+//! word. The subsequence itself comes from the textbook dynamic programme (eq. 3).
+
+use std::collections::HashMap;
+
+use crate::error::{Error, Result};
+
+/// Largest DP table (cells) [`lcs`] builds; beyond it the caller is told to use [`lcs_len`].
+pub const MAX_TRACEBACK_CELLS: usize = 200_000_000;
+
+/// Symbols up to this value index a dense table; larger ones go through a hash map.
+const DENSE_LIMIT: u32 = 4096;
+
+/// Match masks of one sequence: bit i of `mask(s)` is set iff `a[i] == s`.
+pub struct Masks {
+    len: usize,
+    words: usize,
+    dense: Vec<u32>,             // symbol → slot + 1 (0 = absent), for symbols < DENSE_LIMIT
+    sparse: HashMap<u32, usize>, // symbol → slot, for the rest
+    bits: Vec<u64>,              // slot-major, `words` per slot
+}
+
+impl Masks {
+    /// Builds the masks of `a`.
+    pub fn new(a: &[u32]) -> Self {
+        let words = a.len().div_ceil(64);
+        let mut m = Masks {
+            len: a.len(),
+            words,
+            dense: Vec::new(),
+            sparse: HashMap::new(),
+            bits: Vec::new(),
+        };
+        for (i, &s) in a.iter().enumerate() {
+            let slot = m.slot_or_insert(s);
+            m.bits[slot * words + i / 64] |= 1u64 << (i % 64);
+        }
+        m
+    }
+
+    fn slot_or_insert(&mut self, s: u32) -> usize {
+        let next = self.bits.len() / self.words.max(1);
+        let slot = if s < DENSE_LIMIT {
+            let i = s as usize;
+            if self.dense.len() <= i {
+                self.dense.resize(i + 1, 0);
+            }
+            if self.dense[i] == 0 {
+                self.dense[i] = next as u32 + 1;
+            }
+            self.dense[i] as usize - 1
+        } else {
+            *self.sparse.entry(s).or_insert(next)
+        };
+        if slot == next {
+            self.bits.resize(self.bits.len() + self.words, 0);
+        }
+        slot
+    }
+
+    fn get(&self, s: u32) -> Option<&[u64]> {
+        let slot = if s < DENSE_LIMIT {
+            match self.dense.get(s as usize) {
+                Some(&v) if v > 0 => v as usize - 1,
+                _ => return None,
+            }
+        } else {
+            *self.sparse.get(&s)?
+        };
+        Some(&self.bits[slot * self.words..(slot + 1) * self.words])
+    }
+
+    /// |LCS(a, b)| where `a` is the sequence these masks were built from.
+    pub fn lcs_len(&self, b: &[u32]) -> usize {
+        if self.len == 0 || b.is_empty() {
+            return 0;
+        }
+        if self.words == 1 {
+            let mut v: u64 = !0;
+            for &c in b {
+                if let Some(m) = self.get(c) {
+                    let u = v & m[0];
+                    v = v.wrapping_add(u) | (v & !m[0]);
+                }
+            }
+            let valid = if self.len == 64 { !0 } else { (1u64 << self.len) - 1 };
+            return (!v & valid).count_ones() as usize;
+        }
+        let mut v = vec![!0u64; self.words];
+        for &c in b {
+            let Some(m) = self.get(c) else { continue };
+            let mut carry = false;
+            for (vw, &mw) in v.iter_mut().zip(m) {
+                let u = *vw & mw;
+                let (s1, c1) = vw.overflowing_add(u);
+                let (s2, c2) = s1.overflowing_add(carry as u64);
+                carry = c1 || c2;
+                *vw = s2 | (*vw & !mw);
+            }
+        }
+        let mut zeros = 0usize;
+        for (w, vw) in v.iter().enumerate() {
+            let bits_here = (self.len - w * 64).min(64);
+            let valid = if bits_here == 64 { !0 } else { (1u64 << bits_here) - 1 };
+            zeros += (!vw & valid).count_ones() as usize;
+        }
+        zeros
+    }
+}
+
+/// |LCS(a, b)|.
+pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
+    // Masks over the shorter sequence: fewer words per step.
+    if a.len() <= b.len() {
+        Masks::new(a).lcs_len(b)
+    } else {
+        Masks::new(b).lcs_len(a)
+    }
+}
+
+/// One longest common subsequence of `a` and `b` (the DP of eq. 3 with a traceback that
+/// prefers matches, then moving up in `a`).
+pub fn lcs(a: &[u32], b: &[u32]) -> Result<Vec<u32>> {
+    let (n, m) = (a.len(), b.len());
+    let cells = (n + 1).saturating_mul(m + 1);
+    if cells > MAX_TRACEBACK_CELLS {
+        return Err(Error::invalid(format!(
+            "lcs of {n} × {m} symbols needs a {cells}-cell table (limit {MAX_TRACEBACK_CELLS}); use lcs_len for the length"
+        )));
+    }
+    let w = m + 1;
+    let mut l = vec![0u32; cells];
+    for i in 1..=n {
+        for j in 1..=m {
+            l[i * w + j] = if a[i - 1] == b[j - 1] {
+                l[(i - 1) * w + j - 1] + 1
+            } else {
+                l[(i - 1) * w + j].max(l[i * w + j - 1])
+            };
+        }
+    }
+    let mut out = Vec::with_capacity(l[n * w + m] as usize);
+    let (mut i, mut j) = (n, m);
+    while i > 0 && j > 0 {
+        if a[i - 1] == b[j - 1] {
+            out.push(a[i - 1]);
+            i -= 1;
+            j -= 1;
+        } else if l[(i - 1) * w + j] >= l[i * w + j - 1] {
+            i -= 1;
+        } else {
+            j -= 1;
+        }
+    }
+    out.reverse();
+    Ok(out)
+}
+
+/// |LCS(a, b_k)| for every `b_k` in `seqs`.
+pub fn lcs_many(a: &[u32], seqs: &[&[u32]]) -> Vec<usize> {
+    let masks = Masks::new(a);
+    seqs.iter().map(|b| masks.lcs_len(b)).collect()
+}
+
+/// The |A| × |B| matrix of LCS lengths, row-major.
+pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]]) -> Vec<usize> {
+    let mut out = Vec::with_capacity(seqs_a.len() * seqs_b.len());
+    for a in seqs_a {
+        out.extend(lcs_many(a, seqs_b));
+    }
+    out
+}
+
+/// g^P of eq. (11): |LCS(reference, current)| / |reference|.
+pub fn similarity_pts(reference: &[u32], current: &[u32]) -> Result<f64> {
+    if reference.is_empty() {
+        return Err(Error::invalid(
+            "the reference PTS is empty; similarity |LCS|/|o_r| is undefined",
+        ));
+    }
+    Ok(lcs_len(reference, current) as f64 / reference.len() as f64)
+}
+
+/// Eq. (1): the index maximising Σ_{j≠i} |LCS(o_i, o_j)| (ties → lowest index), and the sums.
+pub fn select_reference(seqs: &[&[u32]]) -> Result<(usize, Vec<usize>)> {
+    if seqs.is_empty() {
+        return Err(Error::invalid("select_reference needs at least one sequence"));
+    }
+    let k = seqs.len();
+    let mut scores = vec![0usize; k];
+    for i in 0..k {
+        let masks = Masks::new(seqs[i]);
+        for j in i + 1..k {
+            let v = masks.lcs_len(seqs[j]);
+            scores[i] += v;
+            scores[j] += v;
+        }
+    }
+    let mut best = 0;
+    for (i, &s) in scores.iter().enumerate() {
+        if s > scores[best] {
+            best = i;
+        }
+    }
+    Ok((best, scores))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dp_len(a: &[u32], b: &[u32]) -> usize {
+        let mut prev = vec![0usize; b.len() + 1];
+        for &x in a {
+            let mut cur = vec![0usize; b.len() + 1];
+            for (j, &y) in b.iter().enumerate() {
+                cur[j + 1] = if x == y { prev[j] + 1 } else { prev[j + 1].max(cur[j]) };
+            }
+            prev = cur;
+        }
+        prev[b.len()]
+    }
+
+    fn lcg(seed: &mut u64) -> u64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed >> 33
+    }
+
+    #[test]
+    fn bit_parallel_equals_dp_across_word_boundaries() {
+        let mut seed = 7u64;
+        for &(n, m, alpha) in &[(5, 7, 3), (63, 64, 4), (64, 65, 2), (130, 100, 11), (200, 257, 5000)] {
+            for _ in 0..5 {
+                let a: Vec<u32> = (0..n).map(|_| (lcg(&mut seed) % alpha) as u32).collect();
+                let b: Vec<u32> = (0..m).map(|_| (lcg(&mut seed) % alpha) as u32).collect();
+                let want = dp_len(&a, &b);
+                assert_eq!(lcs_len(&a, &b), want);
+                assert_eq!(lcs_len(&b, &a), want);
+                let s = lcs(&a, &b).expect("small");
+                assert_eq!(s.len(), want);
+            }
+        }
+    }
+
+    #[test]
+    fn paper_example_and_edge_cases() {
+        // ABBA vs BAAB → "AB" / "BA" / "BB"... length 2.
+        assert_eq!(lcs_len(&[0, 1, 1, 0], &[1, 0, 0, 1]), 2);
+        assert_eq!(lcs_len(&[], &[1, 2]), 0);
+        assert!(similarity_pts(&[], &[1]).is_err());
+        assert_eq!(similarity_pts(&[1, 2, 3, 4], &[1, 3]).expect("non-empty"), 0.5);
+    }
+
+    #[test]
+    fn reference_selection_prefers_lowest_index_on_ties() {
+        let a = [0u32, 1, 2];
+        let b = [0u32, 1, 2];
+        let c = [2u32, 1, 0];
+        let (best, scores) = select_reference(&[&a, &b, &c]).expect("non-empty");
+        assert_eq!(best, 0);
+        assert_eq!(scores, vec![4, 4, 2]);
+        assert!(select_reference(&[]).is_err());
+    }
+}

@@ -1,0 +1,192 @@
+//! Robust singular spectrum transformation (RSST): a change score per sample.
+//!
+//! Exactly the definition of `shared/docs/rsst.md` (0-based): block `B_k` covers
+//! `x[k ..= k+n_r+n_c-2]`; at boundary t (between x[t-1] and x[t]) the past is
+//! `B_{t-n_r-n_c+1}` and the future `B_{t+g}`; scores exist for
+//! `n_r+n_c-1 ≤ t ≤ N-n_r-n_c+1-g` and are 0 elsewhere.
+//! Each block is decomposed once, kept in a ring buffer while it is still needed as a past.
+
+mod block;
+mod filter;
+mod params;
+
+pub use params::{
+    default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
+};
+
+use block::{BlockFeatures, BlockSolver};
+use crate::error::{ensure_finite, Error, Result};
+
+/// The change score of `x` (length N): values in [0, 1] with the default global normalisation.
+///
+/// Errors if a parameter is invalid, `x` is empty, not finite, or shorter than
+/// [`RsstParams::min_len`].
+pub fn rsst(x: &[f64], params: &RsstParams) -> Result<Vec<f64>> {
+    let xhat = preliminary_checked(x, params)?;
+    Ok(finish(&xhat, x, params))
+}
+
+/// The preliminary score x̂ (before the noise filter), length N, after validating the input.
+pub fn preliminary_checked(x: &[f64], params: &RsstParams) -> Result<Vec<f64>> {
+    params.validate()?;
+    if x.is_empty() {
+        return Err(Error::invalid("the series is empty"));
+    }
+    ensure_finite(x, "the series")?;
+    if params.scored_range(x.len()).is_none() {
+        return Err(Error::invalid(format!(
+            "the series has {} samples; n_r={}, n_c={}, g={} need at least {} (2·(n_r+n_c-1)+g)",
+            x.len(),
+            params.n_r,
+            params.n_c,
+            params.g,
+            params.min_len()
+        )));
+    }
+    preliminary(x, params)
+}
+
+/// Noise filter and normalisation of a preliminary score `xhat` of input `x` (same length).
+pub fn finish(xhat: &[f64], x: &[f64], params: &RsstParams) -> Vec<f64> {
+    let mut y = filter::noise_filter(xhat, x, params);
+    filter::normalize(&mut y, params);
+    y
+}
+
+/// x̂ for valid, long-enough, finite input (unchecked).
+pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
+    let n = x.len();
+    let mut out = vec![0.0; n];
+    let Some((t_min, t_max)) = p.scored_range(n) else {
+        return Ok(out);
+    };
+    let span = p.block_span();
+    // Past block of t is t - span, future block t + g: `dist` blocks apart.
+    let dist = (span as isize + p.g) as usize;
+    let ring_len = dist + 1;
+    let mut ring: Vec<BlockFeatures> = vec![BlockFeatures::default(); ring_len];
+    let mut solver = BlockSolver::new(p.n_r, p.n_c);
+
+    // Blocks needed: pasts k = t - span for t in range, futures k = t + g.
+    let k_first = t_min - span; // = 0
+    let k_last = (t_max as isize + p.g) as usize;
+    let mut decomposed_upto = k_first; // next block index to decompose
+    for t in t_min..=t_max {
+        let kf = (t as isize + p.g) as usize;
+        while decomposed_upto <= kf.min(k_last) {
+            let k = decomposed_upto;
+            solver.decompose(x, k, p, &mut ring[k % ring_len])?;
+            decomposed_upto += 1;
+        }
+        let kp = t - span;
+        out[t] = score_pair(&ring[kp % ring_len], &ring[kf % ring_len], p);
+    }
+    Ok(out)
+}
+
+/// The preliminary score of one (past, future) pair of decomposed blocks.
+fn score_pair(past: &BlockFeatures, fut: &BlockFeatures, p: &RsstParams) -> f64 {
+    if past.degenerate || fut.degenerate {
+        return 0.0;
+    }
+    let n_r = p.n_r;
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for i in 0..fut.l {
+        let chi = &fut.u[i * n_r..(i + 1) * n_r];
+        let mut norm2 = 0.0;
+        for j in 0..past.l {
+            let uj = &past.u[j * n_r..(j + 1) * n_r];
+            let d: f64 = uj.iter().zip(chi).map(|(a, b)| a * b).sum();
+            norm2 += d * d;
+        }
+        let cosine = norm2.sqrt().min(1.0);
+        let cs = match p.score {
+            ScoreKind::Cos => 1.0 - cosine,
+            ScoreKind::Cos2 => 1.0 - cosine * cosine,
+            ScoreKind::Angle => cosine.acos() * std::f64::consts::FRAC_2_PI,
+        };
+        let s = fut.sigma[i];
+        let w = match p.weights {
+            Weights::Eig => s * s,
+            Weights::Sv => s,
+            Weights::Uniform => 1.0,
+        };
+        num += w * cs;
+        den += w;
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn step_signal() -> Vec<f64> {
+        (0..200)
+            .map(|i| {
+                let t = i as f64;
+                if i < 100 {
+                    (t * 0.3).sin()
+                } else {
+                    3.0 * (t * 1.1).sin() + 2.0
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn peak_sits_at_the_change() {
+        let x = step_signal();
+        let y = rsst(&x, &RsstParams::new(10, 10)).expect("valid");
+        let argmax = y
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, _)| i)
+            .expect("non-empty");
+        assert!((90..=110).contains(&argmax), "argmax {argmax}");
+        assert!((y[argmax] - 1.0).abs() < 1e-12);
+        assert!(y.iter().all(|v| (0.0..=1.0).contains(v)));
+    }
+
+    #[test]
+    fn zero_outside_the_scored_range() {
+        let x = step_signal();
+        let p = RsstParams::new(8, 6);
+        let xhat = preliminary_checked(&x, &p).expect("valid");
+        let (lo, hi) = p.scored_range(x.len()).expect("long enough");
+        assert!(xhat[..lo].iter().all(|&v| v == 0.0));
+        assert!(xhat[hi + 1..].iter().all(|&v| v == 0.0));
+        assert!(xhat[lo..=hi].iter().any(|&v| v > 0.0));
+    }
+
+    #[test]
+    fn constant_input_gives_zero_and_bad_input_errors() {
+        let p = RsstParams::new(4, 4);
+        assert!(rsst(&[0.0; 50], &p).expect("valid").iter().all(|&v| v == 0.0));
+        assert!(rsst(&[2.5; 50], &p).expect("valid").iter().all(|&v| v == 0.0));
+        assert!(rsst(&[], &p).is_err());
+        assert!(rsst(&[1.0; 13], &p).is_err());
+        assert!(rsst(&[1.0; 14], &p).is_ok());
+        let mut x = vec![1.0; 50];
+        x[7] = f64::NAN;
+        assert!(rsst(&x, &p).unwrap_err().to_string().contains("finite"));
+    }
+
+    #[test]
+    fn scale_invariant() {
+        let x = step_signal();
+        let p = RsstParams::new(6, 5);
+        let a = rsst(&x, &p).expect("valid");
+        let xs: Vec<f64> = x.iter().map(|v| v * 7.5).collect();
+        let b = rsst(&xs, &p).expect("valid");
+        for (u, v) in a.iter().zip(&b) {
+            assert!((u - v).abs() < 1e-9);
+        }
+    }
+}
