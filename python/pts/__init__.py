@@ -1,0 +1,44 @@
+"""pts: phase transfer sequences for humanoid learning from demonstration.
+
+The numeric core (RSST, peaks, PTS, LCS, DTW) is Rust (``pts._core``); this package is its
+numpy face, plus the simulated iCub (``pts.sim``), learning and experiments.
+
+Quick tour::
+
+    import numpy as np, pts
+    y = pts.rsst(x, n_r=10, n_c=10)                   # change score, (N,) in [0, 1]
+    t = pts.find_transitions(y, w=10)                  # sample indices of phase transitions
+    enc = pts.encode(recording, specs)                 # recording: (N, channels); specs: SensorSpec
+    enc.string, enc.codes, enc.event_times
+    pts.similarity_pts(ref.codes, enc.codes)           # |LCS| / |o_r|  (eq. 11)
+    pts.select_reference([e.codes for e in demos])     # eq. (1)
+"""
+
+from __future__ import annotations
+
+from ._core import __version__
+from .baselines import dtw, similarity_ed, similarity_tw
+from .encoding import Encoding, encode, encode_prefixes, render
+from .scores import find_transitions, rsst
+from .sequences import lcs, lcs_len, lcs_many, lcs_matrix, select_reference, similarity_pts
+from .spec import SensorSpec
+
+__all__ = [
+    "Encoding",
+    "SensorSpec",
+    "__version__",
+    "dtw",
+    "encode",
+    "encode_prefixes",
+    "find_transitions",
+    "lcs",
+    "lcs_len",
+    "lcs_many",
+    "lcs_matrix",
+    "render",
+    "rsst",
+    "select_reference",
+    "similarity_ed",
+    "similarity_pts",
+    "similarity_tw",
+]

@@ -1,0 +1,48 @@
+"""Type stubs of the Rust extension ``pts._core`` (kept honest by ``mypy.stubtest``)."""
+
+import numpy as np
+from numpy.typing import NDArray
+
+__version__: str
+
+def rsst(
+    x: NDArray[np.float64],
+    n_r: int,
+    n_c: int,
+    *,
+    g: int = 0,
+    l_rule: str = "tangent",
+    l_fixed: int | None = None,
+    l_max: int | None = None,
+    score: str = "cos",
+    weights: str = "eig",
+    noise_filter: str = "signal",
+    e_mu: float | None = None,
+    e_sigma: float | None = None,
+    spread: str = "std",
+    normalize: str = "global",
+) -> NDArray[np.float64]: ...
+def find_transitions(y: NDArray[np.float64], *, w: int, threshold: float = 0.1) -> NDArray[np.int64]: ...
+def encode(
+    x: NDArray[np.float64], specs: list[dict[str, object]]
+) -> tuple[NDArray[np.int64], NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]: ...
+def encode_prefixes(
+    x: NDArray[np.float64], specs: list[dict[str, object]], ends: list[int]
+) -> list[NDArray[np.int64]]: ...
+def lcs_len(a: NDArray[np.int64], b: NDArray[np.int64]) -> int: ...
+def lcs(a: NDArray[np.int64], b: NDArray[np.int64]) -> NDArray[np.int64]: ...
+def lcs_many(a: NDArray[np.int64], seqs: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
+def lcs_matrix(seqs_a: list[NDArray[np.int64]], seqs_b: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
+def similarity_pts(reference: NDArray[np.int64], current: NDArray[np.int64]) -> float: ...
+def select_reference(seqs: list[NDArray[np.int64]]) -> tuple[int, NDArray[np.int64]]: ...
+def dtw(
+    a: NDArray[np.float64], b: NDArray[np.float64], *, window: int | None = None, metric: str = "euclidean"
+) -> float: ...
+def euclidean_sum(reference: NDArray[np.float64], current: NDArray[np.float64]) -> float: ...
+def dtw_sum(
+    reference: NDArray[np.float64],
+    current: NDArray[np.float64],
+    *,
+    window: int | None = None,
+    metric: str = "euclidean",
+) -> float: ...

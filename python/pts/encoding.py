@@ -1,0 +1,131 @@
+"""PTS encoding of a multi-channel recording (paper Algorithm 1)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._validate import FloatArray, IntArray, as_recording, check_int
+from .spec import SensorSpec
+
+
+def render(codes: Sequence[int] | IntArray, symbols: Sequence[str]) -> str:
+    """The PTS string of ``codes``: symbols joined, with spaces if any symbol is longer than 1."""
+    sep = "" if all(len(s) == 1 for s in symbols) else " "
+    return sep.join(symbols[int(c)] for c in codes)
+
+
+@dataclass(frozen=True)
+class Encoding:
+    """The PTS of one recording and what it was made from.
+
+    Attributes:
+        codes: int64 ``(n_events,)``, the spec index of each transition, sorted by time
+            (ties in spec order) — the PTS itself; pass it to :func:`pts.lcs_len` etc.
+        event_times: int64 ``(n_events,)``, sample index of each entry of ``codes``.
+        times: one int64 array of transition sample indices per spec.
+        scores: float64 ``(N, n_specs)``, the normalised change score of each channel.
+        symbols: the specs' symbols, in spec order.
+    """
+
+    codes: IntArray
+    event_times: IntArray
+    times: tuple[IntArray, ...]
+    scores: FloatArray
+    symbols: tuple[str, ...]
+
+    @property
+    def string(self) -> str:
+        """The PTS as text, e.g. ``"ABBA"``."""
+        return render(self.codes, self.symbols)
+
+    def __len__(self) -> int:
+        return int(self.codes.size)
+
+    def __str__(self) -> str:
+        return self.string
+
+
+def _resolve(
+    recording: Any, specs: Sequence[SensorSpec], channel_names: Sequence[str] | None
+) -> tuple[FloatArray, list[SensorSpec]]:
+    x = as_recording(recording)
+    if channel_names is None:
+        channel_names = getattr(recording, "channel_names", None)
+    if isinstance(specs, SensorSpec) or not isinstance(specs, Sequence):
+        raise TypeError("specs must be a sequence of SensorSpec")
+    specs = list(specs)
+    if not specs:
+        raise ValueError("at least one SensorSpec is needed")
+    symbols = [s.symbol for s in specs if isinstance(s, SensorSpec)]
+    if len(symbols) != len(specs):
+        raise TypeError("every spec must be a pts.SensorSpec")
+    if len(set(symbols)) != len(symbols):
+        raise ValueError(f"symbols must be unique, got {symbols}")
+    cols: list[int] = []
+    for i, s in enumerate(specs):
+        ch = s.channel
+        if ch is None:
+            col = i
+        elif isinstance(ch, str):
+            if channel_names is None or ch not in list(channel_names):
+                raise ValueError(f"spec {s.symbol!r}: channel {ch!r} not among the channel names {channel_names}")
+            col = list(channel_names).index(ch)
+        else:
+            col = check_int(ch, "channel")
+        if not 0 <= col < x.shape[1]:
+            raise ValueError(
+                f"spec {s.symbol!r} reads channel {col}, but the recording has {x.shape[1]} channels"
+            )
+        cols.append(col)
+    return np.ascontiguousarray(x[:, cols]), specs
+
+
+def encode(
+    recording: Any, specs: Sequence[SensorSpec], *, channel_names: Sequence[str] | None = None
+) -> Encoding:
+    """The phase transfer sequence of a recording.
+
+    Args:
+        recording: samples × channels (2-D array, a 1-D array for one channel, or a sequence of
+            equal-length 1-D arrays), sampled at one rate; finite.
+        specs: one :class:`SensorSpec` per channel to use (its ``channel`` picks the column).
+        channel_names: names of the recording's columns, for specs that name their channel.
+
+    Returns:
+        an :class:`Encoding`. A channel too short for its windows simply has no transitions
+        (so short prefixes give an empty PTS, not an error).
+
+    Raises:
+        ValueError: an empty recording, non-finite samples, a bad spec, duplicate symbols,
+            or a channel that does not exist.
+    """
+    x, specs = _resolve(recording, specs, channel_names)
+    if x.shape[0] == 0:
+        raise ValueError("the recording has no samples")
+    codes, event_times, times, scores = _core.encode(x, [s.core_options() for s in specs])
+    return Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in specs))
+
+
+def encode_prefixes(
+    recording: Any,
+    specs: Sequence[SensorSpec],
+    ends: Sequence[int] | IntArray,
+    *,
+    channel_names: Sequence[str] | None = None,
+) -> list[IntArray]:
+    """PTS codes of the prefixes ``recording[:end]``, for each ``end`` (paper eq. 11's o_c(t)).
+
+    Equal to ``[encode(recording[:e], specs).codes for e in ends]``, but each channel's RSST
+    runs once: a prefix's preliminary score is the full one cut at the prefix's scored range.
+
+    Args:
+        ends: sample counts in ``[0, N]``.
+    """
+    x, specs = _resolve(recording, specs, channel_names)
+    ends_list = [check_int(e, "end", 0) for e in np.asarray(ends).ravel().tolist()]
+    return _core.encode_prefixes(x, [s.core_options() for s in specs], ends_list)

@@ -1,0 +1,73 @@
+"""Per-sensor configuration of the PTS encoding (the rows of paper Table I)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from ._validate import check_int
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    """How one sensor channel becomes phase transitions.
+
+    Attributes:
+        symbol: the sensor's symbol in the PTS string (paper Table I uses ``"0"``…``"8"``,
+            ``"a"``, ``"b"``); any non-empty string, unique within a spec list.
+        n_r, n_c: RSST window length and number of windows (samples).
+        channel: which column of the recording: an index, a channel name, or ``None`` for the
+            spec's position in the list.
+        name: a human label ("left arm force x").
+        g, l_rule, l_fixed, l_max, score, weights, noise_filter, e_mu, e_sigma, spread,
+            normalize: RSST options, see :func:`pts.rsst`.
+        threshold: minimum peak height relative to the channel's maximum score, in [0, 1].
+        peak_window: peak neighbourhood half width in samples; ``None`` means ``n_r``.
+    """
+
+    symbol: str
+    n_r: int
+    n_c: int
+    channel: int | str | None = None
+    name: str = ""
+    g: int = 0
+    l_rule: str = "tangent"
+    l_fixed: int | None = None
+    l_max: int | None = None
+    score: str = "cos"
+    weights: str = "eig"
+    noise_filter: str = "signal"
+    e_mu: float | None = None
+    e_sigma: float | None = None
+    spread: str = "std"
+    normalize: str = "global"
+    threshold: float = 0.1
+    peak_window: int | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.symbol, str) or not self.symbol:
+            raise ValueError(f"symbol must be a non-empty str, got {self.symbol!r}")
+        check_int(self.n_r, "n_r")
+        check_int(self.n_c, "n_c")
+        check_int(self.g, "g")
+        if self.channel is not None and not isinstance(self.channel, (int, str)):
+            raise TypeError(f"channel must be an int, a str or None, got {type(self.channel).__name__}")
+        if isinstance(self.channel, bool):
+            raise TypeError("channel must be an int, a str or None, got bool")
+
+    def core_options(self) -> dict[str, Any]:
+        """The mapping the Rust core reads (every RSST and peak option, no labels)."""
+        d = asdict(self)
+        for k in ("symbol", "channel", "name"):
+            d.pop(k)
+        d["threshold"] = float(d["threshold"])
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> SensorSpec:
+        """Builds a spec from a mapping (e.g. a TOML table); unknown keys are an error."""
+        known = {f.name for f in fields(cls)}
+        unknown = set(d) - known
+        if unknown:
+            raise ValueError(f"unknown sensor spec keys {sorted(unknown)}; allowed: {sorted(known)}")
+        return cls(**d)

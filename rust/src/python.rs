@@ -1,0 +1,435 @@
+//! The Python binding `pts._core`: converts arrays and errors, releases the GIL, nothing else.
+//!
+//! Integers arrive as `i64` and are range-checked here, so a negative count is a `ValueError`
+//! that names the parameter (not an `OverflowError` from the conversion).
+
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::dtw::{self, Metric};
+use crate::encode::{self, ChannelSpec};
+use crate::error::Error;
+use crate::lcs;
+use crate::peaks::{self, PeakParams};
+use crate::rsst::{
+    self, default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
+};
+use crate::similarity;
+
+impl From<Error> for PyErr {
+    fn from(e: Error) -> PyErr {
+        PyValueError::new_err(e.to_string())
+    }
+}
+
+fn count(v: i64, name: &str) -> PyResult<usize> {
+    usize::try_from(v).map_err(|_| PyValueError::new_err(format!("{name} must be >= 0, got {v}")))
+}
+
+fn opt_count(v: Option<i64>, name: &str) -> PyResult<Option<usize>> {
+    v.map(|v| count(v, name)).transpose()
+}
+
+/// Builds and validates RSST parameters from the Python keyword options.
+#[allow(clippy::too_many_arguments)]
+fn rsst_params(
+    n_r: i64,
+    n_c: i64,
+    g: i64,
+    l_rule: &str,
+    l_fixed: Option<i64>,
+    l_max: Option<i64>,
+    score: &str,
+    weights: &str,
+    noise_filter: &str,
+    e_mu: Option<f64>,
+    e_sigma: Option<f64>,
+    spread: &str,
+    normalize: &str,
+) -> PyResult<RsstParams> {
+    let n_r = usize::try_from(n_r)
+        .map_err(|_| PyValueError::new_err(format!("n_r must be >= 2, got {n_r}")))?;
+    let n_c = usize::try_from(n_c)
+        .map_err(|_| PyValueError::new_err(format!("n_c must be >= 1, got {n_c}")))?;
+    let mut p = RsstParams::new(n_r, n_c);
+    p.g = isize::try_from(g).map_err(|_| PyValueError::new_err(format!("g is out of range: {g}")))?;
+    p.l_rule = LRule::parse(l_rule, opt_count(l_fixed, "l_fixed")?)?;
+    p.l_max = opt_count(l_max, "l_max")?;
+    p.score = ScoreKind::parse(score)?;
+    p.weights = Weights::parse(weights)?;
+    p.noise_filter = NoiseFilter::parse(noise_filter)?;
+    let (dm, ds) = default_exponents(p.noise_filter);
+    p.e_mu = e_mu.unwrap_or(dm);
+    p.e_sigma = e_sigma.unwrap_or(ds);
+    p.spread = Spread::parse(spread)?;
+    p.normalize = Normalize::parse(normalize)?;
+    p.validate()?;
+    Ok(p)
+}
+
+/// RSST change score of a 1-D float64 series; see `pts.rsst` for the parameters.
+#[pyfunction]
+#[pyo3(name = "rsst")]
+#[pyo3(signature = (x, n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=None,
+    score="cos", weights="eig", noise_filter="signal", e_mu=None, e_sigma=None,
+    spread="std", normalize="global"))]
+#[allow(clippy::too_many_arguments)]
+fn py_rsst<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    n_r: i64,
+    n_c: i64,
+    g: i64,
+    l_rule: &str,
+    l_fixed: Option<i64>,
+    l_max: Option<i64>,
+    score: &str,
+    weights: &str,
+    noise_filter: &str,
+    e_mu: Option<f64>,
+    e_sigma: Option<f64>,
+    spread: &str,
+    normalize: &str,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let p = rsst_params(
+        n_r, n_c, g, l_rule, l_fixed, l_max, score, weights, noise_filter, e_mu, e_sigma, spread,
+        normalize,
+    )?;
+    let x = x.as_array();
+    let y = py.detach(|| match x.as_slice() {
+        Some(s) => rsst::rsst(s, &p),
+        None => rsst::rsst(&x.to_vec(), &p),
+    })?;
+    Ok(y.into_pyarray(py))
+}
+
+/// Transition indices (int64, ascending) of a change score; see `pts.find_transitions`.
+#[pyfunction]
+#[pyo3(signature = (y, *, w, threshold=0.1))]
+fn find_transitions<'py>(
+    py: Python<'py>,
+    y: PyReadonlyArray1<'py, f64>,
+    w: i64,
+    threshold: f64,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let params = PeakParams { window: count(w, "w")?, threshold };
+    let y = y.as_array().to_vec();
+    let t = py.detach(|| peaks::find_transitions(&y, &params))?;
+    Ok(to_i64(t).into_pyarray(py))
+}
+
+/// One channel's spec, read from a Python mapping with every key present.
+#[derive(FromPyObject)]
+struct SpecArgs {
+    #[pyo3(item)]
+    n_r: i64,
+    #[pyo3(item)]
+    n_c: i64,
+    #[pyo3(item)]
+    g: i64,
+    #[pyo3(item)]
+    l_rule: String,
+    #[pyo3(item)]
+    l_fixed: Option<i64>,
+    #[pyo3(item)]
+    l_max: Option<i64>,
+    #[pyo3(item)]
+    score: String,
+    #[pyo3(item)]
+    weights: String,
+    #[pyo3(item)]
+    noise_filter: String,
+    #[pyo3(item)]
+    e_mu: Option<f64>,
+    #[pyo3(item)]
+    e_sigma: Option<f64>,
+    #[pyo3(item)]
+    spread: String,
+    #[pyo3(item)]
+    normalize: String,
+    #[pyo3(item)]
+    threshold: f64,
+    #[pyo3(item)]
+    peak_window: Option<i64>,
+}
+
+impl SpecArgs {
+    fn to_spec(&self) -> PyResult<ChannelSpec> {
+        let rsst = rsst_params(
+            self.n_r,
+            self.n_c,
+            self.g,
+            &self.l_rule,
+            self.l_fixed,
+            self.l_max,
+            &self.score,
+            &self.weights,
+            &self.noise_filter,
+            self.e_mu,
+            self.e_sigma,
+            &self.spread,
+            &self.normalize,
+        )?;
+        let window = match self.peak_window {
+            Some(w) => count(w, "peak_window")?,
+            None => rsst.n_r,
+        };
+        Ok(ChannelSpec { rsst, peaks: PeakParams { window, threshold: self.threshold } })
+    }
+}
+
+fn specs_of(specs: &[SpecArgs]) -> PyResult<Vec<ChannelSpec>> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.to_spec()
+                .map_err(|e| PyValueError::new_err(format!("spec {i}: {}", e_msg(&e))))
+        })
+        .collect()
+}
+
+fn e_msg(e: &PyErr) -> String {
+    Python::attach(|py| e.value(py).to_string())
+}
+
+/// Columns of a samples × channels array as owned vectors (any strides).
+fn columns(x: ArrayView2<'_, f64>) -> Vec<Vec<f64>> {
+    x.columns().into_iter().map(|c| c.to_vec()).collect()
+}
+
+fn to_i64(v: Vec<usize>) -> Vec<i64> {
+    v.into_iter().map(|t| t as i64).collect()
+}
+
+type EncodeOut<'py> = (
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+    Vec<Bound<'py, PyArray1<i64>>>,
+    Bound<'py, PyArray2<f64>>,
+);
+
+/// Encodes a samples × channels recording: (codes, event_times, times per channel, scores N×C).
+#[pyfunction]
+#[pyo3(name = "encode")]
+fn py_encode<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray2<'py, f64>,
+    specs: Vec<SpecArgs>,
+) -> PyResult<EncodeOut<'py>> {
+    let specs = specs_of(&specs)?;
+    let cols = columns(x.as_array());
+    let n = x.as_array().nrows();
+    let enc = py.detach(|| {
+        let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+        encode::encode(&refs, &specs)
+    })?;
+    let c = enc.scores.len();
+    let mut scores = Array2::<f64>::zeros((n, c));
+    for (j, col) in enc.scores.iter().enumerate() {
+        for (i, v) in col.iter().enumerate() {
+            scores[(i, j)] = *v;
+        }
+    }
+    let codes: Vec<i64> = enc.codes.iter().map(|&c| c as i64).collect();
+    let times = enc.times.into_iter().map(|t| to_i64(t).into_pyarray(py)).collect();
+    Ok((
+        codes.into_pyarray(py),
+        to_i64(enc.event_times).into_pyarray(py),
+        times,
+        scores.into_pyarray(py),
+    ))
+}
+
+/// PTS codes of the prefixes `x[:end]` for each end, with one RSST scan per channel.
+#[pyfunction]
+fn encode_prefixes<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray2<'py, f64>,
+    specs: Vec<SpecArgs>,
+    ends: Vec<i64>,
+) -> PyResult<Vec<Bound<'py, PyArray1<i64>>>> {
+    let specs = specs_of(&specs)?;
+    let ends: Vec<usize> = ends.into_iter().map(|e| count(e, "end")).collect::<PyResult<_>>()?;
+    let cols = columns(x.as_array());
+    let out = py.detach(|| {
+        let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+        encode::encode_prefixes(&refs, &specs, &ends)
+    })?;
+    Ok(out
+        .into_iter()
+        .map(|c| c.into_iter().map(|v| v as i64).collect::<Vec<_>>().into_pyarray(py))
+        .collect())
+}
+
+/// Symbols as `u32` (PTS codes are channel indices; the Python face maps str to code points).
+fn symbols(a: &PyReadonlyArray1<'_, i64>, what: &str) -> PyResult<Vec<u32>> {
+    a.as_array()
+        .iter()
+        .map(|&v| {
+            u32::try_from(v).map_err(|_| {
+                PyValueError::new_err(format!(
+                    "{what}: symbols must be integers in [0, 2**32), got {v}"
+                ))
+            })
+        })
+        .collect()
+}
+
+fn symbol_lists(seqs: &[PyReadonlyArray1<'_, i64>], what: &str) -> PyResult<Vec<Vec<u32>>> {
+    seqs.iter()
+        .enumerate()
+        .map(|(i, s)| symbols(s, &format!("{what}[{i}]")))
+        .collect()
+}
+
+fn as_refs(v: &[Vec<u32>]) -> Vec<&[u32]> {
+    v.iter().map(|s| s.as_slice()).collect()
+}
+
+/// |LCS(a, b)| of two int64 symbol arrays.
+#[pyfunction]
+fn lcs_len(a: PyReadonlyArray1<'_, i64>, b: PyReadonlyArray1<'_, i64>) -> PyResult<usize> {
+    let (a, b) = (symbols(&a, "a")?, symbols(&b, "b")?);
+    Ok(lcs::lcs_len(&a, &b))
+}
+
+/// One longest common subsequence of two int64 symbol arrays.
+#[pyfunction]
+#[pyo3(name = "lcs")]
+fn py_lcs<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray1<'py, i64>,
+    b: PyReadonlyArray1<'py, i64>,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let (a, b) = (symbols(&a, "a")?, symbols(&b, "b")?);
+    let s = py.detach(|| lcs::lcs(&a, &b))?;
+    Ok(s.into_iter().map(i64::from).collect::<Vec<_>>().into_pyarray(py))
+}
+
+/// |LCS(a, s)| for each s in seqs (int64 array).
+#[pyfunction]
+fn lcs_many<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray1<'py, i64>,
+    seqs: Vec<PyReadonlyArray1<'py, i64>>,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let a = symbols(&a, "a")?;
+    let seqs = symbol_lists(&seqs, "seqs")?;
+    let out = py.detach(|| lcs::lcs_many(&a, &as_refs(&seqs)));
+    Ok(to_i64(out).into_pyarray(py))
+}
+
+/// The len(seqs_a) × len(seqs_b) int64 matrix of LCS lengths.
+#[pyfunction]
+fn lcs_matrix<'py>(
+    py: Python<'py>,
+    seqs_a: Vec<PyReadonlyArray1<'py, i64>>,
+    seqs_b: Vec<PyReadonlyArray1<'py, i64>>,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let a = symbol_lists(&seqs_a, "seqs_a")?;
+    let b = symbol_lists(&seqs_b, "seqs_b")?;
+    let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b)));
+    let m = Array2::from_shape_vec((a.len(), b.len()), to_i64(flat))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(m.into_pyarray(py))
+}
+
+/// |LCS(reference, current)| / |reference| (paper eq. 11).
+#[pyfunction]
+fn similarity_pts(
+    reference: PyReadonlyArray1<'_, i64>,
+    current: PyReadonlyArray1<'_, i64>,
+) -> PyResult<f64> {
+    let (r, c) = (symbols(&reference, "reference")?, symbols(&current, "current")?);
+    Ok(lcs::similarity_pts(&r, &c)?)
+}
+
+/// Paper eq. (1): (index of the reference, Σ_{j≠i} |LCS(o_i, o_j)| per sequence).
+#[pyfunction]
+fn select_reference<'py>(
+    py: Python<'py>,
+    seqs: Vec<PyReadonlyArray1<'py, i64>>,
+) -> PyResult<(usize, Bound<'py, PyArray1<i64>>)> {
+    let seqs = symbol_lists(&seqs, "seqs")?;
+    let (best, scores) = py.detach(|| lcs::select_reference(&as_refs(&seqs)))?;
+    Ok((best, to_i64(scores).into_pyarray(py)))
+}
+
+/// DTW distance of two 1-D float64 series (metric "euclidean" or "abs").
+#[pyfunction]
+#[pyo3(name = "dtw")]
+#[pyo3(signature = (a, b, *, window=None, metric="euclidean"))]
+fn py_dtw(
+    py: Python<'_>,
+    a: PyReadonlyArray1<'_, f64>,
+    b: PyReadonlyArray1<'_, f64>,
+    window: Option<i64>,
+    metric: &str,
+) -> PyResult<f64> {
+    let metric = Metric::parse(metric)?;
+    let window = opt_count(window, "window")?;
+    let (a, b) = (a.as_array().to_vec(), b.as_array().to_vec());
+    Ok(py.detach(|| dtw::dtw(&a, &b, window, metric))?)
+}
+
+/// Σ_channels ‖cur_i − ref_i‖ over the common span (eq. 9's sum); samples × channels arrays.
+#[pyfunction]
+fn euclidean_sum(
+    py: Python<'_>,
+    reference: PyReadonlyArray2<'_, f64>,
+    current: PyReadonlyArray2<'_, f64>,
+) -> PyResult<f64> {
+    let (r, c) = (columns(reference.as_array()), columns(current.as_array()));
+    Ok(py.detach(|| {
+        similarity::euclidean_sum(
+            &r.iter().map(|v| v.as_slice()).collect::<Vec<_>>(),
+            &c.iter().map(|v| v.as_slice()).collect::<Vec<_>>(),
+        )
+    })?)
+}
+
+/// Σ_channels DTW(cur_i, ref_i) (eq. 10's sum); samples × channels arrays.
+#[pyfunction]
+#[pyo3(signature = (reference, current, *, window=None, metric="euclidean"))]
+fn dtw_sum(
+    py: Python<'_>,
+    reference: PyReadonlyArray2<'_, f64>,
+    current: PyReadonlyArray2<'_, f64>,
+    window: Option<i64>,
+    metric: &str,
+) -> PyResult<f64> {
+    let metric = Metric::parse(metric)?;
+    let window = opt_count(window, "window")?;
+    let (r, c) = (columns(reference.as_array()), columns(current.as_array()));
+    Ok(py.detach(|| {
+        similarity::dtw_sum(
+            &r.iter().map(|v| v.as_slice()).collect::<Vec<_>>(),
+            &c.iter().map(|v| v.as_slice()).collect::<Vec<_>>(),
+            window,
+            metric,
+        )
+    })?)
+}
+
+/// The native core of pts (Rust). Use the `pts` package, which validates and documents it.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(py_rsst, m)?)?;
+    m.add_function(wrap_pyfunction!(find_transitions, m)?)?;
+    m.add_function(wrap_pyfunction!(py_encode, m)?)?;
+    m.add_function(wrap_pyfunction!(encode_prefixes, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_len, m)?)?;
+    m.add_function(wrap_pyfunction!(py_lcs, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_many, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(similarity_pts, m)?)?;
+    m.add_function(wrap_pyfunction!(select_reference, m)?)?;
+    m.add_function(wrap_pyfunction!(py_dtw, m)?)?;
+    m.add_function(wrap_pyfunction!(euclidean_sum, m)?)?;
+    m.add_function(wrap_pyfunction!(dtw_sum, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
