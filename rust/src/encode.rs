@@ -96,7 +96,12 @@ pub fn encode(channels: &[&[f64]], specs: &[ChannelSpec]) -> Result<Encoding> {
         times.push(t);
     }
     let (codes, event_times) = merge_events(&times);
-    Ok(Encoding { times, codes, event_times, scores })
+    Ok(Encoding {
+        times,
+        codes,
+        event_times,
+        scores,
+    })
 }
 
 /// The PTS codes of every prefix `x[..end]` for `end` in `ends`, equal to encoding each prefix,
@@ -148,7 +153,10 @@ mod tests {
     fn spec(n: usize) -> ChannelSpec {
         ChannelSpec {
             rsst: RsstParams::new(n, n),
-            peaks: PeakParams { window: n, threshold: 0.1 },
+            peaks: PeakParams {
+                window: n,
+                threshold: 0.1,
+            },
         }
     }
 
@@ -157,7 +165,11 @@ mod tests {
             .map(|i| {
                 let t = i as f64;
                 let base = (0.37 * t + phase).sin() + 0.05 * (1.7 * t).cos();
-                if i < change { base } else { 3.0 * (1.3 * t).sin() + 1.0 }
+                if i < change {
+                    base
+                } else {
+                    3.0 * (1.3 * t).sin() + 1.0
+                }
             })
             .collect()
     }

@@ -18,9 +18,9 @@ const DENSE_LIMIT: u32 = 4096;
 pub struct Masks {
     len: usize,
     words: usize,
-    dense: Vec<u32>,             // symbol → slot + 1 (0 = absent), for symbols < DENSE_LIMIT
+    dense: Vec<u32>, // symbol → slot + 1 (0 = absent), for symbols < DENSE_LIMIT
     sparse: HashMap<u32, usize>, // symbol → slot, for the rest
-    bits: Vec<u64>,              // slot-major, `words` per slot
+    bits: Vec<u64>,  // slot-major, `words` per slot
 }
 
 impl Masks {
@@ -86,7 +86,11 @@ impl Masks {
                     v = v.wrapping_add(u) | (v & !m[0]);
                 }
             }
-            let valid = if self.len == 64 { !0 } else { (1u64 << self.len) - 1 };
+            let valid = if self.len == 64 {
+                !0
+            } else {
+                (1u64 << self.len) - 1
+            };
             return (!v & valid).count_ones() as usize;
         }
         let mut v = vec![!0u64; self.words];
@@ -104,7 +108,11 @@ impl Masks {
         let mut zeros = 0usize;
         for (w, vw) in v.iter().enumerate() {
             let bits_here = (self.len - w * 64).min(64);
-            let valid = if bits_here == 64 { !0 } else { (1u64 << bits_here) - 1 };
+            let valid = if bits_here == 64 {
+                !0
+            } else {
+                (1u64 << bits_here) - 1
+            };
             zeros += (!vw & valid).count_ones() as usize;
         }
         zeros
@@ -187,7 +195,9 @@ pub fn similarity_pts(reference: &[u32], current: &[u32]) -> Result<f64> {
 /// Eq. (1): the index maximising Σ_{j≠i} |LCS(o_i, o_j)| (ties → lowest index), and the sums.
 pub fn select_reference(seqs: &[&[u32]]) -> Result<(usize, Vec<usize>)> {
     if seqs.is_empty() {
-        return Err(Error::invalid("select_reference needs at least one sequence"));
+        return Err(Error::invalid(
+            "select_reference needs at least one sequence",
+        ));
     }
     let k = seqs.len();
     let mut scores = vec![0usize; k];
@@ -217,7 +227,11 @@ mod tests {
         for &x in a {
             let mut cur = vec![0usize; b.len() + 1];
             for (j, &y) in b.iter().enumerate() {
-                cur[j + 1] = if x == y { prev[j] + 1 } else { prev[j + 1].max(cur[j]) };
+                cur[j + 1] = if x == y {
+                    prev[j] + 1
+                } else {
+                    prev[j + 1].max(cur[j])
+                };
             }
             prev = cur;
         }
@@ -225,14 +239,22 @@ mod tests {
     }
 
     fn lcg(seed: &mut u64) -> u64 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         *seed >> 33
     }
 
     #[test]
     fn bit_parallel_equals_dp_across_word_boundaries() {
         let mut seed = 7u64;
-        for &(n, m, alpha) in &[(5, 7, 3), (63, 64, 4), (64, 65, 2), (130, 100, 11), (200, 257, 5000)] {
+        for &(n, m, alpha) in &[
+            (5, 7, 3),
+            (63, 64, 4),
+            (64, 65, 2),
+            (130, 100, 11),
+            (200, 257, 5000),
+        ] {
             for _ in 0..5 {
                 let a: Vec<u32> = (0..n).map(|_| (lcg(&mut seed) % alpha) as u32).collect();
                 let b: Vec<u32> = (0..m).map(|_| (lcg(&mut seed) % alpha) as u32).collect();
@@ -251,7 +273,10 @@ mod tests {
         assert_eq!(lcs_len(&[0, 1, 1, 0], &[1, 0, 0, 1]), 2);
         assert_eq!(lcs_len(&[], &[1, 2]), 0);
         assert!(similarity_pts(&[], &[1]).is_err());
-        assert_eq!(similarity_pts(&[1, 2, 3, 4], &[1, 3]).expect("non-empty"), 0.5);
+        assert_eq!(
+            similarity_pts(&[1, 2, 3, 4], &[1, 3]).expect("non-empty"),
+            0.5
+        );
     }
 
     #[test]

@@ -80,7 +80,10 @@ mod tests {
     fn local_maxima_above_threshold() {
         let y = [0.0, 0.2, 1.0, 0.3, 0.0, 0.05, 0.0, 0.6, 0.1];
         assert_eq!(find_transitions(&y, &p(2, 0.1)).expect("valid"), vec![2, 7]);
-        assert_eq!(find_transitions(&y, &p(1, 0.0)).expect("valid"), vec![2, 5, 7]);
+        assert_eq!(
+            find_transitions(&y, &p(1, 0.0)).expect("valid"),
+            vec![2, 5, 7]
+        );
         assert_eq!(find_transitions(&y, &p(5, 0.1)).expect("valid"), vec![2]);
     }
 
@@ -95,7 +98,9 @@ mod tests {
         assert!(find_transitions(&[0.0; 4], &p(0, 0.1)).is_err());
         assert!(find_transitions(&[0.0; 4], &p(1, 1.5)).is_err());
         assert!(find_transitions(&[f64::NAN], &p(1, 0.1)).is_err());
-        assert!(find_transitions(&[0.0; 4], &p(1, 0.1)).expect("valid").is_empty());
+        assert!(find_transitions(&[0.0; 4], &p(1, 0.1))
+            .expect("valid")
+            .is_empty());
         assert!(find_transitions(&[], &p(1, 0.1)).expect("valid").is_empty());
     }
 }

@@ -54,7 +54,8 @@ fn rsst_params(
     let n_c = usize::try_from(n_c)
         .map_err(|_| PyValueError::new_err(format!("n_c must be >= 1, got {n_c}")))?;
     let mut p = RsstParams::new(n_r, n_c);
-    p.g = isize::try_from(g).map_err(|_| PyValueError::new_err(format!("g is out of range: {g}")))?;
+    p.g =
+        isize::try_from(g).map_err(|_| PyValueError::new_err(format!("g is out of range: {g}")))?;
     p.l_rule = LRule::parse(l_rule, opt_count(l_fixed, "l_fixed")?)?;
     p.l_max = opt_count(l_max, "l_max")?;
     p.score = ScoreKind::parse(score)?;
@@ -94,7 +95,18 @@ fn py_rsst<'py>(
     normalize: &str,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = rsst_params(
-        n_r, n_c, g, l_rule, l_fixed, l_max, score, weights, noise_filter, e_mu, e_sigma, spread,
+        n_r,
+        n_c,
+        g,
+        l_rule,
+        l_fixed,
+        l_max,
+        score,
+        weights,
+        noise_filter,
+        e_mu,
+        e_sigma,
+        spread,
         normalize,
     )?;
     let x = x.as_array();
@@ -114,7 +126,10 @@ fn find_transitions<'py>(
     w: i64,
     threshold: f64,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-    let params = PeakParams { window: count(w, "w")?, threshold };
+    let params = PeakParams {
+        window: count(w, "w")?,
+        threshold,
+    };
     let y = y.as_array().to_vec();
     let t = py.detach(|| peaks::find_transitions(&y, &params))?;
     Ok(to_i64(t).into_pyarray(py))
@@ -176,7 +191,13 @@ impl SpecArgs {
             Some(w) => count(w, "peak_window")?,
             None => rsst.n_r,
         };
-        Ok(ChannelSpec { rsst, peaks: PeakParams { window, threshold: self.threshold } })
+        Ok(ChannelSpec {
+            rsst,
+            peaks: PeakParams {
+                window,
+                threshold: self.threshold,
+            },
+        })
     }
 }
 
@@ -234,7 +255,11 @@ fn py_encode<'py>(
         }
     }
     let codes: Vec<i64> = enc.codes.iter().map(|&c| c as i64).collect();
-    let times = enc.times.into_iter().map(|t| to_i64(t).into_pyarray(py)).collect();
+    let times = enc
+        .times
+        .into_iter()
+        .map(|t| to_i64(t).into_pyarray(py))
+        .collect();
     Ok((
         codes.into_pyarray(py),
         to_i64(enc.event_times).into_pyarray(py),
@@ -252,7 +277,10 @@ fn encode_prefixes<'py>(
     ends: Vec<i64>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<i64>>>> {
     let specs = specs_of(&specs)?;
-    let ends: Vec<usize> = ends.into_iter().map(|e| count(e, "end")).collect::<PyResult<_>>()?;
+    let ends: Vec<usize> = ends
+        .into_iter()
+        .map(|e| count(e, "end"))
+        .collect::<PyResult<_>>()?;
     let cols = columns(x.as_array());
     let out = py.detach(|| {
         let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
@@ -260,7 +288,12 @@ fn encode_prefixes<'py>(
     })?;
     Ok(out
         .into_iter()
-        .map(|c| c.into_iter().map(|v| v as i64).collect::<Vec<_>>().into_pyarray(py))
+        .map(|c| {
+            c.into_iter()
+                .map(|v| v as i64)
+                .collect::<Vec<_>>()
+                .into_pyarray(py)
+        })
         .collect())
 }
 
@@ -306,7 +339,10 @@ fn py_lcs<'py>(
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let (a, b) = (symbols(&a, "a")?, symbols(&b, "b")?);
     let s = py.detach(|| lcs::lcs(&a, &b))?;
-    Ok(s.into_iter().map(i64::from).collect::<Vec<_>>().into_pyarray(py))
+    Ok(s.into_iter()
+        .map(i64::from)
+        .collect::<Vec<_>>()
+        .into_pyarray(py))
 }
 
 /// |LCS(a, s)| for each s in seqs (int64 array).
@@ -343,7 +379,10 @@ fn similarity_pts(
     reference: PyReadonlyArray1<'_, i64>,
     current: PyReadonlyArray1<'_, i64>,
 ) -> PyResult<f64> {
-    let (r, c) = (symbols(&reference, "reference")?, symbols(&current, "current")?);
+    let (r, c) = (
+        symbols(&reference, "reference")?,
+        symbols(&current, "current")?,
+    );
     Ok(lcs::similarity_pts(&r, &c)?)
 }
 

@@ -59,7 +59,9 @@ pub fn dtw_sum(
 /// `1 / (1 + c·distance)`: eqs. (9) and (10) from a summed distance; `c` must be ≥ 0.
 pub fn index_from_distance(distance: f64, c: f64) -> Result<f64> {
     if !(c.is_finite() && c >= 0.0) {
-        return Err(Error::invalid(format!("the scale constant must be finite and >= 0, got {c}")));
+        return Err(Error::invalid(format!(
+            "the scale constant must be finite and >= 0, got {c}"
+        )));
     }
     Ok(1.0 / (1.0 + c * distance))
 }

@@ -4,9 +4,9 @@
 //! eigendecomposition of its Gram matrix `B·Bᵀ` (λ = σ², same vectors as the thin SVD to ~1e-12;
 //! signs never matter). Workspaces are allocated once per scan and reused for every block.
 
+use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
-use faer::diag::Diag;
 use faer::{Mat, Par};
 
 use super::params::{LRule, RsstParams};
@@ -175,7 +175,9 @@ mod tests {
 
     #[test]
     fn decomposition_reproduces_the_gram_matrix() {
-        let x: Vec<f64> = (0..40).map(|i| ((i * 7 % 11) as f64).sin() + 0.1 * i as f64).collect();
+        let x: Vec<f64> = (0..40)
+            .map(|i| ((i * 7 % 11) as f64).sin() + 0.1 * i as f64)
+            .collect();
         let mut p = RsstParams::new(5, 4);
         p.l_rule = LRule::Fixed(4);
         let mut solver = BlockSolver::new(5, 4);
@@ -186,7 +188,9 @@ mod tests {
         for i in 0..5 {
             for j in 0..5 {
                 let direct: f64 = (0..4).map(|c| x[3 + c + i] * x[3 + c + j]).sum();
-                let recon: f64 = (0..4).map(|q| f.sigma[q].powi(2) * f.u[q * 5 + i] * f.u[q * 5 + j]).sum();
+                let recon: f64 = (0..4)
+                    .map(|q| f.sigma[q].powi(2) * f.u[q * 5 + i] * f.u[q * 5 + j])
+                    .sum();
                 assert!((direct - recon).abs() < 1e-9, "{direct} vs {recon}");
             }
         }

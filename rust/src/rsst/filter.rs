@@ -1,6 +1,6 @@
 //! The noise filter (paper eq. 16) and the normalisation that follow the preliminary score.
 
-use super::params::{Normalize, NoiseFilter, RsstParams, Spread};
+use super::params::{NoiseFilter, Normalize, RsstParams, Spread};
 
 /// Mean and spread (ddof 0) of a window.
 fn mean_spread(w: &[f64], spread: Spread) -> (f64, f64) {

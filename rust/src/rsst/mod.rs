@@ -14,8 +14,8 @@ pub use params::{
     default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
 };
 
-use block::{BlockFeatures, BlockSolver};
 use crate::error::{ensure_finite, Error, Result};
+use block::{BlockFeatures, BlockSolver};
 
 /// The change score of `x` (length N): values in [0, 1] with the default global normalisation.
 ///
@@ -168,8 +168,14 @@ mod tests {
     #[test]
     fn constant_input_gives_zero_and_bad_input_errors() {
         let p = RsstParams::new(4, 4);
-        assert!(rsst(&[0.0; 50], &p).expect("valid").iter().all(|&v| v == 0.0));
-        assert!(rsst(&[2.5; 50], &p).expect("valid").iter().all(|&v| v == 0.0));
+        assert!(rsst(&[0.0; 50], &p)
+            .expect("valid")
+            .iter()
+            .all(|&v| v == 0.0));
+        assert!(rsst(&[2.5; 50], &p)
+            .expect("valid")
+            .iter()
+            .all(|&v| v == 0.0));
         assert!(rsst(&[], &p).is_err());
         assert!(rsst(&[1.0; 13], &p).is_err());
         assert!(rsst(&[1.0; 14], &p).is_ok());

@@ -149,10 +149,16 @@ impl RsstParams {
     /// Checks every parameter; the message says what is allowed.
     pub fn validate(&self) -> Result<()> {
         if self.n_r < 2 {
-            return Err(Error::invalid(format!("n_r must be >= 2, got {}", self.n_r)));
+            return Err(Error::invalid(format!(
+                "n_r must be >= 2, got {}",
+                self.n_r
+            )));
         }
         if self.n_c < 1 {
-            return Err(Error::invalid(format!("n_c must be >= 1, got {}", self.n_c)));
+            return Err(Error::invalid(format!(
+                "n_c must be >= 1, got {}",
+                self.n_c
+            )));
         }
         if self.n_r > 4096 || self.n_c > 4096 {
             return Err(Error::invalid(format!(
@@ -174,12 +180,16 @@ impl RsstParams {
         }
         if let Some(m) = self.l_max {
             if m < 1 {
-                return Err(Error::invalid(format!("l_max must be >= 1 (or None), got {m}")));
+                return Err(Error::invalid(format!(
+                    "l_max must be >= 1 (or None), got {m}"
+                )));
             }
         }
         for (name, e) in [("e_mu", self.e_mu), ("e_sigma", self.e_sigma)] {
             if !(e.is_finite() && e >= 0.0) {
-                return Err(Error::invalid(format!("{name} must be finite and >= 0, got {e}")));
+                return Err(Error::invalid(format!(
+                    "{name} must be finite and >= 0, got {e}"
+                )));
             }
         }
         Ok(())
@@ -197,7 +207,11 @@ pub fn default_exponents(f: NoiseFilter) -> (f64, f64) {
 fn unknown(option: &str, got: &str, allowed: &[&str]) -> Error {
     Error::invalid(format!(
         "unknown {option} '{got}'; allowed: {}",
-        allowed.iter().map(|a| format!("'{a}'")).collect::<Vec<_>>().join(", ")
+        allowed
+            .iter()
+            .map(|a| format!("'{a}'"))
+            .collect::<Vec<_>>()
+            .join(", ")
     ))
 }
 
@@ -210,7 +224,11 @@ impl LRule {
             "gap" => LRule::Gap,
             "fixed" => match l_fixed {
                 Some(l) => LRule::Fixed(l),
-                None => return Err(Error::invalid("l_rule='fixed' needs l_fixed (an integer >= 1)")),
+                None => {
+                    return Err(Error::invalid(
+                        "l_rule='fixed' needs l_fixed (an integer >= 1)",
+                    ))
+                }
             },
             _ => return Err(unknown("l_rule", s, &["tangent", "energy", "gap", "fixed"])),
         };

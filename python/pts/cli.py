@@ -1,0 +1,49 @@
+"""The ``pts`` command."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from .demo import format_demo, run_demo
+
+    print(format_demo(run_demo(seed=args.seed)))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``pts`` command (one sub-command per job)."""
+    from . import __version__
+
+    p = argparse.ArgumentParser(
+        prog="pts",
+        description="Phase transfer sequences: RSST change points, PTS strings and LCS similarity.",
+    )
+    p.add_argument("--version", action="version", version=f"pts {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    d = sub.add_parser(
+        "demo",
+        help="encode a built-in 4-sensor example and compare it with a warped, rescaled copy",
+        description="Encode a built-in multi-sensor example; print its change points, its PTS "
+        "and its PTS/ED/TW similarity to a time-warped, rescaled copy of itself.",
+    )
+    d.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
+    d.set_defaults(func=_demo)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status (0 ok, 2 usage error)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not hasattr(args, "func"):
+        parser.print_help()
+        return 2
+    return int(args.func(args))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
