@@ -1,0 +1,88 @@
+"""Read the TOML presets in ``pts/sim/data`` (paper Tables I and II, actuators, task).
+
+Everything tunable lives in the data files, not in code; these helpers only
+parse and validate them. Results are cached and returned as read-only copies.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from typing import Any
+
+
+@functools.lru_cache(maxsize=8)
+def _load(name: str) -> dict[str, Any]:
+    with resources.files("pts.sim").joinpath("data", name).open("rb") as fh:
+        return tomllib.load(fh)
+
+
+def load(name: str) -> dict[str, Any]:
+    """The parsed TOML file ``pts/sim/data/<name>`` (a deep copy, safe to modify)."""
+    return copy.deepcopy(_load(name))
+
+
+@dataclass(frozen=True)
+class ServoGains:
+    """Position servo of one joint: tau = kp (q_ref - q) - kv dq, |tau| <= limit."""
+
+    kp: float  # Nm/rad
+    kv: float  # Nm s/rad
+    limit: float  # Nm
+    armature: float  # kg m^2, reflected rotor inertia
+    damping: float = 0.2  # Nm s/rad, passive joint damping (gearbox losses; acts also when freed)
+
+
+def servo_gains(joints: list[str], table: dict[str, Any] | None = None) -> dict[str, ServoGains]:
+    """Gains for each of ``joints`` from the ``[actuators]`` table of ``situp.toml``.
+
+    Raises:
+        ValueError: if a group names a joint that is not in ``joints``, or a gain is negative.
+    """
+    act = table if table is not None else load("situp.toml")["actuators"]
+    out = {j: ServoGains(**act["default"]) for j in joints}
+    for group in act.get("group", []):
+        params = {k: group[k] for k in ("kp", "kv", "limit", "armature", "damping") if k in group}
+        for j in group["joints"]:
+            if j not in out:
+                raise ValueError(f"actuator group names unknown joint {j!r}; known: {sorted(out)}")
+            out[j] = ServoGains(**params)
+    for j, g in out.items():
+        if min(g.kp, g.kv, g.limit, g.armature, g.damping) < 0:
+            raise ValueError(f"gains of {j!r} must be >= 0, got {g}")
+    return out
+
+
+@dataclass(frozen=True)
+class SensorSpecRow:
+    """One row of paper Table I."""
+
+    symbol: str
+    part: str
+    sensor: str
+    channel: str  # column name in a pts.sim recording
+    n_r: int  # RSST past/future window (simulation column)
+    n_c: int  # RSST number of columns (simulation column)
+    n_r_real: int
+    n_c_real: int
+
+
+def table_i(task: str) -> tuple[SensorSpecRow, ...]:
+    """Rows of paper Table I for ``task`` in ``{"situp", "walk"}``.
+
+    Raises:
+        ValueError: for another task name.
+    """
+    data = _load("sensors.toml")
+    if task not in ("situp", "walk"):
+        raise ValueError(f"task must be 'situp' or 'walk', got {task!r}")
+    return tuple(
+        SensorSpecRow(
+            r["symbol"], r["part"], r["sensor"], r["channel"],
+            r["n_r"]["sim"], r["n_c"]["sim"], r["n_r"]["real"], r["n_c"]["real"],
+        )
+        for r in data[task]
+    )

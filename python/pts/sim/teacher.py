@@ -1,0 +1,160 @@
+"""The teacher of the teacher-supported (TS) sit-up demonstration (paper Sec. III-A1).
+
+The robot's shoulder and hip pitch joints are freed, the torso pitch is
+compliant (a weak impedance, the paper's "torque-based control"), the other
+joints hold the home posture a0. A simulated person pulls both lower arms at
+the wrists towards their hands (standing at the foot end) with impulsive pulls
+(sin^2 bumps) on top of a sustained pull; the bumps' timing, duration and
+amplitude are drawn per pull, left and right not quite synchronous; they ease off as the robot comes up, hold it
+briefly (spring-damper on the wrists) once it sits, and let go. The recording
+runs from ``lead_s`` before the first pull to ``tail_s`` after letting go.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from . import sensors
+from .recording import Recording
+from .scene import STEPS_PER_SAMPLE, DivergedError, Scene
+
+SIDES = ("l", "r")
+
+
+@dataclass(frozen=True)
+class Pull:
+    """One pull of both arms: starts (s), durations (s) and peak forces (N), per side (l, r)."""
+
+    start: tuple[float, float]
+    duration: tuple[float, float]
+    peak: tuple[float, float]
+
+
+class Teacher:
+    """Generates the pulls and applies the teacher's forces to the wrists.
+
+    Args:
+        scene: the scene (already reset and switched to TS mode).
+        rng: randomness of this demonstration (pull timing and amplitude, hold time).
+    """
+
+    def __init__(self, scene: Scene, rng: np.random.Generator):
+        self.scene = scene
+        self.cfg = scene.config.teacher
+        self.rng = rng
+        self.pulls: list[Pull] = []
+        self.phase = "pull"  # pull -> hold -> done
+        self.hold_until = np.inf
+        self.released_at = np.inf
+        m = scene.model
+        self._site = [scene.robot.site[f"{s}_grasp"] for s in SIDES]
+        self._body = [int(m.site_bodyid[i]) for i in self._site]
+        el = np.deg2rad(self.cfg["pull_elevation_deg"])
+        self._dir = np.array([-np.cos(el), 0.0, np.sin(el)])  # feet are at -x
+        self._hold_pos = np.zeros((2, 3))
+        self._vel = np.zeros(6)
+        self._next_start = float(self.cfg["lead_s"])
+        self.sustain = float(rng.uniform(*self.cfg["sustain_n"]))
+        self._add_pull()
+
+    def _add_pull(self) -> None:
+        c, r = self.cfg, self.rng
+        start = self._next_start
+        delay = r.normal(0.0, c["lr_delay_std_s"])
+        dur = r.uniform(*c["pull_duration_s"])
+        peak = r.uniform(*c["pull_peak_n"])
+        ratio = 1.0 + r.normal(0.0, c["lr_ratio_std"])
+        starts = (start + max(delay, 0.0), start + max(-delay, 0.0))
+        durs = (dur * (1.0 + 0.1 * r.normal()), dur * (1.0 + 0.1 * r.normal()))
+        self.pulls.append(Pull(starts, durs, (peak * ratio, peak / ratio)))
+        self._next_start = max(s + d for s, d in zip(starts, durs)) + r.uniform(*c["pull_gap_s"])
+
+    def _envelope(self, t: float, side: int) -> float:
+        t0, rise = self.cfg["lead_s"], self.cfg["sustain_rise_s"]
+        e = self.sustain * float(np.clip((t - t0) / rise, 0.0, 1.0))
+        for p in self.pulls[-2:]:
+            s, d = p.start[side], p.duration[side]
+            if s <= t <= s + d:
+                e += p.peak[side] * np.sin(np.pi * (t - s) / d) ** 2
+        return e
+
+    def update(self, t: float) -> None:
+        """Advance the teacher's plan at time ``t`` (s); call once per 5 ms sample."""
+        c = self.cfg
+        lean = self.scene.torso_lean_deg()
+        if self.phase == "pull":
+            if lean >= c["sit_deg"]:
+                self.phase = "hold"
+                self.hold_until = t + self.rng.uniform(*c["hold_s"])
+                d = self.scene.data
+                self._hold_pos = np.array([d.site_xpos[i] for i in self._site])
+            elif t >= self._next_start:
+                self._add_pull()
+        elif self.phase == "hold" and t >= self.hold_until:
+            self.phase = "done"
+            self.released_at = t
+
+    def apply(self, data: mujoco.MjData) -> None:
+        """Write this step's teacher forces into ``data.qfrc_applied`` (before ``mj_step``)."""
+        m, c = self.scene.model, self.cfg
+        data.qfrc_applied[:] = 0.0
+        if self.phase == "done":
+            return
+        lean = self.scene.torso_lean_deg()
+        ease = np.clip((c["sit_deg"] - lean) / (c["sit_deg"] - c["ease_from_deg"]), 0.3, 1.0)
+        torque = np.zeros(3)
+        for k in range(2):
+            p = data.site_xpos[self._site[k]]
+            if self.phase == "pull":
+                f = ease * self._envelope(data.time, k) * self._dir
+            else:
+                mujoco.mj_objectVelocity(m, data, mujoco.mjtObj.mjOBJ_SITE, self._site[k], self._vel, 0)
+                f = c["hold_stiffness"] * (self._hold_pos[k] - p) - c["hold_damping"] * self._vel[3:]
+            mujoco.mj_applyFT(m, data, f, torque, p, self._body[k], data.qfrc_applied)
+
+
+def set_ts_mode(scene: Scene) -> None:
+    """Free the shoulder/hip pitch servos and make the torso pitch compliant (TS control)."""
+    c = scene.config.teacher
+    scene.free_servos(list(c["freed_joints"]))
+    scene.free_servos([c["torso_joint"]], kp=c["torso_kp"], kv=c["torso_kv"])
+
+
+def demonstrate_one(scene: Scene, seed: int | np.random.Generator | None, *, noise: bool = True) -> Recording:
+    """One teacher-supported sit-up demonstration, reproducible from ``seed``.
+
+    Returns:
+        A ``Recording`` with ``kind="ts"``, ``success`` (sitting when the recording ends),
+        and ``meta`` with the pulls, the release time and the torso lean trace (deg, per sample).
+    """
+    rng = np.random.default_rng(seed)
+    scene.reset(rng)
+    set_ts_mode(scene)
+    teacher = Teacher(scene, rng)
+    rec = sensors.Recorder(scene.robot, rng, capacity=512, noise=noise)
+    lean: list[float] = []
+    c = scene.config.teacher
+    diverged = False
+    try:
+        while True:
+            t = scene.data.time
+            teacher.update(t)
+            scene.run(STEPS_PER_SAMPLE * scene.model.opt.timestep, rec, before_step=teacher.apply)
+            lean.append(scene.torso_lean_deg())
+            if scene.data.time >= teacher.released_at + c["tail_s"] - 1e-9 or scene.data.time >= c["max_s"]:
+                break
+    except DivergedError:
+        diverged = True
+    scene.data.qfrc_applied[:] = 0.0
+    success = (not diverged) and teacher.phase == "done" and scene.is_sitting()
+    return Recording(
+        values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
+        symbols=sensors.table_i_channels("situp"), kind="ts", success=bool(success),
+        meta=dict(
+            seed=seed if isinstance(seed, int) else None, pulls=teacher.pulls, released_at=teacher.released_at,
+            lean_deg=np.array(lean), diverged=diverged, interaction=(c["lead_s"], teacher.released_at),
+        ),
+    )
