@@ -360,3 +360,19 @@ def test_output_is_a_fresh_writable_array():
     y = pts.rsst(x, 5, 5)
     assert y.flags.writeable and y.flags.c_contiguous
     assert not np.shares_memory(x, y)
+
+
+@pytest.mark.parametrize("n_r", [5, 9, 13])  # n_r/2 = 2.5, 4.5, 6.5: banker's rounding differs
+def test_score_filter_half_width_rounds_half_up(n_r):
+    n = 260
+    x = signal(71, n)
+    got = pts.rsst(x, n_r, 4, noise_filter="score", normalize="none")
+    assert_matches(got, ref_rsst(71, n, n_r, 4, noise_filter="score", normalize="none"),
+                   f"score filter n_r={n_r}")
+    # and not the banker's-rounding half width
+    xhat = R.rsst_raw(x, n_r, 4)
+    h = round(n_r / 2)
+    mu = [np.mean(xhat[t + 1 : t + 1 + h]) - np.mean(xhat[t - h : t]) if h <= t < n - h else 0.0
+          for t in range(n)]
+    wrong = xhat * np.abs(np.array(mu)) ** 1.5
+    assert np.max(np.abs(got - wrong)) > 1e-6
