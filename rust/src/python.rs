@@ -297,25 +297,86 @@ fn encode_prefixes<'py>(
         .collect())
 }
 
-/// Symbols as `u32` (PTS codes are channel indices; the Python face maps str to code points).
-fn symbols(a: &PyReadonlyArray1<'_, i64>, what: &str) -> PyResult<Vec<u32>> {
-    a.as_array()
-        .iter()
-        .map(|&v| {
-            u32::try_from(v).map_err(|_| {
-                PyValueError::new_err(format!(
-                    "{what}: symbols must be integers in [0, 2**32), got {v}"
-                ))
-            })
-        })
-        .collect()
+/// Original symbol of each dense code, when symbols had to be remapped.
+type Inverse = Option<Vec<i64>>;
+
+/// Integer symbol sequences as dense `u32` codes. Symbols must be >= 0; when some exceed
+/// `u32::MAX` all sequences are remapped jointly (LCS only compares symbols for equality) and
+/// the inverse map is returned so a subsequence can be translated back.
+fn symbol_sets(
+    seqs: &[&PyReadonlyArray1<'_, i64>],
+    names: &dyn Fn(usize) -> String,
+) -> PyResult<(Vec<Vec<u32>>, Inverse)> {
+    let mut needs_remap = false;
+    for (i, s) in seqs.iter().enumerate() {
+        for &v in s.as_array().iter() {
+            if v < 0 {
+                return Err(PyValueError::new_err(format!(
+                    "{}: symbols must be >= 0, got {v}",
+                    names(i)
+                )));
+            }
+            needs_remap |= v > u32::MAX as i64;
+        }
+    }
+    if !needs_remap {
+        let out = seqs
+            .iter()
+            .map(|s| s.as_array().iter().map(|&v| v as u32).collect())
+            .collect();
+        return Ok((out, None));
+    }
+    let mut ids: std::collections::HashMap<i64, u32> = std::collections::HashMap::new();
+    let mut inverse: Vec<i64> = Vec::new();
+    let mut out = Vec::with_capacity(seqs.len());
+    for s in seqs {
+        let mut v = Vec::with_capacity(s.as_array().len());
+        for &sym in s.as_array().iter() {
+            let id = *ids.entry(sym).or_insert_with(|| {
+                inverse.push(sym);
+                (inverse.len() - 1) as u32
+            });
+            v.push(id);
+        }
+        out.push(v);
+    }
+    Ok((out, Some(inverse)))
+}
+
+fn symbol_pair(
+    a: &PyReadonlyArray1<'_, i64>,
+    b: &PyReadonlyArray1<'_, i64>,
+    names: [&str; 2],
+) -> PyResult<(Vec<u32>, Vec<u32>, Inverse)> {
+    let (mut v, inv) = symbol_sets(&[a, b], &|i| names[i].to_string())?;
+    let b = v.pop().unwrap_or_default();
+    let a = v.pop().unwrap_or_default();
+    Ok((a, b, inv))
+}
+
+/// One sequence followed by a list, remapped jointly; returns (first, rest).
+fn symbol_head_and_list(
+    a: &PyReadonlyArray1<'_, i64>,
+    seqs: &[PyReadonlyArray1<'_, i64>],
+    head: &str,
+    list: &str,
+) -> PyResult<(Vec<u32>, Vec<Vec<u32>>)> {
+    let mut all: Vec<&PyReadonlyArray1<'_, i64>> = vec![a];
+    all.extend(seqs.iter());
+    let (mut v, _) = symbol_sets(&all, &|i| {
+        if i == 0 {
+            head.to_string()
+        } else {
+            format!("{list}[{}]", i - 1)
+        }
+    })?;
+    let rest = v.split_off(1);
+    Ok((v.pop().unwrap_or_default(), rest))
 }
 
 fn symbol_lists(seqs: &[PyReadonlyArray1<'_, i64>], what: &str) -> PyResult<Vec<Vec<u32>>> {
-    seqs.iter()
-        .enumerate()
-        .map(|(i, s)| symbols(s, &format!("{what}[{i}]")))
-        .collect()
+    let refs: Vec<&PyReadonlyArray1<'_, i64>> = seqs.iter().collect();
+    Ok(symbol_sets(&refs, &|i| format!("{what}[{i}]"))?.0)
 }
 
 fn as_refs(v: &[Vec<u32>]) -> Vec<&[u32]> {
@@ -325,7 +386,7 @@ fn as_refs(v: &[Vec<u32>]) -> Vec<&[u32]> {
 /// |LCS(a, b)| of two int64 symbol arrays.
 #[pyfunction]
 fn lcs_len(a: PyReadonlyArray1<'_, i64>, b: PyReadonlyArray1<'_, i64>) -> PyResult<usize> {
-    let (a, b) = (symbols(&a, "a")?, symbols(&b, "b")?);
+    let (a, b, _) = symbol_pair(&a, &b, ["a", "b"])?;
     Ok(lcs::lcs_len(&a, &b))
 }
 
@@ -337,12 +398,13 @@ fn py_lcs<'py>(
     a: PyReadonlyArray1<'py, i64>,
     b: PyReadonlyArray1<'py, i64>,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-    let (a, b) = (symbols(&a, "a")?, symbols(&b, "b")?);
+    let (a, b, inverse) = symbol_pair(&a, &b, ["a", "b"])?;
     let s = py.detach(|| lcs::lcs(&a, &b))?;
-    Ok(s.into_iter()
-        .map(i64::from)
-        .collect::<Vec<_>>()
-        .into_pyarray(py))
+    let out: Vec<i64> = match inverse {
+        Some(inv) => s.into_iter().map(|c| inv[c as usize]).collect(),
+        None => s.into_iter().map(i64::from).collect(),
+    };
+    Ok(out.into_pyarray(py))
 }
 
 /// |LCS(a, s)| for each s in seqs (int64 array).
@@ -352,8 +414,7 @@ fn lcs_many<'py>(
     a: PyReadonlyArray1<'py, i64>,
     seqs: Vec<PyReadonlyArray1<'py, i64>>,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-    let a = symbols(&a, "a")?;
-    let seqs = symbol_lists(&seqs, "seqs")?;
+    let (a, seqs) = symbol_head_and_list(&a, &seqs, "a", "seqs")?;
     let out = py.detach(|| lcs::lcs_many(&a, &as_refs(&seqs)));
     Ok(to_i64(out).into_pyarray(py))
 }
@@ -365,8 +426,11 @@ fn lcs_matrix<'py>(
     seqs_a: Vec<PyReadonlyArray1<'py, i64>>,
     seqs_b: Vec<PyReadonlyArray1<'py, i64>>,
 ) -> PyResult<Bound<'py, PyArray2<i64>>> {
-    let a = symbol_lists(&seqs_a, "seqs_a")?;
-    let b = symbol_lists(&seqs_b, "seqs_b")?;
+    let n_a = seqs_a.len();
+    let mut all = seqs_a;
+    all.extend(seqs_b);
+    let mut a = symbol_lists(&all, "seqs")?;
+    let b = a.split_off(n_a);
     let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b)));
     let m = Array2::from_shape_vec((a.len(), b.len()), to_i64(flat))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -379,10 +443,7 @@ fn similarity_pts(
     reference: PyReadonlyArray1<'_, i64>,
     current: PyReadonlyArray1<'_, i64>,
 ) -> PyResult<f64> {
-    let (r, c) = (
-        symbols(&reference, "reference")?,
-        symbols(&current, "current")?,
-    );
+    let (r, c, _) = symbol_pair(&reference, &current, ["reference", "current"])?;
     Ok(lcs::similarity_pts(&r, &c)?)
 }
 
