@@ -203,6 +203,10 @@ def test_batches_with_encoding_codes_and_strings():
     m = pts.lcs_matrix(seqs)
     np.testing.assert_array_equal(m, [[R.lcs_len(s, t) for t in seqs] for s in seqs])
     np.testing.assert_array_equal(pts.lcs_many("ABBA", seqs), [4, 2, 0, 2])
+    assert pts.lcs_matrix([arr([1]), arr([2])], []).shape == (2, 0)
+    assert pts.lcs_matrix([], [arr([1])]).shape == (0, 1)
+    assert pts.lcs_matrix([]).shape == (0, 0)
+    assert pts.lcs_matrix([arr([1])], []).dtype == np.int64
     assert pts.lcs_many(arr([1]), []).shape == (0,)
     assert pts.lcs_many(arr([1]), []).dtype == np.int64
     idx, scores = pts.select_reference(seqs)

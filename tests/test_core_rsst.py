@@ -7,6 +7,8 @@ import itertools
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import pts
 
@@ -376,3 +378,19 @@ def test_score_filter_half_width_rounds_half_up(n_r):
           for t in range(n)]
     wrong = xhat * np.abs(np.array(mu)) ** 1.5
     assert np.max(np.abs(got - wrong)) > 1e-6
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data())
+def test_property_random_parameters(data):
+    n_r = data.draw(st.integers(2, 9), label="n_r")
+    n_c = data.draw(st.integers(1, 9), label="n_c")
+    g = data.draw(st.integers(-(n_r + n_c - 2), 6), label="g")
+    n = R.min_length(n_r, n_c, g) + data.draw(st.integers(0, 80), label="extra")
+    seed = data.draw(st.integers(0, 2**16), label="seed")
+    kw = random_options(np.random.default_rng(seed), n_r, n_c, g)
+    x = R.piecewise_signal(np.random.default_rng(seed), n)
+    got = pts.rsst(x, n_r, n_c, **kw)
+    assert_matches(got, R.rsst(x, n_r, n_c, **kw), f"n={n} n_r={n_r} n_c={n_c} {kw}")
+    lo, hi = R.scored_range(n, n_r, n_c, g)
+    assert np.all(got[:lo] == 0) and np.all(got[hi + 1 :] == 0)
