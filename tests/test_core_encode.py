@@ -245,3 +245,21 @@ def test_peak_window_default_is_n_r():
     c = pts.encode(rec, [SensorSpec("a", 9, 4, peak_window=1)])
     np.testing.assert_array_equal(a.event_times, b.event_times)
     assert len(c) > len(a)  # a narrower neighbourhood finds more peaks
+
+
+def test_numpy_integer_parameters_are_accepted():
+    # numpy integers (e.g. from np.argmax or an int array of settings) are ints (numbers.Integral)
+    rec = recording(33, 300, 2)
+    i = np.int64
+    plain = pts.encode(rec, [SensorSpec("a", 6, 5, channel=1, g=1, peak_window=4)])
+    numpy = pts.encode(rec, [SensorSpec("a", i(6), i(5), channel=i(1), g=i(1), peak_window=i(4))])
+    assert_encoding_matches(numpy, R.encode(rec, [SensorSpec("a", 6, 5, channel=1, g=1,
+                                                             peak_window=4)]))
+    np.testing.assert_array_equal(numpy.codes, plain.codes)
+    x = rec[:, 0]
+    np.testing.assert_array_equal(
+        pts.rsst(x, np.int32(6), np.int64(5), g=np.int16(-2), l_rule="fixed", l_fixed=np.int64(2),
+                 l_max=np.uint8(2), e_mu=np.float32(0.5)),
+        pts.rsst(x, 6, 5, g=-2, l_rule="fixed", l_fixed=2, l_max=2, e_mu=0.5))
+    np.testing.assert_array_equal(pts.find_transitions(x, w=np.int64(3)),
+                                  pts.find_transitions(x, w=3))
