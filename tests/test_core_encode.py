@@ -263,3 +263,16 @@ def test_numpy_integer_parameters_are_accepted():
         pts.rsst(x, 6, 5, g=-2, l_rule="fixed", l_fixed=2, l_max=2, e_mu=0.5))
     np.testing.assert_array_equal(pts.find_transitions(x, w=np.int64(3)),
                                   pts.find_transitions(x, w=3))
+
+
+def test_zero_sample_prefix_is_an_empty_pts():
+    # api.md: a too-short recording gives no events and zero scores, "never an error"; and
+    # encode_prefixes(rec, specs, [0]) must equal [encode(rec[:0], specs).codes]
+    rec = recording(34, 100, 2)
+    specs = [SensorSpec("a", 3, 3), SensorSpec("b", 2, 2)]
+    (codes,) = pts.encode_prefixes(rec, specs, [0])
+    assert codes.dtype == np.int64 and len(codes) == 0
+    enc = pts.encode(rec[:0], specs)
+    assert len(enc) == 0 and enc.string == ""
+    assert enc.scores.shape == (0, 2)
+    assert all(len(t) == 0 for t in enc.times)
