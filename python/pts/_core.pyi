@@ -3,6 +3,7 @@
 import numpy as np
 from numpy.typing import NDArray
 
+__all__: list[str]
 __version__: str
 
 def rsst(

@@ -66,6 +66,10 @@ def _resolve(
         raise TypeError("every spec must be a pts.SensorSpec")
     if len(set(symbols)) != len(symbols):
         raise ValueError(f"symbols must be unique, got {symbols}")
+    if channel_names is not None and len(list(channel_names)) != x.shape[1]:
+        raise ValueError(
+            f"{len(list(channel_names))} channel names given for a recording with {x.shape[1]} channels"
+        )
     cols: list[int] = []
     for i, s in enumerate(specs):
         ch = s.channel
@@ -98,15 +102,13 @@ def encode(
 
     Returns:
         an :class:`Encoding`. A channel too short for its windows simply has no transitions
-        (so short prefixes give an empty PTS, not an error).
+        (so short prefixes — even zero samples — give an empty PTS, not an error).
 
     Raises:
-        ValueError: an empty recording, non-finite samples, a bad spec, duplicate symbols,
+        ValueError: non-finite samples, a bad spec, duplicate symbols,
             or a channel that does not exist.
     """
     x, specs = _resolve(recording, specs, channel_names)
-    if x.shape[0] == 0:
-        raise ValueError("the recording has no samples")
     codes, event_times, times, scores = _core.encode(x, [s.core_options() for s in specs])
     return Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in specs))
 
@@ -127,5 +129,8 @@ def encode_prefixes(
         ends: sample counts in ``[0, N]``.
     """
     x, specs = _resolve(recording, specs, channel_names)
-    ends_list = [check_int(e, "end", 0) for e in np.asarray(ends).ravel().tolist()]
+    ends_arr = np.asarray(ends)
+    if ends_arr.ndim != 1:
+        raise ValueError(f"ends must be a 1-D sequence of prefix lengths, got shape {ends_arr.shape}")
+    ends_list = [check_int(e, "end", 0) for e in ends_arr.tolist()]
     return _core.encode_prefixes(x, [s.core_options() for s in specs], ends_list)

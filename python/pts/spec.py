@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
+import numpy as np
+
 from ._validate import check_int
 
 
@@ -45,12 +47,14 @@ class SensorSpec:
     peak_window: int | None = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.symbol, str) or not self.symbol:
-            raise ValueError(f"symbol must be a non-empty str, got {self.symbol!r}")
+        if not isinstance(self.symbol, str):
+            raise TypeError(f"symbol must be a str, got {type(self.symbol).__name__}")
+        if not self.symbol:
+            raise ValueError("symbol must be a non-empty str")
         check_int(self.n_r, "n_r")
         check_int(self.n_c, "n_c")
         check_int(self.g, "g")
-        if self.channel is not None and not isinstance(self.channel, (int, str)):
+        if self.channel is not None and not isinstance(self.channel, (int, np.integer, str)):
             raise TypeError(f"channel must be an int, a str or None, got {type(self.channel).__name__}")
         if isinstance(self.channel, bool):
             raise TypeError("channel must be an int, a str or None, got bool")

@@ -1,0 +1,44 @@
+"""The `pts` command: the README's main job runs and reports what it promises."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+import pts
+from pts.cli import main
+from pts.demo import example_recordings, run_demo
+
+
+def test_demo_prints_change_points_pts_and_three_similarities(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["demo"]) == 0
+    out = capsys.readouterr().out
+    for fragment in ("change points", "PTS reference:", "PTS copy:", "PTS  |LCS|/|o_r|", "TW   g^T", "ED   g^E"):
+        assert fragment in out
+
+
+def test_demo_result_is_consistent_with_the_library() -> None:
+    r = run_demo(seed=3)
+    assert r.sim_pts == pytest.approx(pts.similarity_pts(r.enc_reference.codes, r.enc_copy.codes))
+    assert r.sim_ed_self == pytest.approx(1.0) and r.sim_tw_self == pytest.approx(1.0)
+    # The warped, rescaled copy keeps most phase transitions in order; ED and TW do not forgive
+    # the amplitude gap (the paper's Fig. 2 situation).
+    assert len(r.enc_reference) >= 4
+    assert r.sim_pts > r.sim_tw > r.sim_ed
+
+
+def test_demo_is_reproducible_per_seed() -> None:
+    a, _ = example_recordings(1)
+    b, _ = example_recordings(1)
+    c, _ = example_recordings(2)
+    assert (a == b).all() and not (a == c).all()
+
+
+def test_console_script_and_usage_errors() -> None:
+    done = subprocess.run([sys.executable, "-m", "pts.cli", "--version"], capture_output=True, text=True)
+    assert done.returncode == 0 and pts.__version__ in done.stdout
+    bad = subprocess.run([sys.executable, "-m", "pts.cli", "demo", "--seed", "x"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "invalid int" in bad.stderr
+    assert main([]) == 2
