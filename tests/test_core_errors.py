@@ -456,3 +456,32 @@ def test_similarity_bad_shapes_and_options():
         pts.similarity_tw(np.zeros((30, 1)), np.zeros((20, 1)), metric="cosine")
     with pytest.raises(ValueError, match="empty|length|sample"):
         pts.similarity_tw(np.zeros((0, 1)), np.zeros((20, 1)))
+
+
+# ---------------------------------------------------------------------------------------------
+# integers too large for the core's integer types: still ValueError (or TypeError), never
+# OverflowError (api.md: every function rejects bad input with ValueError or TypeError)
+# ---------------------------------------------------------------------------------------------
+HUGE = 2**64
+
+
+@pytest.mark.parametrize("call", [
+    lambda: pts.rsst(X, HUGE, 5),
+    lambda: pts.rsst(X, 5, HUGE),
+    lambda: pts.rsst(X, 5, 5, g=HUGE),
+    lambda: pts.rsst(X, 5, 5, g=-HUGE),
+    lambda: pts.rsst(X, 5, 5, l_rule="fixed", l_fixed=HUGE),
+    lambda: pts.rsst(X, 5, 5, l_max=HUGE),
+    lambda: pts.find_transitions(X, w=HUGE),
+    lambda: pts.dtw(X, X[:50], window=HUGE),
+    lambda: pts.encode(REC, [SensorSpec("a", 5, 5, peak_window=HUGE)]),
+    lambda: pts.encode_prefixes(REC, [SensorSpec("a", 5, 5)], [HUGE]),
+], ids=["n_r", "n_c", "g", "-g", "l_fixed", "l_max", "w", "window", "peak_window", "ends"])
+def test_huge_integers(call):
+    try:
+        call()
+    except (ValueError, TypeError):
+        return
+    except OverflowError as e:
+        pytest.fail(f"OverflowError reached the user: {e}")
+    # accepting a huge l_fixed/l_max/w/window (they only clamp) is fine too

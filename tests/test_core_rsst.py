@@ -394,3 +394,52 @@ def test_property_random_parameters(data):
     assert_matches(got, R.rsst(x, n_r, n_c, **kw), f"n={n} n_r={n_r} n_c={n_c} {kw}")
     lo, hi = R.scored_range(n, n_r, n_c, g)
     assert np.all(got[:lo] == 0) and np.all(got[hi + 1 :] == 0)
+
+
+# ---------------------------------------------------------------------------------------------
+# Extreme (finite) magnitudes: the right answer, or a clear ValueError — never NaN, never a
+# silently wrong result
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("c", [1e-12, 1e-100, 1e-150, 1e-155, 1e-160, 1e-200, 1e-300])
+@pytest.mark.parametrize("noise_filter", R.NOISE_FILTERS)
+def test_tiny_magnitudes_are_degenerate_blocks(c, noise_filter):
+    # every block has σ₁ < 1e-9 → x̂ = 0 everywhere (rsst.md, "Degenerate blocks")
+    x = signal(81, 200)
+    assert np.max(np.abs(c * x)) * 5 * 5 < 1e-9
+    y = pts.rsst(c * x, 5, 5, noise_filter=noise_filter)
+    np.testing.assert_array_equal(y, np.zeros(200))
+
+
+@pytest.mark.parametrize("c", [1e100, 1e150, 1e154, 1e155, 1e200, 1e300])
+@pytest.mark.parametrize("noise_filter,weights", [("signal", "eig"), ("score", "eig"),
+                                                  ("none", "eig"), ("none", "uniform")])
+def test_huge_magnitudes(c, noise_filter, weights):
+    # scale invariance says the answer is rsst(x). Beyond ~1e150 the formula's intermediate
+    # terms (σ², |Δμ|·|Δs|) overflow unless computed with care: a clear ValueError is then
+    # acceptable, a silently wrong answer (e.g. all zeros) is not
+    x = signal(82, 200)
+    want = pts.rsst(x, 5, 5, noise_filter=noise_filter, weights=weights)
+    try:
+        y = pts.rsst(c * x, 5, 5, noise_filter=noise_filter, weights=weights)
+    except ValueError:
+        if c <= 1e150:
+            raise
+        return
+    assert np.all(np.isfinite(y))
+    np.testing.assert_allclose(y, want, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("kw", [{"e_mu": 400.0}, {"e_sigma": 300.0}, {"e_mu": 1e308},
+                                {"e_mu": 200.0, "normalize": "local"},
+                                {"noise_filter": "score", "e_mu": 1e5}])
+def test_large_exponents_never_nan(kw):
+    # rsst.md: "no NaN for finite input". |Δμ|^400 overflows for |Δμ| > ~6: the core must
+    # either cope or reject the input, not return NaN
+    x = 100 * signal(83, 200)
+    try:
+        y = pts.rsst(x, 5, 5, **kw)
+    except ValueError:
+        return
+    assert not np.any(np.isnan(y)), f"{int(np.sum(np.isnan(y)))} NaN in the output"
+    if kw.get("normalize", "global") != "none":
+        assert np.all((y >= 0) & (y <= 1))
