@@ -48,3 +48,31 @@ def test_gil_released(name):
     assert largest_gap < 0.5 * duration, (
         f"main thread frozen for {largest_gap:.3f}s of a {duration:.3f}s {name} call: GIL held?"
     )
+
+
+def test_concurrent_calls_give_the_sequential_results():
+    # with the GIL released, calls run truly in parallel: no shared workspace may leak between them
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(1)
+    jobs = []
+    for k in range(16):
+        n_r, n_c = [(10, 10), (4, 7), (12, 3), (6, 6)][k % 4]
+        x = np.cumsum(rng.normal(size=3_000 + 137 * k))
+        opts = [{}, {"noise_filter": "score", "normalize": "local"}, {"l_rule": "gap", "g": 2},
+                {"score": "angle", "weights": "uniform"}][(k // 4) % 4]
+        jobs.append((x, n_r, n_c, opts))
+    seq_rsst = [pts.rsst(x, a, b, **o) for x, a, b, o in jobs]
+    seqs = [rng.integers(0, 5, 100 + 50 * k) for k in range(16)]
+    seq_lcs = [pts.lcs(seqs[k], seqs[-1 - k]) for k in range(16)]
+    seq_dtw = [pts.dtw(jobs[k][0][:400], jobs[-1 - k][0][:300], window=150) for k in range(16)]
+    with ThreadPoolExecutor(max_workers=4) as ex:
+        par_rsst = list(ex.map(lambda j: pts.rsst(j[0], j[1], j[2], **j[3]), jobs * 2))
+        par_lcs = list(ex.map(lambda k: pts.lcs(seqs[k], seqs[-1 - k]), list(range(16)) * 2))
+        par_dtw = list(ex.map(lambda k: pts.dtw(jobs[k][0][:400], jobs[-1 - k][0][:300],
+                                                window=150), list(range(16)) * 2))
+    for a, b in zip(seq_rsst * 2, par_rsst):
+        np.testing.assert_array_equal(a, b)
+    for a, b in zip(seq_lcs * 2, par_lcs):
+        np.testing.assert_array_equal(a, b)
+    assert seq_dtw * 2 == par_dtw

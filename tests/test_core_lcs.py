@@ -83,7 +83,7 @@ def test_symbols_beyond_32_bits():
 
 
 @settings(max_examples=100, deadline=None)
-@given(a=st.text(alphabet="ABCab01é中", max_size=40), b=st.text(alphabet="ABCab01é中", max_size=40))
+@given(a=st.text(alphabet="ABCab01é中😀", max_size=40), b=st.text(alphabet="ABCab01é中😀", max_size=40))
 def test_strings(a, b):
     assert pts.lcs_len(a, b) == R.lcs_len(a, b)
     got = pts.lcs(a, b)
