@@ -3,8 +3,9 @@
 Mesh-mesh contacts made the official model step at 0.8-3.8k steps/s; a dozen
 boxes and capsules fitted to the link meshes step > 10x faster and are enough
 for a robot that only touches a bed. The fit is a principal-axis box of the
-link's mesh vertices (1st-99th percentile extents, so stray bolts do not
-inflate it); elongated links get a capsule on the principal axis instead.
+link's mesh vertices: boxes are aligned with the link frame (the iCub's link
+frames are anatomical), capsules lie on the principal axis; extents are the
+1st-99th percentiles of the vertices, so stray bolts do not inflate them.
 Fitting needs the meshes once per process (~0.4 s), then it is cached.
 """
 
@@ -25,7 +26,7 @@ COLLISION_LINKS: dict[str, str] = {
     # act as a lever, so it is a capsule across the hips (the real buttocks are round).
     "root_link": "lateral_capsule",
     "chest": "box",
-    "head": "box",
+    "head": "sphere",
     "l_shoulder_3": "capsule",  # upper arm
     "r_shoulder_3": "capsule",
     "l_upper_arm": "capsule",  # elbow end of the upper arm (below the F/T sensor)
@@ -48,10 +49,10 @@ class Primitive:
     """One fitted collision shape, in its link's frame (metres)."""
 
     link: str
-    kind: str  # "box" or "capsule" (capsules also stand for "lateral_capsule")
-    pos: tuple[float, float, float]  # box centre
+    kind: str  # "box", "sphere" or "capsule" ("lateral_capsule" fits give capsules)
+    pos: tuple[float, float, float]  # box / sphere centre
     quat: tuple[float, float, float, float]  # box orientation (w, x, y, z)
-    size: tuple[float, float, float]  # box half-extents; capsule (radius, 0, 0)
+    size: tuple[float, float, float]  # box half-extents; sphere / capsule (radius, 0, 0)
     fromto: tuple[float, float, float, float, float, float]  # capsule segment end points
 
 
@@ -72,16 +73,24 @@ def _link_vertices(model: mujoco.MjModel, body: int) -> np.ndarray:
     return np.concatenate(pts)
 
 
+KINDS = ("box", "sphere", "capsule", "lateral_capsule")
+
+
 def fit(points: np.ndarray, kind: str, link: str = "") -> Primitive:
-    """Fit a box or capsule to ``points`` (N, 3) by principal axes.
+    """Fit a primitive of ``kind`` (see :data:`KINDS`) to ``points`` (N, 3), link frame, metres.
 
     Raises:
         ValueError: for an unknown ``kind`` or fewer than 4 points.
     """
-    if kind not in ("box", "capsule", "lateral_capsule"):
-        raise ValueError(f"kind must be 'box', 'capsule' or 'lateral_capsule', got {kind!r}")
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
     if points.ndim != 2 or points.shape[1] != 3 or len(points) < 4:
         raise ValueError(f"points must be (N>=4, 3), got {points.shape}")
+    if kind in ("box", "sphere"):  # aligned with the link frame
+        lo, hi = np.percentile(points, 1.0, axis=0), np.percentile(points, 99.0, axis=0)
+        centre, half = (lo + hi) / 2.0, np.maximum((hi - lo) / 2.0, 1e-3)
+        size = (float(np.mean(half)), 0.0, 0.0) if kind == "sphere" else _t(half)
+        return Primitive(link, kind, _t(centre), (1.0, 0.0, 0.0, 0.0), size, (0.0,) * 6)
     c = points.mean(axis=0)
     _, _, vt = np.linalg.svd(points - c, full_matrices=False)
     axes = vt.T  # columns: principal axes, longest first
@@ -93,8 +102,6 @@ def fit(points: np.ndarray, kind: str, link: str = "") -> Primitive:
     half = np.maximum((hi - lo) / 2.0, 1e-3)
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, axes.flatten())
-    if kind == "box":
-        return Primitive(link, kind, _t(centre), _t(quat), _t(half), (0.0,) * 6)
     # capsule: along the longest axis, or (lateral_capsule) the axis nearest the link's y
     k = 0 if kind == "capsule" else int(np.argmax(np.abs(axes[1, :])))
     others = [i for i in range(3) if i != k]
@@ -126,9 +133,10 @@ def add_collision_geoms(spec: mujoco.MjSpec, contype: int, conaffinity: int) -> 
     for p in fitted_primitives():
         body = spec.body(p.link)
         name = f"{p.link}_col"
-        if p.kind == "box":
+        if p.kind in ("box", "sphere"):
             body.add_geom(
-                name=name, type=mujoco.mjtGeom.mjGEOM_BOX, pos=p.pos, quat=p.quat, size=p.size,
+                name=name, type=mujoco.mjtGeom.mjGEOM_BOX if p.kind == "box" else mujoco.mjtGeom.mjGEOM_SPHERE,
+                pos=p.pos, quat=p.quat, size=p.size,
                 contype=contype, conaffinity=conaffinity, group=3, mass=0.0, rgba=[0.8, 0.5, 0.2, 1.0],
             )
         else:

@@ -188,8 +188,12 @@ class Scene:
         duration: float,
         recorder: sensors.Recorder | None = None,
         before_step: Callable[[mujoco.MjData], None] | None = None,
+        on_sample: Callable[[mujoco.MjData], None] | None = None,
     ) -> None:
         """Advance ``duration`` s (a multiple of 5 ms); sample ``recorder`` every 5 ms.
+
+        ``before_step(data)`` runs before every physics step (external forces),
+        ``on_sample(data)`` after every 5 ms sample (e.g. rendering).
 
         Raises:
             DivergedError: as soon as MuJoCo reports bad accelerations.
@@ -209,6 +213,8 @@ class Scene:
                 raise DivergedError(f"physics diverged at t = {d.time:.3f} s (mjWARN_BADQACC)")
             if recorder is not None:
                 recorder.sample(d)
+            if on_sample is not None:
+                on_sample(d)
 
     # -- measurements -------------------------------------------------------
     def diverged(self) -> bool:

@@ -5,13 +5,14 @@ compliant (a weak impedance, the paper's "torque-based control"), the other
 joints hold the home posture a0. A simulated person pulls both lower arms at
 the wrists towards their hands (standing at the foot end) with impulsive pulls
 (sin^2 bumps) on top of a sustained pull; the bumps' timing, duration and
-amplitude are drawn per pull, left and right not quite synchronous; they ease off as the robot comes up, hold it
+amplitude are drawn per pull, left and right not quite synchronous; they hold it
 briefly (spring-damper on the wrists) once it sits, and let go. The recording
 runs from ``lead_s`` before the first pull to ``tail_s`` after letting go.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -57,7 +58,12 @@ class Teacher:
         self._hold_pos = np.zeros((2, 3))
         self._vel = np.zeros(6)
         self._next_start = float(self.cfg["lead_s"])
-        self.sustain = float(rng.uniform(*self.cfg["sustain_n"]))
+        # A person lifts at a comfortable pace: the sustained pull is regulated on the
+        # torso's rate of rise (pull harder if it is not coming up, ease off if too fast).
+        self.rate_goal = float(rng.uniform(*self.cfg["lift_rate_deg_s"]))
+        self._lean_prev: float | None = None
+        self._rate = 0.0
+        self._sustain = 0.0
         self._add_pull()
 
     def _add_pull(self) -> None:
@@ -73,8 +79,9 @@ class Teacher:
         self._next_start = max(s + d for s, d in zip(starts, durs)) + r.uniform(*c["pull_gap_s"])
 
     def _envelope(self, t: float, side: int) -> float:
-        t0, rise = self.cfg["lead_s"], self.cfg["sustain_rise_s"]
-        e = self.sustain * float(np.clip((t - t0) / rise, 0.0, 1.0))
+        c = self.cfg
+        ramp = float(np.clip((t - c["lead_s"]) / c["ramp_s"], 0.0, 1.0))
+        e = ramp * self._sustain
         for p in self.pulls[-2:]:
             s, d = p.start[side], p.duration[side]
             if s <= t <= s + d:
@@ -85,6 +92,10 @@ class Teacher:
         """Advance the teacher's plan at time ``t`` (s); call once per 5 ms sample."""
         c = self.cfg
         lean = self.scene.torso_lean_deg()
+        if self._lean_prev is not None:  # low-passed rate of rise, deg/s
+            self._rate += 0.3 * ((lean - self._lean_prev) * sensors.RATE_HZ - self._rate)
+        self._lean_prev = lean
+        self._sustain = float(np.clip(c["base_n"] + c["rate_gain"] * (self.rate_goal - self._rate), 0.0, c["max_n"]))
         if self.phase == "pull":
             if lean >= c["sit_deg"]:
                 self.phase = "hold"
@@ -103,13 +114,11 @@ class Teacher:
         data.qfrc_applied[:] = 0.0
         if self.phase == "done":
             return
-        lean = self.scene.torso_lean_deg()
-        ease = np.clip((c["sit_deg"] - lean) / (c["sit_deg"] - c["ease_from_deg"]), 0.3, 1.0)
         torque = np.zeros(3)
         for k in range(2):
             p = data.site_xpos[self._site[k]]
             if self.phase == "pull":
-                f = ease * self._envelope(data.time, k) * self._dir
+                f = self._envelope(data.time, k) * self._dir
             else:
                 mujoco.mj_objectVelocity(m, data, mujoco.mjtObj.mjOBJ_SITE, self._site[k], self._vel, 0)
                 f = c["hold_stiffness"] * (self._hold_pos[k] - p) - c["hold_damping"] * self._vel[3:]
@@ -123,7 +132,13 @@ def set_ts_mode(scene: Scene) -> None:
     scene.free_servos([c["torso_joint"]], kp=c["torso_kp"], kv=c["torso_kv"])
 
 
-def demonstrate_one(scene: Scene, seed: int | np.random.Generator | None, *, noise: bool = True) -> Recording:
+def demonstrate_one(
+    scene: Scene,
+    seed: int | np.random.SeedSequence | np.random.Generator | None,
+    *,
+    noise: bool = True,
+    on_sample: Callable[[mujoco.MjData], None] | None = None,
+) -> Recording:
     """One teacher-supported sit-up demonstration, reproducible from ``seed``.
 
     Returns:
@@ -135,14 +150,15 @@ def demonstrate_one(scene: Scene, seed: int | np.random.Generator | None, *, noi
     set_ts_mode(scene)
     teacher = Teacher(scene, rng)
     rec = sensors.Recorder(scene.robot, rng, capacity=512, noise=noise)
-    lean: list[float] = []
+    rec.sample(scene.data)  # t = 0
+    lean: list[float] = [scene.torso_lean_deg()]
     c = scene.config.teacher
     diverged = False
     try:
         while True:
             t = scene.data.time
             teacher.update(t)
-            scene.run(STEPS_PER_SAMPLE * scene.model.opt.timestep, rec, before_step=teacher.apply)
+            scene.run(STEPS_PER_SAMPLE * scene.model.opt.timestep, rec, before_step=teacher.apply, on_sample=on_sample)
             lean.append(scene.torso_lean_deg())
             if scene.data.time >= teacher.released_at + c["tail_s"] - 1e-9 or scene.data.time >= c["max_s"]:
                 break
