@@ -443,3 +443,31 @@ def test_large_exponents_never_nan(kw):
     assert not np.any(np.isnan(y)), f"{int(np.sum(np.isnan(y)))} NaN in the output"
     if kw.get("normalize", "global") != "none":
         assert np.all((y >= 0) & (y <= 1))
+
+
+@pytest.mark.parametrize("amp", [1.0, 1 / 3, 0.7, 1e-3 * np.pi, 2.0**0.5])
+@pytest.mark.parametrize("n_r,n_c", [(6, 4), (7, 3), (9, 5), (5, 5)])
+@pytest.mark.parametrize("score", ["cos2", "cos"])
+def test_tangent_rule_tolerance_on_equal_singular_values(amp, n_r, n_c, score):
+    # an impulse train with period n_r: every block has orthogonal equal-norm columns, so all
+    # σ are equal up to rounding; l = #{σ_k >= mean(σ)·(1-1e-12)} must keep all of them
+    # (a strict σ_k >= mean drops some). All kept → U spans the whole column space, so the
+    # score does not depend on the (arbitrary) basis inside that space.
+    x = np.zeros(160)
+    x[2::n_r] = amp
+    kw = {"score": score, "noise_filter": "none", "normalize": "none"}
+    assert_matches(pts.rsst(x, n_r, n_c, **kw), R.rsst(x, n_r, n_c, **kw), f"amp={amp}")
+
+
+def test_degenerate_threshold_is_on_sigma():
+    # amplitude ramps through the σ₁ = 1e-9 threshold: blocks below are zero, above are scored
+    # (a threshold on λ = σ² or a relative one would zero/score different samples)
+    n = 400
+    env = np.logspace(-12, -7, n)
+    x = env * signal(91, n)
+    kw = {"noise_filter": "none", "normalize": "none"}
+    got = pts.rsst(x, 5, 4, **kw)
+    want = R.rsst(x, 5, 4, **kw)
+    assert np.any(want[9:-8] == 0) and np.any(want > 0)
+    np.testing.assert_array_equal(got == 0, want == 0)
+    assert_matches(got, want, "threshold ramp")
