@@ -485,3 +485,24 @@ def test_huge_integers(call):
     except OverflowError as e:
         pytest.fail(f"OverflowError reached the user: {e}")
     # accepting a huge l_fixed/l_max/w/window (they only clamp) is fine too
+
+
+def test_options_are_keyword_only():
+    # api.md signatures: options after `*`
+    with pytest.raises(TypeError):
+        pts.rsst(X, 5, 5, 0)  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        pts.find_transitions(Y, 3)  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        pts.dtw(A, B, 3)  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        pts.similarity_ed(A, B, 2.0)  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        pts.similarity_tw(A, B, 2.0)  # type: ignore[misc]
+
+
+def test_unknown_keyword():
+    with pytest.raises(TypeError):
+        pts.rsst(X, 5, 5, l_rules="gap")  # type: ignore[call-arg]
+    with pytest.raises(TypeError):
+        pts.dtw(A, B, windows=3)  # type: ignore[call-arg]

@@ -380,7 +380,7 @@ def test_score_filter_half_width_rounds_half_up(n_r):
     assert np.max(np.abs(got - wrong)) > 1e-6
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)  # tolerance-based: reproducible
 @given(data=st.data())
 def test_property_random_parameters(data):
     n_r = data.draw(st.integers(2, 9), label="n_r")
