@@ -156,3 +156,19 @@ def test_similarity_1d_equals_single_column():
     ref, cur = rng.normal(size=35), rng.normal(size=28)
     assert pts.similarity_ed(ref, cur) == pts.similarity_ed(ref[:, None], cur[:, None])
     assert pts.similarity_tw(ref, cur) == pts.similarity_tw(ref[:, None], cur[:, None])
+
+
+@pytest.mark.parametrize("kind", ["float32", "int", "fortran", "strided"])
+def test_similarity_accepted_inputs(kind):
+    rng = np.random.default_rng(6)
+    ref = np.round(rng.normal(size=(40, 3)) * 10)
+    cur = np.round(rng.normal(size=(33, 3)) * 10)
+    conv = {
+        "float32": lambda v: v.astype(np.float32),
+        "int": lambda v: v.astype(np.int64),
+        "fortran": np.asfortranarray,
+        "strided": lambda v: np.repeat(v, 2, axis=0)[::2],
+    }[kind]
+    assert pts.similarity_ed(conv(ref), conv(cur), c_e=0.1) == pts.similarity_ed(ref, cur, c_e=0.1)
+    assert pts.similarity_tw(conv(ref), conv(cur), c_t=0.1) == pts.similarity_tw(ref, cur, c_t=0.1)
+    assert close(pts.similarity_tw(ref, cur, c_t=0.1), R.similarity_tw(ref, cur, c_t=0.1))
