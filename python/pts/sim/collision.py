@@ -49,10 +49,10 @@ class Primitive:
     """One fitted collision shape, in its link's frame (metres)."""
 
     link: str
-    kind: str  # "box", "sphere" or "capsule" ("lateral_capsule" fits give capsules)
+    kind: str  # "box", "ellipsoid", "sphere" or "capsule" ("lateral_capsule" fits give capsules)
     pos: tuple[float, float, float]  # box / sphere centre
     quat: tuple[float, float, float, float]  # box orientation (w, x, y, z)
-    size: tuple[float, float, float]  # box half-extents; sphere / capsule (radius, 0, 0)
+    size: tuple[float, float, float]  # box / ellipsoid half-extents; sphere / capsule (radius, 0, 0)
     fromto: tuple[float, float, float, float, float, float]  # capsule segment end points
 
 
@@ -73,7 +73,7 @@ def _link_vertices(model: mujoco.MjModel, body: int) -> np.ndarray:
     return np.concatenate(pts)
 
 
-KINDS = ("box", "sphere", "capsule", "lateral_capsule")
+KINDS = ("box", "ellipsoid", "sphere", "capsule", "lateral_capsule")
 
 
 def fit(points: np.ndarray, kind: str, link: str = "") -> Primitive:
@@ -86,7 +86,7 @@ def fit(points: np.ndarray, kind: str, link: str = "") -> Primitive:
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
     if points.ndim != 2 or points.shape[1] != 3 or len(points) < 4:
         raise ValueError(f"points must be (N>=4, 3), got {points.shape}")
-    if kind in ("box", "sphere"):  # aligned with the link frame
+    if kind in ("box", "ellipsoid", "sphere"):  # aligned with the link frame
         lo, hi = np.percentile(points, 1.0, axis=0), np.percentile(points, 99.0, axis=0)
         centre, half = (lo + hi) / 2.0, np.maximum((hi - lo) / 2.0, 1e-3)
         size = (float(np.mean(half)), 0.0, 0.0) if kind == "sphere" else _t(half)
@@ -124,6 +124,9 @@ def fitted_primitives() -> tuple[Primitive, ...]:
     )
 
 
+_TYPES = {"box": mujoco.mjtGeom.mjGEOM_BOX, "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}
+
+
 def add_collision_geoms(spec: mujoco.MjSpec, contype: int, conaffinity: int) -> list[str]:
     """Add the fitted primitives to ``spec``'s links; returns the geom names.
 
@@ -133,9 +136,9 @@ def add_collision_geoms(spec: mujoco.MjSpec, contype: int, conaffinity: int) -> 
     for p in fitted_primitives():
         body = spec.body(p.link)
         name = f"{p.link}_col"
-        if p.kind in ("box", "sphere"):
+        if p.kind in _TYPES:
             body.add_geom(
-                name=name, type=mujoco.mjtGeom.mjGEOM_BOX if p.kind == "box" else mujoco.mjtGeom.mjGEOM_SPHERE,
+                name=name, type=_TYPES[p.kind],
                 pos=p.pos, quat=p.quat, size=p.size,
                 contype=contype, conaffinity=conaffinity, group=3, mass=0.0, rgba=[0.8, 0.5, 0.2, 1.0],
             )

@@ -87,7 +87,7 @@ def build_spec(
         rgba=[0.75, 0.7, 0.6, 1],
     )
     wb.add_light(name="sun", pos=[0, -1, 3], dir=[0, 0.3, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, castshadow=False)
-    wb.add_camera(name="side", pos=[0.2, -2.2, 0.9], xyaxes=[1, 0, 0, 0, 0.3, 1])
+    wb.add_camera(name="side", pos=[0.1, -1.5, 0.75], xyaxes=[1, 0, 0, 0, 0.25, 1])
 
     # Sensors.
     for name, link in FT_SENSORS.items():

@@ -58,3 +58,84 @@ def write_png(path: str, image: np.ndarray) -> None:
 def strip(frames: Sequence[np.ndarray]) -> np.ndarray:
     """Frames side by side, (H, sum W, 3)."""
     return np.concatenate(list(frames), axis=1)
+
+
+def render_situp(
+    out_dir: str, *, seed: int = 0, width: int = 320, height: int = 240, n_frames: int = 5
+) -> list[str]:
+    """Write ``situp_ss.png`` ({a1, a1}, frames 0-1.2 s) and ``situp_ts.png`` (one TS demonstration).
+
+    Returns:
+        The two paths.
+    """
+    import os
+
+    from .situp import SitUpTask
+    from .teacher import demonstrate_one
+
+    os.makedirs(out_dir, exist_ok=True)
+    scene = Scene(visual=True)
+    cam = Camera(scene, width, height)
+    frames: list[tuple[float, np.ndarray]] = []
+
+    def grab(d: mujoco.MjData) -> None:
+        if round(d.time * 1000) % 50 == 0:  # every 50 ms
+            frames.append((d.time, cam.frame()))
+
+    task = SitUpTask(scene)
+    task.on_sample = grab
+    task.begin(np.random.default_rng(seed))
+    frames.append((0.0, cam.frame()))
+    while not task.done:
+        task.act(1)
+    paths = [os.path.join(out_dir, "situp_ss.png"), os.path.join(out_dir, "situp_ts.png")]
+    write_png(paths[0], strip(_pick(frames, n_frames)))
+    frames.clear()
+    scene.reset(None)
+    frames.append((0.0, cam.frame()))
+    demonstrate_one(scene, seed, on_sample=grab)
+    write_png(paths[1], strip(_pick(frames, n_frames)))
+    cam.close()
+    return paths
+
+
+def _pick(frames: list[tuple[float, np.ndarray]], n: int) -> list[np.ndarray]:
+    idx = np.linspace(0, len(frames) - 1, n).round().astype(int)
+    return [frames[i][1] for i in idx]
+
+
+def plot_recordings(
+    path: str,
+    recordings: Sequence["Recording"],  # noqa: F821 - imported lazily below
+    channels: Sequence[str],
+    *,
+    seconds: float | None = None,
+    row_px: int = 36,
+    px_per_s: float = 160.0,
+) -> None:
+    """Side-by-side line plots (one panel per recording, one row per channel) as a PNG.
+
+    No plotting library needed: each row is one channel scaled to its min-max over all
+    panels (so amplitudes compare across panels), on a common time axis of ``seconds``
+    (default: the longest recording); thin grey lines mark every 0.5 s.
+    """
+    seconds = seconds or max(float(r.times[-1]) for r in recordings)
+    w = int(seconds * px_per_s) + 1
+    gap = 6
+    img = np.full((row_px * len(channels), (w + gap) * len(recordings), 3), 255, np.uint8)
+    for ci, ch in enumerate(channels):
+        y_all = np.concatenate([r.channel(ch) for r in recordings])
+        lo, hi = float(y_all.min()), float(y_all.max())
+        top = ci * row_px
+        img[top + row_px - 1, :, :] = 200
+        for pi, rec in enumerate(recordings):
+            x0 = pi * (w + gap)
+            for k in range(0, w, int(px_per_s / 2)):
+                img[top : top + row_px, x0 + k, :] = 225
+            t = np.linspace(0.0, min(seconds, float(rec.times[-1])), 4 * w)
+            y = np.interp(t, rec.times, rec.channel(ch))
+            xs = np.clip((t * px_per_s).astype(int), 0, w - 1) + x0
+            ys = top + (row_px - 3) - ((y - lo) / max(hi - lo, 1e-9) * (row_px - 6)).astype(int)
+            img[ys, xs] = (200, 30, 30) if rec.kind == "ts" else (30, 60, 200)
+        img[:, [(pi + 1) * (w + gap) - gap for pi in range(len(recordings) - 1)], :] = 0
+    write_png(path, img)

@@ -1,0 +1,5 @@
+"""``python -m pts.sim ...`` - see :mod:`pts.sim.cli`."""
+
+from .cli import main
+
+raise SystemExit(main())

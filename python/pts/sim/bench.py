@@ -1,0 +1,102 @@
+"""Measurements reported in docs/sim.md: speed, SS outcome table, TS demos, replays.
+
+Run ``python -m pts.sim bench [--seeds 20]``; prints Markdown tables. Timings are
+wall-clock on the calling machine, one core.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+
+import mujoco
+import numpy as np
+
+from .replay import replay
+from .scene import Scene
+from .situp import ACTIONS, SitUpTask, run_episode
+from .teacher import demonstrate_one
+
+
+def physics_speed(scene: Scene, seconds: float = 2.0) -> float:
+    """Raw ``mj_step`` rate (steps/s) of the robot lying on the bed with its servos holding a0."""
+    scene.reset(None)
+    m, d = scene.model, scene.data
+    n = int(seconds / m.opt.timestep)
+    t = time.perf_counter()
+    for _ in range(n):
+        mujoco.mj_step(m, d)
+    return n / (time.perf_counter() - t)
+
+
+def _fmt(x: float, nd: int = 1) -> str:
+    return f"{x:.{nd}f}"
+
+
+def main(seeds: int = 20, demos: int = 10) -> str:
+    """Run all measurements; returns (and prints) Markdown."""
+    out: list[str] = []
+    t0 = time.perf_counter()
+    scene = Scene()
+    t_build = time.perf_counter() - t0
+    task = SitUpTask(scene)
+    out.append("## Speed\n")
+    sps = physics_speed(scene)
+    t = time.perf_counter()
+    for k in range(10):
+        run_episode(task, (1, 1), k)
+    t_ep = (time.perf_counter() - t) / 10
+    t = time.perf_counter()
+    ts = [demonstrate_one(scene, k) for k in range(demos)]
+    t_ts = (time.perf_counter() - t) / demos
+    ts_sim = float(np.mean([d.times[-1] for d in ts]))
+    out += [
+        "| quantity | value |", "|---|---|",
+        f"| physics, `mj_step` on the bed (steps/s) | {sps:,.0f} |",
+        f"| real-time factor at dt = 1 ms | {sps / 1000:.1f}x |",
+        f"| one 1.2 s SS episode with 200 Hz logging (wall s) | {t_ep:.3f} |",
+        f"| one TS demonstration, mean {ts_sim:.2f} s simulated (wall s) | {t_ts:.3f} |",
+        f"| building the scene (fit + compile + settle, wall s) | {t_build:.2f} |",
+        "",
+    ]
+    out.append(f"## SS outcome per action sequence ({seeds} seeds each)\n")
+    out += ["| a(0.0 s), a(0.6 s) | success rate | final state (counts s0/s1/s2) | torso lean at 1.2 s (deg, mean ± sd) |",
+            "|---|---|---|---|"]
+    for seq in itertools.product(range(3), repeat=2):
+        recs = [run_episode(task, seq, k) for k in range(seeds)]
+        succ = np.mean([r.success for r in recs])
+        fin = np.bincount([r.meta["states"][-1] for r in recs], minlength=3)
+        lean = np.array([r.meta["lean_deg"] for r in recs])
+        name = f"{ACTIONS[seq[0]]}, {ACTIONS[seq[1]]}"
+        out.append(f"| {name} | {succ:.2f} | {fin[0]}/{fin[1]}/{fin[2]} | {lean.mean():.1f} ± {lean.std():.1f} |")
+    out.append("")
+    out.append(f"## {demos} TS demonstrations, their replays without the teacher, and SS {{a1, a1}}\n")
+    out += ["| seed | TS sits | TS duration (s) | pulls | peak l_arm_ft_force_x (N) | peak hip speed (deg/s) "
+            "| replay sitting at 1.2 s | replay sitting at end (+0.5 s) | replay squeezed to 1.0 s sitting |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    rp_own, rp_end, rp_fast = [], [], []
+    for k, d in enumerate(ts):
+        r1 = replay(scene, d, k)
+        r2 = replay(scene, d, k, duration_s=1.0)
+        lo, hi = scene.config.upright_min_deg, scene.config.upright_max_deg
+        at12 = lo <= r1.meta["lean_at_1_2_s"] <= hi
+        rp_own.append(at12)
+        rp_end.append(r1.success)
+        rp_fast.append(r2.success)
+        hipv = np.abs(np.gradient(d.channel("l_hip_pitch_enc"), d.times)).max()
+        fx = np.abs(d.channel("l_arm_ft_force_x")).max()
+        out.append(f"| {k} | {d.success} | {d.times[-1]:.2f} | {len(d.meta['pulls'])} | {fx:.1f} | {hipv:.0f} "
+                   f"| {at12} | {r1.success} | {r2.success} |")
+    ss = [run_episode(task, (1, 1), k) for k in range(demos)]
+    ss_fx = np.mean([np.abs(r.channel("l_arm_ft_force_x")).max() for r in ss])
+    ss_hv = np.mean([np.abs(np.gradient(r.channel("l_hip_pitch_enc"), r.times)).max() for r in ss])
+    out += [
+        "",
+        f"TS success {np.mean([d.success for d in ts]):.2f}; replays sitting at t_e = 1.2 s: {np.mean(rp_own):.2f}, "
+        f"at their own end: {np.mean(rp_end):.2f}, squeezed to 1.0 s: {np.mean(rp_fast):.2f}.",
+        f"SS {{a1, a1}} for comparison: 1.20 s, peak l_arm_ft_force_x {ss_fx:.1f} N, peak hip speed {ss_hv:.0f} deg/s.",
+        "",
+    ]
+    text = "\n".join(out)
+    print(text)
+    return text

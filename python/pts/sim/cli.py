@@ -1,0 +1,43 @@
+"""Command line of the simulator: ``python -m pts.sim {bench,render,teach} ...``.
+
+``pts.cli`` can delegate ``pts sim ...`` / ``pts teach situp`` here via :func:`main`.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Parse ``argv`` and run; returns the exit status."""
+    p = argparse.ArgumentParser(prog="python -m pts.sim", description="the simulated iCub")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    b = sub.add_parser("bench", help="measure speed and the SS/TS outcome tables (Markdown)")
+    b.add_argument("--seeds", type=int, default=20)
+    b.add_argument("--demos", type=int, default=10)
+    r = sub.add_parser("render", help="write PNG strips of a TS demonstration and an SS episode")
+    r.add_argument("--out", default=".", help="folder for situp_ss.png and situp_ts.png")
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--width", type=int, default=320)
+    r.add_argument("--height", type=int, default=240)
+    t = sub.add_parser("teach", help="teach a sit-up in MuJoCo's viewer (Ctrl + right-drag the arms)")
+    t.add_argument("task", choices=["situp"])
+    t.add_argument("--out", default="situp_demo.npz")
+    t.add_argument("--max-s", type=float, default=20.0)
+    args = p.parse_args(argv)
+    if args.cmd == "bench":
+        from .bench import main as bench
+
+        bench(seeds=args.seeds, demos=args.demos)
+    elif args.cmd == "render":
+        from .render import render_situp
+
+        for path in render_situp(args.out, seed=args.seed, width=args.width, height=args.height):
+            print(path)
+    else:
+        from .teach import teach_situp
+
+        rec = teach_situp(args.out, max_s=args.max_s)
+        print(f"{args.out}: {len(rec)} samples, sitting: {rec.success}")
+    return 0
