@@ -1,0 +1,46 @@
+"""``pts experiment situp``: the paper's sit-up experiment, written to an output folder."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def _situp(args: argparse.Namespace) -> int:
+    from ..experiments.situp import SitUpParams, run_situp
+
+    if args.runs is not None and args.runs < 1:
+        raise SystemExit(f"pts experiment situp: --runs must be >= 1, got {args.runs}")
+    if args.workers is not None and args.workers < 1:
+        raise SystemExit(f"pts experiment situp: --workers must be >= 1, got {args.workers}")
+    p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
+    if args.runs is not None:
+        p = SitUpParams(runs=args.runs, seed=p.seed, n_demos=p.n_demos, rewards=p.rewards, q=p.q, run=p.run)
+    try:
+        run_situp(args.out, p, workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: finished runs are kept in {args.out}/runs; run the same command again to resume")
+        return 130
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``experiment`` (with its ``situp`` sub-command) to the ``pts`` command's sub-parsers."""
+    e = subparsers.add_parser(
+        "experiment", help="run one of the paper's experiments on the simulated iCub and write a report",
+        description="Run one of the paper's experiments on the simulated iCub; tables, figures, "
+        "results.json and report.md go to the output folder.",
+    )
+    sub = e.add_subparsers(dest="experiment", metavar="EXPERIMENT", required=True)
+    s = sub.add_parser(
+        "situp", help="Table III, Fig. 8a, Fig. 12a, Table IV: learning the SS sit-up with PTS/ED/TW sub-goals",
+        description="Demonstration phase (10 TS sit-ups), then 10 Q-learning runs of the SS sit-up for each "
+        "sub-goal reward (none, PTS, ED, TW). Finished runs are saved as they finish; re-running with the "
+        "same --out and parameters resumes.",
+    )
+    s.add_argument("--out", default="situp-results", help="output folder (default ./situp-results)")
+    s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 2 with --quick)")
+    s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
+    s.add_argument("--workers", type=int, default=None, help="worker processes (default: both cores)")
+    s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")
+    s.set_defaults(func=_situp)

@@ -1,0 +1,103 @@
+"""The numbers of Table III, Fig. 12(a) and Table IV, from finished runs and recordings."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ..baselines import similarity_ed, similarity_tw
+from ..encoding import encode
+from ..sequences import similarity_pts
+from . import paper
+from .demonstration import DemoPhase
+
+#: Table III's last column: runs converged within this many episodes.
+FAST_EPISODES = 14
+
+
+def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int) -> list[dict[str, Any]]:
+    """One row per reward: average speed, successful runs, runs within 14 episodes.
+
+    ``avg_speed`` counts a failed run as ``max_episodes`` (what it used); ``avg_speed_converged``
+    averages the converged runs only (the paper does not say which it printed).
+    """
+    rows = []
+    for reward in paper.REWARDS:
+        rs = runs.get(reward, [])
+        if not rs:
+            continue
+        used = [r["speed"] if r["converged"] else max_episodes for r in rs]
+        conv = [r["speed"] for r in rs if r["converged"]]
+        p = paper.TABLE_III[reward]
+        rows.append({
+            "reward": reward, "label": paper.LABELS[reward], "runs": len(rs),
+            "avg_speed": float(np.mean(used)), "avg_speed_converged": float(np.mean(conv)) if conv else None,
+            "successful": len(conv), "under_14": sum(s <= FAST_EPISODES for s in conv),
+            "paper_avg_speed": p[0], "paper_successful": p[1], "paper_under_14": p[2],
+        })
+    return rows
+
+
+def similarities(demo: DemoPhase, motion: np.ndarray) -> dict[str, float]:
+    """ED, TW and PTS similarity of a whole motion (samples × Table I channels) to the reference."""
+    ref = demo.demos[demo.reference]
+    codes = encode(motion, demo.specs, channel_names=demo.channels).codes
+    return {
+        "ED": similarity_ed(ref, motion, c_e=demo.c_e),
+        "TW": similarity_tw(ref, motion, c_t=demo.c_t),
+        "PTS": similarity_pts(demo.reference_codes, codes),
+        "length": float(codes.size),
+    }
+
+
+def robustness(demo: DemoPhase, ss: Sequence[np.ndarray]) -> dict[str, Any]:
+    """Fig. 12(a): similarity of each TS demonstration and SS sit-up to the reference.
+
+    The TS boundary of each measure is the least similar demonstration (the reference itself
+    excluded); an SS motion is *inside* if its similarity is at least the boundary.
+    """
+    ts = [similarities(demo, d) for j, d in enumerate(demo.demos) if j != demo.reference]
+    ssv = [similarities(demo, m) for m in ss]
+    out: dict[str, Any] = {"n_ts": len(ts), "n_ss": len(ssv), "measures": {}}
+    for m in ("ED", "TW", "PTS"):
+        t = [s[m] for s in ts]
+        s_ = [s[m] for s in ssv]
+        boundary = min(t) if t else float("nan")
+        out["measures"][m] = {
+            "ts": t, "ss": s_, "boundary": boundary,
+            "ss_inside": float(np.mean([v >= boundary for v in s_])) if s_ else None,
+            "paper_ss_inside": paper.FIG_12A_SS_INSIDE[m],
+        }
+    out["ss_lengths"] = [int(s["length"]) for s in ssv]
+    return out
+
+
+def table_iv(demo: DemoPhase, ss_lengths: Sequence[int]) -> dict[str, Any]:
+    """Mean, variance and standard deviation of PTS lengths of the TS and SS sit-ups."""
+    def stats(x: Sequence[int]) -> dict[str, float | int | None]:
+        a = np.asarray(x, dtype=np.float64)
+        if a.size == 0:
+            return {"n": 0, "mean": None, "var": None, "std": None}
+        return {"n": int(a.size), "mean": float(a.mean()), "var": float(a.var(ddof=1)) if a.size > 1 else 0.0,
+                "std": float(a.std(ddof=1)) if a.size > 1 else 0.0}
+
+    ts = [len(e) for e in demo.encodings]
+    return {"TS": stats(ts) | {"paper_mean": paper.TABLE_IV["TS"][0], "paper_variance": paper.TABLE_IV["TS"][1]},
+            "SS": stats(list(ss_lengths)) | {"paper_mean": paper.TABLE_IV["SS"][0], "paper_variance": paper.TABLE_IV["SS"][1]}}
+
+
+def mean_convergence(runs: list[dict[str, Any]]) -> float | None:
+    """Average speed of the converged runs (Fig. 8a's vertical line), None if none converged."""
+    conv = [r["speed"] for r in runs if r["converged"]]
+    return float(np.mean(conv)) if conv else None
+
+
+def smooth(x: Sequence[float], window: int = 3) -> np.ndarray:
+    """Trailing moving average over ``window`` episodes (fewer at the start): Fig. 8's low-pass."""
+    a = np.asarray(x, dtype=np.float64)
+    c = np.cumsum(np.concatenate([[0.0], a]))
+    n = np.arange(1, a.size + 1)
+    lo = np.maximum(n - window, 0)
+    return (c[n] - c[lo]) / (n - lo)

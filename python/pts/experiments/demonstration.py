@@ -1,0 +1,138 @@
+"""Demonstration and representation phases of the sit-up (paper Sec. II-A/B, III-A).
+
+N_dm teacher-supported sit-ups from the simulator, their PTS under the Table I specs
+(simulation column), the reference by eq. (1), and the sub-goals g^E, g^T, g^P of eqs.
+(9)–(11) built on the reference, with c^E, c^T calibrated on the demonstrations.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..encoding import Encoding, encode
+from ..learn import EuclideanSubGoal, PTSSubGoal, SubGoal, TimeWarpSubGoal, calibrate_scales
+from ..sequences import select_reference
+from ..spec import SensorSpec
+
+
+def situp_specs() -> list[SensorSpec]:
+    """Paper Table I (sit-up, simulation column) as specs whose channels are simulator names.
+
+    From :func:`pts.presets.table_i` when that module exists, else from the simulator's
+    ``sensors.toml`` directly; RSST options other than n_r, n_c at their defaults.
+    """
+    try:
+        from ..presets import table_i
+    except ImportError:
+        from ..sim import presets as sim_presets
+
+        return [
+            SensorSpec(symbol=r.symbol, channel=r.channel, name=f"{r.part} {r.sensor}", n_r=r.n_r, n_c=r.n_c)
+            for r in sim_presets.table_i("situp")
+        ]
+    return list(table_i("situp", "sim"))
+
+
+@dataclass(frozen=True)
+class DemoPhase:
+    """The demonstrations and what the reproduction phase takes from them.
+
+    Attributes:
+        specs: the Table I specs (channels by simulator name).
+        channels: the spec channels, in spec order (the ED/TW sub-goal channels too).
+        demos: each demonstration's spec channels, float64 (N_j, 11), sensor units, 200 Hz.
+        encodings: each demonstration's PTS.
+        reference: i^r of eq. (1); lcs_scores: its per-demo LCS sums, (N_dm,).
+        c_e, c_t: the calibrated scales; calibration: the distances behind them.
+        seconds: wall time of the simulation and of the encoding.
+    """
+
+    specs: tuple[SensorSpec, ...]
+    channels: tuple[str, ...]
+    demos: tuple[np.ndarray, ...]
+    encodings: tuple[Encoding, ...]
+    reference: int
+    lcs_scores: np.ndarray
+    c_e: float
+    c_t: float
+    calibration: dict[str, Any]
+    seconds: dict[str, float]
+
+    @property
+    def reference_codes(self) -> np.ndarray:
+        """o_r, the reference PTS codes."""
+        return self.encodings[self.reference].codes
+
+    def subgoal(self, kind: str) -> SubGoal | None:
+        """g of eq. (8) for ``kind`` in {"none", "PTS", "ED", "TW"} (None for "none")."""
+        ref = self.demos[self.reference]
+        if kind == "none":
+            return None
+        if kind == "ED":
+            return EuclideanSubGoal(ref, self.c_e, self.channels)
+        if kind == "TW":
+            return TimeWarpSubGoal(ref, self.c_t, self.channels)
+        if kind == "PTS":
+            return PTSSubGoal(self.reference_codes, self.specs)
+        raise ValueError(f"reward must be one of none, PTS, ED, TW; got {kind!r}")
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready description (no raw samples)."""
+        return {
+            "n_demos": len(self.demos),
+            "reference": self.reference,
+            "lcs_scores": self.lcs_scores.tolist(),
+            "samples": [int(d.shape[0]) for d in self.demos],
+            "pts": [e.string for e in self.encodings],
+            "pts_lengths": [len(e) for e in self.encodings],
+            "c_e": self.c_e,
+            "c_t": self.c_t,
+            "calibration": {k: [float(v) for v in vs] for k, vs in self.calibration.items()},
+            "specs": [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c} for s in self.specs],
+            "seconds": self.seconds,
+        }
+
+
+def demonstration_phase(
+    n_demos: int, seed: int, *, c_e: float | None = None, c_t: float | None = None
+) -> DemoPhase:
+    """Run N_dm TS sit-ups (``pts.sim.demonstrate``), encode them, select the reference (eq. 1).
+
+    Args:
+        c_e, c_t: override the calibrated scales of g^E, g^T.
+
+    Raises:
+        RuntimeError: if a demonstration did not sit the robot up.
+    """
+    from .. import sim  # the simulator is imported only by the experiments that need it
+
+    specs = tuple(situp_specs())
+    channels = tuple(str(s.channel) for s in specs)
+    t0 = time.perf_counter()
+    recs = sim.demonstrate("situp", n=n_demos, seed=seed)
+    t_sim = time.perf_counter() - t0
+    failed = [i for i, r in enumerate(recs) if not r.success]
+    if failed:
+        raise RuntimeError(f"TS demonstrations {failed} did not sit up; the simulator is not ready")
+    t0 = time.perf_counter()
+    demos = tuple(np.ascontiguousarray(r.select(list(channels))) for r in recs)
+    encodings = tuple(encode(d, specs, channel_names=channels) for d in demos)
+    ref, scores = select_reference([e.codes for e in encodings])
+    t_enc = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    if len(demos) > 1:
+        cal = calibrate_scales(list(demos), ref)
+    else:
+        cal = {"c_e": 1.0, "c_t": 1.0, "ed_distances": [], "tw_distances": []}
+    t_cal = time.perf_counter() - t0
+    return DemoPhase(
+        specs=specs, channels=channels, demos=demos, encodings=encodings, reference=int(ref),
+        lcs_scores=np.asarray(scores), c_e=float(cal["c_e"] if c_e is None else c_e),
+        c_t=float(cal["c_t"] if c_t is None else c_t),
+        calibration={"ed_distances": cal["ed_distances"], "tw_distances": cal["tw_distances"]},
+        seconds={"simulate": t_sim, "encode": t_enc, "calibrate": t_cal},
+    )

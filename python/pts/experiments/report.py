@@ -1,0 +1,130 @@
+"""Tables (CSV + Markdown), ``results.json`` and ``report.md`` of the sit-up experiment."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+from . import paper
+from .store import write_json
+
+
+def _f(v: Any, nd: int = 1) -> str:
+    return "-" if v is None else (f"{v:.{nd}f}" if isinstance(v, float) else str(v))
+
+
+def table_iii_markdown(rows: list[dict[str, Any]]) -> str:
+    """Table III, ours next to the paper's."""
+    head = ("| sub-goal reward | runs | avg speed | (paper) | avg speed, converged runs | successful runs | (paper) "
+            "| under 14 episodes | (paper) |\n|---|---|---|---|---|---|---|---|---|\n")
+    body = "".join(
+        f"| {r['label']} | {r['runs']} | {_f(r['avg_speed'])} | {r['paper_avg_speed']} | {_f(r['avg_speed_converged'])} "
+        f"| {r['successful']} | {r['paper_successful']} | {r['under_14']} | {r['paper_under_14']} |\n"
+        for r in rows
+    )
+    return head + body
+
+
+def table_iv_markdown(t4: dict[str, Any]) -> str:
+    """Table IV (sit-up columns), ours next to the paper's."""
+    head = "| sit-up | n | mean PTS length | (paper) | variance | std | (paper \"variance\") |\n|---|---|---|---|---|---|---|\n"
+    return head + "".join(
+        f"| {k} | {v['n']} | {_f(v['mean'], 2)} | {v['paper_mean']} | {_f(v['var'], 2)} | {_f(v['std'], 2)} | {v['paper_variance']} |\n"
+        for k, v in t4.items()
+    )
+
+
+def fig12a_markdown(rob: dict[str, Any]) -> str:
+    """Fig. 12(a)'s boundaries and the fraction of SS sit-ups inside them."""
+    head = ("| measure | TS boundary | TS range | SS range | SS inside boundary | paper: SS inside |\n"
+            "|---|---|---|---|---|---|\n")
+    rows = []
+    for m, d in rob["measures"].items():
+        ss = d["ss"]
+        ss_rng = f"{min(ss):.3f}–{max(ss):.3f}" if ss else "-"
+        inside = "-" if d["ss_inside"] is None else f"{100 * d['ss_inside']:.0f} %"
+        rows.append(f"| {m} | {d['boundary']:.3f} | {min(d['ts']):.3f}–{max(d['ts']):.3f} | {ss_rng} | {inside} "
+                    f"| {'yes' if d['paper_ss_inside'] else 'no'} |\n")
+    return head + "".join(rows)
+
+
+def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
+    """table_iii.csv/.md, table_iv.csv/.md, fig12a.csv/.md in ``out``."""
+    with (out / "table_iii.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["reward"])
+        w.writeheader()
+        w.writerows(rows)
+    (out / "table_iii.md").write_text(table_iii_markdown(rows))
+    with (out / "table_iv.csv").open("w", newline="") as fh:
+        w2 = csv.writer(fh)
+        w2.writerow(["motion", "n", "mean", "var", "std", "paper_mean", "paper_variance"])
+        for k, v in t4.items():
+            w2.writerow([k, v["n"], v["mean"], v["var"], v["std"], v["paper_mean"], v["paper_variance"]])
+    (out / "table_iv.md").write_text(table_iv_markdown(t4))
+    with (out / "fig12a.csv").open("w", newline="") as fh:
+        w3 = csv.writer(fh)
+        w3.writerow(["measure", "motion", "similarity"])
+        for m, d in rob["measures"].items():
+            w3.writerows([m, "TS", v] for v in d["ts"])
+            w3.writerows([m, "SS", v] for v in d["ss"])
+    (out / "fig12a.md").write_text(fig12a_markdown(rob))
+
+
+def disagreements(rows: list[dict[str, Any]], rob: dict[str, Any], t4: dict[str, Any]) -> list[str]:
+    """Plain statements of where the measured results differ from the paper's claims."""
+    notes = []
+    by = {r["reward"]: r for r in rows}
+    order = sorted(by, key=lambda k: by[k]["avg_speed"])
+    paper_order = sorted(by, key=lambda k: paper.TABLE_III[k][0])
+    if order != paper_order:
+        notes.append(f"Ranking by average speed (fastest first): measured {order}, paper {paper_order}.")
+    if "PTS" in by and "none" in by and by["PTS"]["avg_speed"] >= by["none"]["avg_speed"]:
+        notes.append(f"PTS sub-goals did not speed learning up: {by['PTS']['avg_speed']:.1f} episodes vs "
+                     f"{by['none']['avg_speed']:.1f} without sub-goals (paper: 14.3 vs 18.0).")
+    for m, d in rob["measures"].items():
+        if d["ss_inside"] is None:
+            continue
+        claim = d["paper_ss_inside"]
+        if claim and d["ss_inside"] < 1.0:
+            notes.append(f"{m}: only {100 * d['ss_inside']:.0f} % of SS sit-ups lie inside the TS boundary "
+                         f"({d['boundary']:.3f}); the paper has all of them inside.")
+        if not claim and d["ss_inside"] > 0.0:
+            notes.append(f"{m}: {100 * d['ss_inside']:.0f} % of SS sit-ups lie inside the TS boundary "
+                         f"({d['boundary']:.3f}); the paper has them outside.")
+    ts, ss = t4["TS"], t4["SS"]
+    if ts["mean"] is not None and ss["mean"] is not None and ss["mean"] >= ts["mean"]:
+        notes.append(f"SS PTS are not shorter than TS PTS ({ss['mean']:.1f} vs {ts['mean']:.1f}; paper 29.0 vs 35.4).")
+    return notes
+
+
+def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None:
+    """``results.json`` and ``report.md`` (tables, figures, disagreements with the paper)."""
+    write_json(out / "results.json", results)
+    rows, rob, t4 = results["table_iii"], results["fig12a"], results["table_iv"]
+    d = results["demonstrations"]
+    lines = [
+        "# Sit-up experiment (paper Sec. III-A1, III-B1)", "",
+        f"pts {results['version']}, seed {results['params']['seed']}, {results['params']['runs']} runs per reward, "
+        f"{d['n_demos']} TS demonstrations, reference i^r = {d['reference']}. "
+        f"Wall time {results['timing']['wall_s']:.1f} s.", "",
+        "The simulated robot is not the paper's: numbers are measured here, not copied.", "",
+        "## Table III: learning the SS sit-up", "", table_iii_markdown(rows),
+        "avg speed counts a failed run as the episode limit; the paper does not say how it counted them.", "",
+        "## Fig. 12(a): similarity to the reference, TS boundary", "", fig12a_markdown(rob),
+        f"{rob['n_ts']} TS demonstrations (reference excluded), {rob['n_ss']} distinct SS sit-ups (the successful "
+        "streaks that ended the converged runs).", "",
+        "## Table IV: PTS lengths", "", table_iv_markdown(t4), "",
+        "## Where the results disagree with the paper", "",
+    ]
+    notes = disagreements(rows, rob, t4)
+    lines += [f"- {n}" for n in notes] or ["- Nowhere measured here."]
+    lines += ["", "## Time", "", "| part | s |", "|---|---|"]
+    lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
+    lines += ["", "## Reference PTS", "", f"`{d['pts'][d['reference']]}` ({d['pts_lengths'][d['reference']]} symbols); "
+              f"c^E = {d['c_e']:.3g}, c^T = {d['c_t']:.3g} (1 / median distance of the other demonstrations).", ""]
+    if figures:
+        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures]
+    else:
+        lines += ["Figures skipped: matplotlib is not installed (`pip install matplotlib`)."]
+    (out / "report.md").write_text("\n".join(lines) + "\n")

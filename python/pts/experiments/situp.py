@@ -1,0 +1,166 @@
+"""The sit-up experiment of the paper, end to end (Sec. III-A1, III-B1).
+
+Demonstration phase (N_dm TS sit-ups, reference by eq. 1), then ``runs`` learning runs of
+the SS sit-up for each reward (none, PTS, ED, TW), then Table III, Fig. 8(a), Fig. 12(a),
+Table IV and a Fig. 3-style figure, written to ``out``. Each finished run is saved at once;
+running again with the same folder and parameters skips the finished runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+from ..learn import QConfig, RunConfig
+from . import analysis, figures, paper, report
+from .demonstration import DemoPhase, demonstration_phase
+from .runs import Job, execute, run_seed
+from .store import RunStore, params_key
+
+
+@dataclass(frozen=True)
+class SitUpParams:
+    """The experiment's parameters (all of them go into results.json and the resume key)."""
+
+    runs: int = 10
+    seed: int = 0
+    n_demos: int = 10
+    rewards: tuple[str, ...] = paper.REWARDS
+    q: QConfig = QConfig()
+    run: RunConfig = RunConfig()
+
+    @classmethod
+    def quick(cls, seed: int = 0) -> SitUpParams:
+        """The CI smoke version: 2 runs per reward, 3 demonstrations."""
+        return cls(runs=2, seed=seed, n_demos=3)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready parameters."""
+        d = asdict(self)
+        d["rewards"] = list(self.rewards)
+        return d
+
+
+def unique(recordings: list[np.ndarray]) -> list[np.ndarray]:
+    """``recordings`` without repeats: run k of every reward shares its episode seeds, so the same
+    action sequence in the same episode gives the same recording, which must count once."""
+    seen: set[bytes] = set()
+    out = []
+    for r in recordings:
+        h = hashlib.sha256(r.tobytes()).digest()
+        if h not in seen:
+            seen.add(h)
+            out.append(r)
+    return out
+
+
+def default_workers() -> int:
+    """Both cores (at most 2: the machine is shared), 1 on a single-core machine."""
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+def _print(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def run_situp(
+    out: Path | str,
+    params: SitUpParams | None = None,
+    *,
+    workers: int | None = None,
+    progress: Callable[[str], None] = _print,
+) -> dict[str, Any]:
+    """Run (or resume) the sit-up experiment into ``out``; returns the results dict of results.json."""
+    p = params or SitUpParams()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    t_start = time.perf_counter()
+    progress(f"demonstration phase: {p.n_demos} TS sit-ups ...")
+    demo = demonstration_phase(p.n_demos, p.seed)
+    progress(f"  reference i^r = {demo.reference}, PTS lengths {[len(e) for e in demo.encodings]}, "
+             f"c^E = {demo.c_e:.3g}, c^T = {demo.c_t:.3g}")
+    key = params_key({"params": p.to_dict(), "version": __version__, "demo": demo.summary() | {"seconds": None}})
+    store = RunStore(out)
+    done: dict[tuple[str, int], dict[str, Any]] = {}
+    jobs = []
+    for k in range(p.runs):
+        for reward in p.rewards:
+            prev = store.load(reward, k, key)
+            if prev is not None:
+                done[(reward, k)] = prev
+            else:
+                jobs.append(Job(reward, k, run_seed(p.seed, k)))
+    total = len(done) + len(jobs)
+    if done:
+        progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
+    t_runs = time.perf_counter()
+    w = workers or default_workers()
+    for job, summary, recs in execute(jobs, demo, p.q, p.run, w):
+        summary["key"] = key
+        store.save(job.reward, job.run, summary, recs)
+        done[(job.reward, job.run)] = summary
+        n = len(done)
+        el = time.perf_counter() - t_runs
+        fresh = n - (total - len(jobs))
+        eta = el / fresh * (total - n) if fresh else 0.0
+        state = f"converged in {summary['speed']}" if summary["converged"] else f"failed ({summary['episodes']})"
+        progress(f"[{n:>3}/{total}] {job.reward:>4} run {job.run}: {state} episodes  "
+                 f"({summary['wall_s']:.1f} s; elapsed {el:.0f} s, ~{eta:.0f} s left)")
+    t_runs = time.perf_counter() - t_runs
+    return _finish(out, p, demo, done, store, key, t_start, t_runs, progress)
+
+
+def _finish(
+    out: Path, p: SitUpParams, demo: DemoPhase, done: dict[tuple[str, int], dict[str, Any]], store: RunStore,
+    key: str, t_start: float, t_runs: float, progress: Callable[[str], None],
+) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    runs = {r: [done[(r, k)] for k in range(p.runs)] for r in p.rewards}
+    ss = unique([rec for r in p.rewards for k in range(p.runs) for rec in store.recordings(r, k)])
+    rows = analysis.table_iii(runs, p.run.max_episodes)
+    rob = analysis.robustness(demo, ss)
+    t4 = analysis.table_iv(demo, rob["ss_lengths"])
+    t_analysis = time.perf_counter() - t0
+    sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
+    figs: list[str] = []
+    t0 = time.perf_counter()
+    if figures.available():
+        figures.fig8a(runs, out / "fig8a.png")
+        figures.fig12a(rob, out / "fig12a.png")
+        figures.fig3(demo, out / "fig3.png")
+        figs = ["fig8a.png", "fig12a.png", "fig3.png"]
+    else:
+        progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
+    t_fig = time.perf_counter() - t0
+    results = {
+        "version": __version__, "params": p.to_dict(), "key": key,
+        "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
+        "demonstrations": demo.summary(),
+        "table_iii": rows, "fig12a": rob, "table_iv": t4,
+        "runs": {r: rs for r, rs in runs.items()},
+        "timing": {
+            "wall_s": time.perf_counter() - t_start,
+            "demonstrations_s": sum(demo.seconds.values()),
+            "runs_wall_s": t_runs,
+            "physics_s (summed over runs)": sec["env"],
+            "subgoal_rewards_s (summed over runs)": sec["subgoal"],
+            "q_updates_s (summed over runs)": sec["learn"],
+            "analysis_s": t_analysis,
+            "figures_s": t_fig,
+        },
+    }
+    report.write_tables(out, rows, t4, rob)
+    report.write_report(out, results, figs)
+    progress("\n" + report.table_iii_markdown(rows))
+    progress(report.fig12a_markdown(rob))
+    progress(f"report: {out / 'report.md'}")
+    return results
