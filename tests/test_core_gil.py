@@ -16,7 +16,7 @@ import pts
 
 RNG = np.random.default_rng(0)
 CALLS = {
-    "rsst": lambda: pts.rsst(RNG.normal(size=30_000), 10, 10),
+    "rsst": lambda: pts.rsst(RNG.normal(size=20_000), 10, 10),
     "dtw": lambda: pts.dtw(RNG.normal(size=6_000), RNG.normal(size=6_000)),
     "lcs_matrix": lambda: pts.lcs_matrix([RNG.integers(0, 6, 2_000) for _ in range(30)]),
 }
@@ -25,7 +25,9 @@ CALLS = {
 @pytest.mark.parametrize("name", list(CALLS))
 def test_gil_released(name):
     fn = CALLS[name]
-    fn()  # warm-up (imports, allocations)
+    pts.rsst(RNG.normal(size=100), 5, 5)  # warm-up (first-call costs)
+    pts.dtw(RNG.normal(size=10), RNG.normal(size=10))
+    pts.lcs_matrix([RNG.integers(0, 6, 10)])
     done = threading.Event()
     span: list[float] = []
 
