@@ -22,21 +22,32 @@ from .encoding import Encoding, encode, encode_prefixes, render
 from .scores import find_transitions, rsst
 from .sequences import lcs, lcs_len, lcs_many, lcs_matrix, select_reference, similarity_pts
 from .spec import SensorSpec
+from .recording import Recording, combine
+from .specs_toml import load_specs, save_specs
+from .comparison import compare_recordings
+from . import io, presets
 
 __all__ = [
     "Encoding",
+    "Recording",
     "SensorSpec",
     "__version__",
+    "combine",
+    "compare_recordings",
     "dtw",
     "encode",
     "encode_prefixes",
+    "io",
+    "presets",
     "find_transitions",
     "lcs",
     "lcs_len",
     "lcs_many",
     "lcs_matrix",
+    "load_specs",
     "render",
     "rsst",
+    "save_specs",
     "select_reference",
     "similarity_ed",
     "similarity_pts",

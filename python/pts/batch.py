@@ -1,0 +1,71 @@
+"""Many trials at once: one clock for all, encode each, and a plain summary of each PTS."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from .encoding import Encoding, encode
+from .recording import Recording
+from .spec import SensorSpec
+
+# Two trials' rates are "the same" within this relative difference (float noise in stamps).
+_RATE_RTOL = 1e-6
+
+
+def common_clock(recordings: Sequence[Recording], rate_hz: float | None = None) -> list[Recording]:
+    """The recordings on one evenly spaced clock, as RSST (which counts samples) needs.
+
+    With ``rate_hz``, each recording is resampled to it (linear interpolation). Without, they are
+    returned as they are, after checking that each is evenly sampled and all share one rate.
+
+    Raises:
+        ValueError: uneven time stamps or different rates (pass ``rate_hz`` to resample).
+    """
+    if rate_hz is not None:
+        return [r.resample(rate_hz) for r in recordings]
+    rates = []
+    for i, r in enumerate(recordings):
+        if not r.is_uniform:
+            raise ValueError(f"trial {i}: time stamps are not evenly spaced; resample it (rate_hz= / --rate HZ)")
+        rates.append(r.sample_rate_hz if len(r) > 1 or r.rate_hz else None)
+    known = [x for x in rates if x is not None]
+    if known and max(known) - min(known) > _RATE_RTOL * max(known):
+        raise ValueError(
+            f"trials have different rates ({min(known):g} to {max(known):g} Hz); n_r and n_c count samples, "
+            "so resample them to one rate (rate_hz= / --rate HZ)"
+        )
+    return list(recordings)
+
+
+def encode_many(
+    recordings: Sequence[Recording],
+    specs: Sequence[SensorSpec],
+    *,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[Encoding]:
+    """:func:`pts.encode` of each recording; ``progress(i, n)`` after each."""
+    out = []
+    for i, r in enumerate(recordings, start=1):
+        out.append(encode(r, specs))
+        if progress is not None:
+            progress(i, len(recordings))
+    return out
+
+
+def summary(enc: Encoding, rec: Recording, label: str = "") -> dict[str, Any]:
+    """A JSON-ready description of one trial's PTS: its string, and each event's symbol,
+    sample index and time (s, on the recording's clock)."""
+    t = rec.times
+    return {
+        "trial": label,
+        "n_samples": len(rec),
+        "rate_hz": rec.sample_rate_hz if len(rec) > 1 or rec.rate_hz else None,
+        "duration_s": rec.duration_s,
+        "pts": enc.string,
+        "n_events": len(enc),
+        "events": [
+            {"symbol": enc.symbols[int(c)], "sample": int(k), "time_s": float(t[k])}
+            for c, k in zip(enc.codes, enc.event_times)
+        ],
+    }

@@ -1,0 +1,120 @@
+"""What the file-reading sub-commands share: input options, loading with progress, spec
+choice, output, and the exit-code contract (0 ok, 1 data error, 2 usage error)."""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any, TextIO
+
+from ..recording import Recording
+from ..spec import SensorSpec
+
+EXIT_OK, EXIT_DATA, EXIT_USAGE = 0, 1, 2
+
+EPILOG = """\
+input files: .csv/.tsv (header of channel names, a time column 'time'/'t'/'timestamp' in s,
+  units as 'name [unit]' or in a second row), .npz, .parquet/.pq (pip install 'pts[io]').
+units: time in seconds, rates in Hz; n_r, n_c and peak windows count samples; channel values
+  stay in the file's units.
+specs: --specs FILE.toml ([[sensor]] tables: symbol, channel, n_r, n_c, ...) or --preset
+  (paper Table I: situp-sim, situp-real, walk-sim, walk-real). Default: one sensor per channel,
+  symbols 0-9 a-z in column order, n_r = n_c = 10, peaks >= 0.1 x the channel's maximum score.
+clock: trials must be evenly sampled at one rate, or give --rate HZ to resample them all.
+exit status: 0 ok, 1 data error (unreadable file, missing channel, NaN, bad specs),
+  2 usage error (bad options).
+"""
+
+
+class Progress:
+    """``[i/n] file`` on stderr: one line rewritten in place on a terminal, else every ~10 %."""
+
+    def __init__(self, total: int, enabled: bool, stream: TextIO | None = None):
+        self.total, self.enabled = total, enabled and total > 1
+        self.stream = stream or sys.stderr
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._step = max(1, total // 10)
+
+    def __call__(self, i: int, n: int, label: str = "") -> None:
+        if not self.enabled:
+            return
+        if self.tty:
+            end = "\n" if i == n else ""
+            self.stream.write(f"\r\033[K[{i}/{n}] {label}{end}")
+        elif i % self._step == 0 or i == n:
+            self.stream.write(f"[{i}/{n}] {label}\n")
+        self.stream.flush()
+
+
+def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None:
+    """--rate, --nan, --time-column, --quiet (and --specs/--preset)."""
+    from .. import presets
+
+    if specs:
+        g = p.add_mutually_exclusive_group()
+        g.add_argument("--specs", metavar="TOML", help="sensor specs file ([[sensor]] tables)")
+        g.add_argument("--preset", choices=presets.names(), help="paper Table I specs (simulator channel names)")
+    p.add_argument("--rate", type=float, metavar="HZ", help="resample every trial to HZ (linear interpolation)")
+    p.add_argument("--nan", choices=("reject", "interpolate"), default="reject",
+                   help="missing/NaN samples: reject the file (default) or interpolate linearly in time")
+    p.add_argument("--time-column", metavar="NAME", help="name of the time column (default: time, t or timestamp)")
+    p.add_argument("--input-rate", type=float, metavar="HZ",
+                   help="sampling rate of files that have no time column")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
+
+
+def data_errors(name: str) -> Callable[[Callable[[argparse.Namespace], int]], Callable[[argparse.Namespace], int]]:
+    """Turn the data errors of a command into ``pts NAME: error: ...`` on stderr and exit 1."""
+
+    def wrap(func: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+        @functools.wraps(func)
+        def run(args: argparse.Namespace) -> int:
+            try:
+                return func(args)
+            except (ValueError, OSError, ImportError) as e:
+                msg = f"{e.filename}: {e.strerror}" if isinstance(e, OSError) and e.filename else str(e)
+                print(f"pts {name}: error: {msg}", file=sys.stderr)
+                return EXIT_DATA
+
+        return run
+
+    return wrap
+
+
+def load_trials(paths: Sequence[str], args: argparse.Namespace, *, progress: bool = True) -> list[Recording]:
+    """The files as Recordings on one clock (``--rate``), with progress on stderr."""
+    from .. import io
+    from ..batch import common_clock
+
+    options: dict[str, Any] = {"nan": args.nan, "rate_hz": args.input_rate}
+    if args.time_column:
+        options["time_column"] = args.time_column
+    show = Progress(len(paths), progress and not args.quiet)
+    recs = io.load_many(paths, progress=lambda i, n, p: show(i, n, f"read {p}"), **options)
+    try:
+        return common_clock(recs, args.rate)
+    except ValueError as e:
+        raise ValueError(str(e).replace("trial ", "file #")) from None
+
+
+def choose_specs(args: argparse.Namespace, first: Recording) -> list[SensorSpec]:
+    """``--specs`` file, ``--preset``, or one default spec per channel of the first trial."""
+    from .. import presets
+    from ..specs_toml import load_specs
+
+    if getattr(args, "specs", None):
+        return load_specs(args.specs)
+    if getattr(args, "preset", None):
+        return presets.get(args.preset)
+    return presets.per_channel(first.channel_names)
+
+
+def write_output(text: str, out: str | None) -> None:
+    """``text`` to the file ``out``, or to stdout."""
+    if out and out != "-":
+        with open(out, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    else:
+        sys.stdout.write(text)

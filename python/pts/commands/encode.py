@@ -1,0 +1,61 @@
+"""``pts encode``: the PTS of each trial file, as JSON or CSV."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+from collections.abc import Sequence
+from typing import Any
+
+from ._common import EPILOG, EXIT_OK, Progress, add_input_options, choose_specs, data_errors, load_trials, write_output
+
+
+def encode_files(paths: Sequence[str], args: argparse.Namespace) -> dict[str, Any]:
+    """The Python side of ``pts encode``: specs used and one :func:`pts.batch.summary` per file."""
+    from ..batch import encode_many, summary
+
+    recs = load_trials(paths, args)
+    specs = choose_specs(args, recs[0])
+    progress = Progress(len(recs), not args.quiet)
+    encs = encode_many(recs, specs, progress=lambda i, n: progress(i, n, f"encode {paths[i - 1]}"))
+    return {
+        "specs": [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c} for s in specs],
+        "trials": [summary(e, r, p) for e, r, p in zip(encs, recs, paths)],
+    }
+
+
+def to_csv(result: dict[str, Any]) -> str:
+    """One row per trial: trial, n_samples, duration_s, n_events, pts, event times (s)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["trial", "n_samples", "duration_s", "n_events", "pts", "event_times_s"])
+    for t in result["trials"]:
+        times = " ".join(f"{e['time_s']:.6g}" for e in t["events"])
+        w.writerow([t["trial"], t["n_samples"], f"{t['duration_s']:.6g}", t["n_events"], t["pts"], times])
+    return buf.getvalue()
+
+
+@data_errors("encode")
+def run(args: argparse.Namespace) -> int:
+    result = encode_files(args.files, args)
+    text = to_csv(result) if args.format == "csv" else json.dumps(result, indent=1) + "\n"
+    write_output(text, args.output)
+    return EXIT_OK
+
+
+def register(sub: Any) -> None:
+    """Add ``pts encode`` to the sub-command parsers."""
+    p = sub.add_parser(
+        "encode", help="PTS of each trial file (JSON or CSV)",
+        description="Encode each trial: RSST change score per sensor, peaks -> transitions, the "
+        "symbols sorted by time. Prints, per trial, the PTS string and each event's symbol, "
+        "sample index and time (s).",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
+    add_input_options(p)
+    p.add_argument("--format", choices=("json", "csv"), default="json", help="output format (default json)")
+    p.add_argument("-o", "--output", metavar="FILE", help="write there instead of stdout")
+    p.set_defaults(func=run)

@@ -1,0 +1,39 @@
+"""``pts plot-matrix``: the PTS similarity matrix of many trials as a heat map."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from ._common import EPILOG, EXIT_OK, Progress, add_input_options, choose_specs, data_errors, load_trials
+
+
+@data_errors("plot-matrix")
+def run(args: argparse.Namespace) -> int:
+    from ..batch import encode_many
+    from ..plot import plot_similarity_matrix
+    from ..ranking import choose_reference, similarity_matrix
+
+    recs = load_trials(args.files, args)
+    specs = choose_specs(args, recs[0])
+    progress = Progress(len(recs), not args.quiet)
+    encs = encode_many(recs, specs, progress=lambda i, n: progress(i, n, f"encode {args.files[i - 1]}"))
+    m = similarity_matrix(encs)
+    ref = choose_reference(encs).index if len(encs) > 0 else None
+    plot_similarity_matrix(m, args.files, reference=ref, path=args.output)
+    print(args.output)
+    return EXIT_OK
+
+
+def register(sub: Any) -> None:
+    """Add ``pts plot-matrix`` to the sub-command parsers."""
+    p = sub.add_parser(
+        "plot-matrix", help="heat map of the PTS similarity of many trials",
+        description="Encode every trial and draw S[i, j] = |LCS(o_i, o_j)| / |o_i| (row i as the "
+        "reference), with the eq. (1) reference outlined. Needs matplotlib (pip install 'pts[plot]').",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
+    p.add_argument("-o", "--output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
+    add_input_options(p)
+    p.set_defaults(func=run)

@@ -1,0 +1,82 @@
+"""Recordings from and to files: CSV, NPZ and Parquet, chosen by the file's suffix.
+
+::
+
+    rec = pts.io.load("trial_03.csv")                 # a pts.Recording
+    rec = pts.io.load("log.csv", nan="interpolate", channels=["l_hip_pitch_enc"])
+    pts.io.save(rec, "trial_03.parquet")
+
+Every format stores samples × channels, channel names, units, and the clock (time stamps in s
+and/or a rate in Hz). Problems in a file raise :class:`RecordingFileError` (a ``ValueError``)
+naming the file and, where it has one, the line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from ..recording import Recording
+from . import csv, npz, parquet
+from ._common import NAN_POLICIES, RecordingFileError
+
+_FORMATS: tuple[ModuleType, ...] = (csv, npz, parquet)
+
+
+def _format(path: str | Path) -> ModuleType:
+    suffix = Path(path).suffix.lower()
+    for mod in _FORMATS:
+        if suffix in mod.SUFFIXES:
+            return mod
+    known = [s for m in _FORMATS for s in m.SUFFIXES]
+    raise RecordingFileError(path, f"unknown file type {suffix or '(no suffix)'!r}; known: {known}")
+
+
+def suffixes() -> tuple[str, ...]:
+    """The file suffixes :func:`load` and :func:`save` understand."""
+    return tuple(s for m in _FORMATS for s in m.SUFFIXES)
+
+
+def load(
+    path: str | Path,
+    *,
+    rate_hz: float | None = None,
+    channels: Sequence[str] | None = None,
+    nan: str = "reject",
+    **options: Any,
+) -> Recording:
+    """Read a recording; the format follows the suffix (.csv/.tsv, .npz, .parquet/.pq).
+
+    Args:
+        rate_hz: sampling rate (Hz) for files without time stamps.
+        channels: channels that must be present (missing ones are an error); only these are kept.
+        nan: ``"reject"`` missing/NaN values (default) or ``"interpolate"`` them linearly in time.
+        options: format-specific, e.g. ``time_column=`` (CSV, Parquet), ``delimiter=`` (CSV).
+    """
+    return _format(path).read(path, rate_hz=rate_hz, channels=channels, nan=nan, **options)
+
+
+def save(rec: Any, path: str | Path) -> None:
+    """Write a recording (a :class:`~pts.Recording` or a pts.sim recording); format by suffix."""
+    _format(path).write(Recording.from_any(rec), path)
+
+
+def load_many(
+    paths: Iterable[str | Path],
+    *,
+    progress: Callable[[int, int, str], None] | None = None,
+    **options: Any,
+) -> list[Recording]:
+    """:func:`load` for each path, in order; ``progress(i, n, path)`` is called after each file."""
+    paths = list(paths)
+    out = []
+    for i, p in enumerate(paths, start=1):
+        out.append(load(p, **options))
+        if progress is not None:
+            progress(i, len(paths), str(p))
+    return out
+
+
+__all__ = ["NAN_POLICIES", "RecordingFileError", "load", "load_many", "save", "suffixes"]

@@ -1,0 +1,155 @@
+"""CSV recordings: one header row of channel names, one row per sample.
+
+Layout read and written::
+
+    # rate_hz = 200            <- optional comment lines; "rate_hz = X" sets the nominal rate
+    time [s],l_hip_pitch_enc [deg],r_arm_ft_force_x [N]
+    0.000,12.5,0.31
+    0.005,12.6,0.29
+
+Units may instead stand in a second row (``s,deg,N``: a row with no number in it). The time column
+is the one named ``time``, ``t``, ``timestamp`` (or ``time_s``/``time_ms``/…), in s unless its unit
+says ms/us/ns; without one, pass ``rate_hz``. An empty cell is a missing value (NaN).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .._validate import FloatArray
+from ..recording import Recording
+from ._common import RecordingFileError, build, find_time_column, join_header, split_header
+
+SUFFIXES = (".csv", ".tsv")
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+def _comment_rate(path: str | Path, comments: list[str]) -> float | None:
+    for c in comments:
+        key, eq, value = c.lstrip("#").partition("=")
+        if eq and key.strip() == "rate_hz":
+            try:
+                return float(value)
+            except ValueError:
+                raise RecordingFileError(path, f"comment {c!r}: rate_hz must be a number") from None
+    return None
+
+
+def _parse_slow(path: str | Path, body: list[tuple[int, str]], n_cols: int, delim: str, names: list[str]) -> FloatArray:
+    """Cell-by-cell parse: empty cells are NaN, and any problem is named by line and column."""
+    out = np.empty((len(body), n_cols))
+    for r, (lineno, line) in enumerate(body):
+        cells = line.split(delim)
+        if len(cells) != n_cols:
+            raise RecordingFileError(
+                path, f"line {lineno}: {len(cells)} fields, but the header has {n_cols} (ragged row)"
+            )
+        for c, cell in enumerate(cells):
+            cell = cell.strip()
+            if not cell:
+                out[r, c] = np.nan
+                continue
+            try:
+                out[r, c] = float(cell)
+            except ValueError:
+                raise RecordingFileError(
+                    path, f"line {lineno}, column {names[c]!r}: {cell!r} is not a number"
+                ) from None
+    return out
+
+
+def read(
+    path: str | Path,
+    *,
+    rate_hz: float | None = None,
+    time_column: str | None = None,
+    channels: Sequence[str] | None = None,
+    nan: str = "reject",
+    delimiter: str | None = None,
+) -> Recording:
+    """Read a CSV recording (see the module doc for the layout).
+
+    Args:
+        rate_hz: sampling rate (Hz) for a file without a time column (or its nominal rate).
+        time_column: name of the time column if it is not called time/t/timestamp.
+        channels: channels that must be present; only these are kept, in this order.
+        nan: ``"reject"`` (default) or ``"interpolate"`` missing/NaN values.
+        delimiter: field separator; default ``","`` (tab for ``.tsv``).
+
+    Raises:
+        RecordingFileError: (a ValueError) naming the file and line of the problem.
+        OSError: the file cannot be opened.
+    """
+    delim = delimiter or ("\t" if str(path).endswith(".tsv") else ",")
+    with open(path, encoding="utf-8-sig") as fh:
+        text = fh.read()
+    comments: list[str] = []
+    rows: list[tuple[int, str]] = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        s = line.strip()
+        if not s:
+            continue
+        if s.startswith("#"):
+            if not rows:  # metadata comments precede the header
+                comments.append(s)
+            continue
+        rows.append((lineno, line))
+    if not rows:
+        raise RecordingFileError(path, "no header row (empty file)")
+    header = [c.strip().strip('"') for c in rows[0][1].split(delim)]
+    names, units = (list(t) for t in zip(*(split_header(c) for c in header)))
+    body = rows[1:]
+    if body:
+        cells = [c.strip().strip('"') for c in body[0][1].split(delim)]
+        if any(cells) and not any(_is_number(c) for c in cells):  # a units row
+            if len(cells) != len(names):
+                raise RecordingFileError(path, f"line {body[0][0]}: units row has {len(cells)} fields, header {len(names)}")
+            units = [u or h for u, h in zip(cells, units)]
+            body = body[1:]
+    n_cols = len(names)
+    try:
+        data = np.loadtxt(io.StringIO("\n".join(line for _, line in body)), delimiter=delim,
+                          dtype=np.float64, ndmin=2, comments="#")
+        if body and data.shape[1] != n_cols:
+            raise ValueError("width")
+    except ValueError:
+        data = _parse_slow(path, body, n_cols, delim, names)
+    if not body:
+        data = np.empty((0, n_cols))
+    ti, scale = find_time_column(path, names, units, time_column)
+    rate = rate_hz if rate_hz is not None else _comment_rate(path, comments)
+    time = None
+    if ti is not None:
+        time = data[:, ti] * scale
+        keep = [c for c in range(n_cols) if c != ti]
+        data, names, units = data[:, keep], [names[c] for c in keep], [units[c] for c in keep]
+    return build(path, data=data, names=names, units=units, time=time, rate_hz=rate, nan=nan,
+                 channels=channels, where=lambda i: f"line {body[i][0]}")
+
+
+def write(rec: Recording, path: str | Path) -> None:
+    """Write ``rec`` as CSV: ``time [s]`` then each channel (``name [unit]``), 17 significant
+    digits (float64 round-trips exactly), and a ``# rate_hz = X`` line when the rate is known."""
+    for n in rec.channel_names:
+        if "," in n or "\n" in n or "[" in n:
+            raise ValueError(f"channel name {n!r} cannot be written to CSV (',', '[' or newline)")
+    if "time" in rec.channel_names:
+        raise ValueError("a channel named 'time' clashes with the time column")
+    header = ",".join([join_header("time", "s")] + [join_header(n, u) for n, u in zip(rec.channel_names, rec.units)])
+    table = np.column_stack([rec.times, rec.data]) if len(rec) else np.empty((0, rec.n_channels + 1))
+    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+        if rec.rate_hz is not None:
+            fh.write(f"# rate_hz = {rec.rate_hz!r}\n")
+        fh.write(header + "\n")
+        np.savetxt(fh, table, fmt="%.17g", delimiter=",")

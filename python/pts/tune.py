@@ -1,0 +1,171 @@
+"""Choosing RSST windows (n_r, n_c) per sensor from the demonstrations alone.
+
+The paper tuned n_r and n_c by eye on the TS demonstrations (Sec. III). :func:`tune` does it by
+grid search: for each sensor and each (n_r, n_c), find the sensor's transitions in every
+demonstration and score how consistently they recur — the mean over demonstration pairs of
+
+    matched(a, b) / max(|a|, |b|),
+
+where ``matched`` is the longest order-preserving matching of the two transition lists in which
+matched transitions lie within ``tolerance`` of each other in normalised time (t / duration).
+With ``tolerance=None`` this is the LCS ratio of the sensor's single-symbol sequences (counts
+only). Candidates whose mean number of transitions per demonstration falls outside
+``[min_events, max_events]`` are passed over (too few say nothing; too many match by chance).
+Ties go to more transitions (more of the motion found consistently), then to shorter
+windows. Only the demonstrations are used: no
+labels, no trials of the learner.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+
+from ._validate import FloatArray, IntArray
+from .encoding import _resolve, encode
+from .spec import SensorSpec
+
+DEFAULT_N_R = (4, 6, 8, 10, 12, 14, 16, 20)
+DEFAULT_N_C = (4, 6, 8, 10, 12, 14, 16)
+
+
+def matched(a: FloatArray, b: FloatArray, tolerance: float | None) -> int:
+    """Longest order-preserving matching of sorted event times ``a``, ``b`` (normalised time)
+    with ``|a_i - b_j| <= tolerance`` for every matched pair (any pair if ``tolerance`` is None)."""
+    if tolerance is None:
+        return min(len(a), len(b))  # LCS of two runs of one symbol
+    prev = [0] * (len(b) + 1)
+    for x in a:
+        cur = [0] * (len(b) + 1)
+        for j, y in enumerate(b, start=1):
+            cur[j] = prev[j - 1] + 1 if abs(x - y) <= tolerance else max(prev[j], cur[j - 1])
+        prev = cur
+    return prev[-1]
+
+
+def consistency(events: Sequence[FloatArray], tolerance: float | None) -> float:
+    """Mean over pairs of ``matched / max(|a|, |b|)``; a pair with no events at all scores 0."""
+    pairs = list(combinations(events, 2))
+    total = 0.0
+    for a, b in pairs:
+        longest = max(len(a), len(b))
+        total += matched(a, b, tolerance) / longest if longest else 0.0
+    return total / len(pairs)
+
+
+@dataclass(frozen=True)
+class SensorTuning:
+    """The grid search of one sensor.
+
+    Attributes:
+        spec: the chosen spec (the template with the winning n_r, n_c).
+        score: its consistency in [0, 1].
+        mean_events: its mean number of transitions per demonstration.
+        scores: float64 ``(len(n_r), len(n_c))``, consistency of every grid point
+            (NaN where the mean number of transitions was outside the allowed range).
+        events: float64, same shape, mean transitions per demonstration.
+        in_range: False if no grid point met the event range (the best one is taken anyway).
+    """
+
+    spec: SensorSpec
+    score: float
+    mean_events: float
+    scores: FloatArray
+    events: FloatArray
+    in_range: bool
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """:func:`tune`'s result: one :class:`SensorTuning` per sensor, and the grid it searched."""
+
+    sensors: tuple[SensorTuning, ...]
+    n_r: tuple[int, ...]
+    n_c: tuple[int, ...]
+
+    @property
+    def specs(self) -> list[SensorSpec]:
+        """The tuned specs, in the template's order."""
+        return [s.spec for s in self.sensors]
+
+
+def _column(demo: object, spec: SensorSpec, position: int) -> FloatArray:
+    """The ``(N, 1)`` column ``spec`` reads in ``demo`` (by name or index, as pts.encode does)."""
+    one = spec if spec.channel is not None else dataclasses.replace(spec, channel=position)
+    x, _ = _resolve(demo, [one], None)
+    return x
+
+
+def _grid_events(columns: Sequence[FloatArray], spec: SensorSpec, grid: list[tuple[int, int]]) -> list[list[IntArray]]:
+    """Transition sample indices ``[grid point][demo]`` (one encode call per demo for all points)."""
+    grid_specs = [
+        dataclasses.replace(spec, symbol=str(k), channel=0, n_r=nr, n_c=nc) for k, (nr, nc) in enumerate(grid)
+    ]
+    per_demo = [encode(x, grid_specs).times for x in columns]
+    return [[times[k] for times in per_demo] for k in range(len(grid))]
+
+
+def _tune_one(
+    columns: Sequence[FloatArray], spec: SensorSpec, n_r: Sequence[int], n_c: Sequence[int],
+    tolerance: float | None, min_events: float, max_events: float,
+) -> SensorTuning:
+    grid = [(int(a), int(b)) for a in n_r for b in n_c]
+    per_grid = _grid_events(columns, spec, grid)
+    counts = np.array([np.mean([len(e) for e in evs]) for evs in per_grid])
+    span = [max(len(x) - 1, 1) for x in columns]  # normalised time t / (N - 1)
+    scores = np.array([consistency([e / n for e, n in zip(evs, span)], tolerance) for evs in per_grid])
+    ok = (counts >= min_events) & (counts <= max_events)
+    candidates = np.flatnonzero(ok) if ok.any() else np.arange(len(grid))
+    # Best score; ties → more transitions (more of the motion's structure found consistently),
+    # then shorter windows (sharper timing), then grid order.
+    best = min(candidates, key=lambda k: (-scores[k], -counts[k], sum(grid[k]), k))
+    return SensorTuning(
+        spec=dataclasses.replace(spec, n_r=grid[best][0], n_c=grid[best][1]),
+        score=float(scores[best]), mean_events=float(counts[best]),
+        scores=np.where(ok, scores, np.nan).reshape(len(n_r), len(n_c)),
+        events=counts.reshape(len(n_r), len(n_c)), in_range=bool(ok.any()),
+    )
+
+
+def tune(
+    demos: Sequence[object],
+    specs: Sequence[SensorSpec],
+    *,
+    n_r: Sequence[int] = DEFAULT_N_R,
+    n_c: Sequence[int] = DEFAULT_N_C,
+    tolerance: float | None = 0.1,
+    min_events: float = 1.0,
+    max_events: float = 12.0,
+) -> TuneResult:
+    """Pick (n_r, n_c) per sensor from the grid ``n_r × n_c`` by consistency across ``demos``.
+
+    Args:
+        demos: at least two demonstrations (Recordings or samples × channels arrays), on one
+            clock (same rate).
+        specs: templates, one per sensor: symbol, channel and every other option are kept,
+            only n_r and n_c are searched.
+        n_r, n_c: candidate window lengths / window counts (samples).
+        tolerance: how far apart in normalised time (fraction of each demo's duration)
+            matched transitions may be; None = compare counts only.
+        min_events, max_events: allowed mean number of transitions per demonstration.
+
+    Raises:
+        ValueError: fewer than 2 demos, an empty grid, a bad tolerance, a missing channel.
+    """
+    if len(demos) < 2:
+        raise ValueError(f"tuning needs at least 2 demonstrations to compare, got {len(demos)}")
+    if not len(n_r) or not len(n_c):
+        raise ValueError("the n_r and n_c grids must not be empty")
+    if tolerance is not None and not tolerance > 0:
+        raise ValueError(f"tolerance must be > 0 (a fraction of the duration) or None, got {tolerance}")
+    if not specs:
+        raise ValueError("at least one sensor spec (template) is needed")
+    out = []
+    for position, spec in enumerate(specs):
+        columns = [_column(d, spec, position) for d in demos]
+        out.append(_tune_one(columns, spec, n_r, n_c, tolerance, min_events, max_events))
+    return TuneResult(tuple(out), tuple(int(v) for v in n_r), tuple(int(v) for v in n_c))
