@@ -471,3 +471,18 @@ def test_degenerate_threshold_is_on_sigma():
     assert np.any(want[9:-8] == 0) and np.any(want > 0)
     np.testing.assert_array_equal(got == 0, want == 0)
     assert_matches(got, want, "threshold ramp")
+
+
+@pytest.mark.parametrize("n_r,n_c,g", [(6, 5, 0), (4, 8, -3), (8, 3, 4)])
+@pytest.mark.parametrize("noise_filter", R.NOISE_FILTERS)
+def test_prefix_locality(n_r, n_c, g, noise_filter):
+    # rsst.md "Streaming": the raw score at t is final once x[t+g+n_c+n_r-2] has arrived, so
+    # the un-normalised score of a prefix equals the full series' score where the prefix scores
+    x = signal(92, 300)
+    full = pts.rsst(x, n_r, n_c, g=g, noise_filter=noise_filter, normalize="none")
+    h = (n_r + 1) // 2 if noise_filter == "score" else 0  # the score filter looks h further ahead
+    for e in (R.min_length(n_r, n_c, g) + 5, 101, 177, 299):
+        pre = pts.rsst(x[:e], n_r, n_c, g=g, noise_filter=noise_filter, normalize="none")
+        hi = R.scored_range(e, n_r, n_c, g)[1]
+        np.testing.assert_allclose(pre[: hi + 1 - h], full[: hi + 1 - h], rtol=1e-12, atol=1e-15)
+        assert np.all(pre[hi + 1 :] == 0.0)
