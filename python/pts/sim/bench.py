@@ -29,13 +29,45 @@ def physics_speed(scene: Scene, seconds: float = 2.0) -> float:
     return n / (time.perf_counter() - t)
 
 
-def _fmt(x: float, nd: int = 1) -> str:
-    return f"{x:.{nd}f}"
+def hip_sweep(limits: tuple[float, ...] = (14, 15, 16, 16.5, 17, 18, 20, 25), seeds: int = 10) -> list[str]:
+    """Markdown rows: SS a1 outcome vs the hip-pitch torque limit (Nm)."""
+    import copy
+
+    from .scene import SitUpConfig
+
+    base = SitUpConfig.from_toml()
+    rows = ["| hip limit (Nm) | {a1,a1} sitting at 1.2 s | lean at 1.2 s (deg) | {a0,a1} sitting at 1.2 s "
+            "| a1 at 20 deg/s: lean after 8 s |", "|---|---|---|---|---|"]
+    for hip in limits:
+        act = copy.deepcopy(base.actuators)
+        next(g for g in act["group"] if "l_hip_pitch" in g["joints"])["limit"] = float(hip)
+        s = Scene(SitUpConfig.from_toml({"actuators": act}))
+        ok, leans, late = [], [], []
+        for k in range(seeds):
+            s.reset(np.random.default_rng(k))
+            s.command(s.postures["a1"])
+            s.run(1.2)
+            ok.append(s.is_sitting())
+            leans.append(s.torso_lean_deg())
+            s.reset(np.random.default_rng(k))
+            s.run(0.6)
+            s.command(s.postures["a1"])
+            s.run(0.6)
+            late.append(s.is_sitting())
+        slow = Scene(SitUpConfig.from_toml({"actuators": act, "trajectory": {"max_velocity_deg_s": 20.0}}))
+        slow.reset(None)
+        slow.command(slow.postures["a1"])
+        slow.run(8.0)
+        rows.append(f"| {hip:g} | {np.mean(ok):.1f} | {np.mean(leans):.0f} ± {np.std(leans):.0f} "
+                    f"| {np.mean(late):.1f} | {slow.torso_lean_deg():.0f} |")
+    return rows
 
 
-def main(seeds: int = 20, demos: int = 10) -> str:
-    """Run all measurements; returns (and prints) Markdown."""
+def main(seeds: int = 20, demos: int = 10, sweep: bool = False) -> str:
+    """Run all measurements (``sweep``: also the hip-limit sweep); returns (and prints) Markdown."""
     out: list[str] = []
+    if sweep:
+        out += ["## SS a1 vs hip-pitch torque limit\n", *hip_sweep(), ""]
     t0 = time.perf_counter()
     scene = Scene()
     t_build = time.perf_counter() - t0

@@ -16,6 +16,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     b = sub.add_parser("bench", help="measure speed and the SS/TS outcome tables (Markdown)")
     b.add_argument("--seeds", type=int, default=20)
     b.add_argument("--demos", type=int, default=10)
+    b.add_argument("--hip-sweep", action="store_true", help="also sweep the hip-pitch torque limit")
     r = sub.add_parser("render", help="write PNG strips of a TS demonstration and an SS episode")
     r.add_argument("--out", default=".", help="folder for situp_ss.png and situp_ts.png")
     r.add_argument("--seed", type=int, default=0)
@@ -29,7 +30,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.cmd == "bench":
         from .bench import main as bench
 
-        bench(seeds=args.seeds, demos=args.demos)
+        bench(seeds=args.seeds, demos=args.demos, sweep=args.hip_sweep)
     elif args.cmd == "render":
         from .render import render_situp
 

@@ -63,10 +63,12 @@ def strip(frames: Sequence[np.ndarray]) -> np.ndarray:
 def render_situp(
     out_dir: str, *, seed: int = 0, width: int = 320, height: int = 240, n_frames: int = 5
 ) -> list[str]:
-    """Write ``situp_ss.png`` ({a1, a1}, frames 0-1.2 s) and ``situp_ts.png`` (one TS demonstration).
+    """Write ``situp_ss.png`` ({a1, a1}, frames 0-1.2 s), ``situp_ts.png`` (one TS
+    demonstration) and ``situp_ts_vs_ss.png`` (their Table I channels side by side:
+    rows = symbols 0..8, a, b; TS red, SS blue; grid every 0.5 s).
 
     Returns:
-        The two paths.
+        The three paths.
     """
     import os
 
@@ -88,14 +90,17 @@ def render_situp(
     frames.append((0.0, cam.frame()))
     while not task.done:
         task.act(1)
-    paths = [os.path.join(out_dir, "situp_ss.png"), os.path.join(out_dir, "situp_ts.png")]
+    ss = task.recording()
+    names = ("situp_ss.png", "situp_ts.png", "situp_ts_vs_ss.png")
+    paths = [os.path.join(out_dir, n) for n in names]
     write_png(paths[0], strip(_pick(frames, n_frames)))
     frames.clear()
     scene.reset(None)
     frames.append((0.0, cam.frame()))
-    demonstrate_one(scene, seed, on_sample=grab)
+    ts = demonstrate_one(scene, seed, on_sample=grab)
     write_png(paths[1], strip(_pick(frames, n_frames)))
     cam.close()
+    plot_recordings(paths[2], [ts, ss], [ts.symbols[k] for k in ts.symbols])
     return paths
 
 
