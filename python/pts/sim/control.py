@@ -64,7 +64,9 @@ def move_duration(delta: np.ndarray, max_velocity: float, min_duration: float) -
     return max(PEAK_FACTOR * float(np.max(np.abs(delta), initial=0.0)) / max_velocity, min_duration)
 
 
-def set_servo(model: mujoco.MjModel, actuator: int | np.ndarray, kp: float | np.ndarray, kv: float | np.ndarray) -> None:
+def set_servo(
+    model: mujoco.MjModel, actuator: int | slice | np.ndarray, kp: float | np.ndarray, kv: float | np.ndarray
+) -> None:
     """Set position-servo gains in place: tau = kp (ctrl - q) - kv dq (kp = kv = 0 frees the joint)."""
     model.actuator_gainprm[actuator, 0] = kp
     model.actuator_biasprm[actuator, 1] = -np.asarray(kp)

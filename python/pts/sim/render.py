@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from .recording import Recording
 from .scene import Scene
 
 
@@ -111,7 +112,7 @@ def _pick(frames: list[tuple[float, np.ndarray]], n: int) -> list[np.ndarray]:
 
 def plot_recordings(
     path: str,
-    recordings: Sequence["Recording"],  # noqa: F821 - imported lazily below
+    recordings: Sequence[Recording],
     channels: Sequence[str],
     *,
     seconds: float | None = None,

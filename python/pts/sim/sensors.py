@@ -64,9 +64,9 @@ def noise_std(names: tuple[str, ...]) -> np.ndarray:
 
 def euler_ypr(quat: np.ndarray) -> np.ndarray:
     """(roll, pitch, yaw) in rad of R = Ry(pitch) Rx(roll) Rz(yaw) for a (w, x, y, z) quaternion."""
-    r = np.empty(9)
-    mujoco.mju_quat2Mat(r, quat)
-    r = r.reshape(3, 3)
+    flat = np.empty(9)
+    mujoco.mju_quat2Mat(flat, quat)
+    r = flat.reshape(3, 3)
     roll = np.arcsin(np.clip(-r[1, 2], -1.0, 1.0))
     pitch = np.arctan2(r[0, 2], r[2, 2])
     yaw = np.arctan2(r[1, 0], r[1, 1])
