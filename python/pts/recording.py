@@ -31,7 +31,7 @@ def _as_time(time: Any, n: int) -> FloatArray:
     if d.size and not (d > 0).all():
         i = int(np.flatnonzero(d <= 0)[0])
         raise ValueError(
-            f"time must be strictly increasing: sample {i + 1} at {t[i + 1]!r} s follows {t[i]!r} s"
+            f"time must be strictly increasing: sample {i + 1} at {float(t[i + 1])!r} s follows {float(t[i])!r} s"
         )
     return t
 
@@ -220,7 +220,9 @@ class Recording:
             raise ValueError(f"slice step must be >= 1 (time must increase), got {key.step}")
         # Decimating by k divides the rate by k; explicit stamps are simply sliced.
         rate = None if self.rate_hz is None else self.rate_hz / step
-        time = None if self.time is None else self.time[key]
+        start = key.indices(len(self))[0]
+        # Keep each sample's time: a slice not starting at 0 needs explicit stamps.
+        time = self.time[key] if self.time is not None else (self.times[key] if start > 0 else None)
         return Recording(self.data[key], rate_hz=rate, time=time, channel_names=self.channel_names,
                          units=self.units, meta=dict(self.meta))
 

@@ -120,7 +120,7 @@ def build(
         if d.size and not (d > 0).all():
             i = int(np.flatnonzero(~(d > 0))[0]) + 1
             raise RecordingFileError(
-                path, f"{where(i)}: time is not increasing ({time[i]!r} s after {time[i - 1]!r} s)"
+                path, f"{where(i)}: time is not increasing ({float(time[i])!r} s after {float(time[i - 1])!r} s)"
             )
     elif rate_hz is None:
         raise RecordingFileError(

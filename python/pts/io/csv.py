@@ -27,6 +27,10 @@ from ._common import RecordingFileError, build, find_time_column, join_header, s
 SUFFIXES = (".csv", ".tsv")
 
 
+def _delimiter(path: str | Path) -> str:
+    return "\t" if Path(path).suffix.lower() == ".tsv" else ","
+
+
 def _is_number(cell: str) -> bool:
     try:
         float(cell)
@@ -91,7 +95,7 @@ def read(
         RecordingFileError: (a ValueError) naming the file and line of the problem.
         OSError: the file cannot be opened.
     """
-    delim = delimiter or ("\t" if str(path).endswith(".tsv") else ",")
+    delim = delimiter or _delimiter(path)
     with open(path, encoding="utf-8-sig") as fh:
         text = fh.read()
     comments: list[str] = []
@@ -118,15 +122,15 @@ def read(
             units = [u or h for u, h in zip(cells, units)]
             body = body[1:]
     n_cols = len(names)
-    try:
-        data = np.loadtxt(io.StringIO("\n".join(line for _, line in body)), delimiter=delim,
-                          dtype=np.float64, ndmin=2, comments="#")
-        if body and data.shape[1] != n_cols:
-            raise ValueError("width")
-    except ValueError:
-        data = _parse_slow(path, body, n_cols, delim, names)
-    if not body:
-        data = np.empty((0, n_cols))
+    data = np.empty((0, n_cols))
+    if body:
+        try:  # numpy's C parser for clean files; the slow path names the line of any problem
+            data = np.loadtxt(io.StringIO("\n".join(line for _, line in body)), delimiter=delim,
+                              dtype=np.float64, ndmin=2, comments="#")
+            if data.shape[1] != n_cols:
+                raise ValueError("row width differs from the header")
+        except ValueError:
+            data = _parse_slow(path, body, n_cols, delim, names)
     ti, scale = find_time_column(path, names, units, time_column)
     rate = rate_hz if rate_hz is not None else _comment_rate(path, comments)
     time = None
@@ -138,18 +142,20 @@ def read(
                  channels=channels, where=lambda i: f"line {body[i][0]}")
 
 
-def write(rec: Recording, path: str | Path) -> None:
+def write(rec: Recording, path: str | Path, *, delimiter: str | None = None) -> None:
     """Write ``rec`` as CSV: ``time [s]`` then each channel (``name [unit]``), 17 significant
-    digits (float64 round-trips exactly), and a ``# rate_hz = X`` line when the rate is known."""
+    digits (float64 round-trips exactly), and a ``# rate_hz = X`` line when the rate is known.
+    The delimiter defaults to ``","`` (tab for ``.tsv``)."""
+    delim = delimiter or _delimiter(path)
     for n in rec.channel_names:
-        if "," in n or "\n" in n or "[" in n:
-            raise ValueError(f"channel name {n!r} cannot be written to CSV (',', '[' or newline)")
+        if delim in n or "\n" in n or "[" in n or '"' in n or n.startswith("#"):
+            raise ValueError(f"channel name {n!r} cannot be written to CSV ({delim!r}, '[', '\"', newline, leading '#')")
     if "time" in rec.channel_names:
         raise ValueError("a channel named 'time' clashes with the time column")
-    header = ",".join([join_header("time", "s")] + [join_header(n, u) for n, u in zip(rec.channel_names, rec.units)])
+    header = delim.join([join_header("time", "s")] + [join_header(n, u) for n, u in zip(rec.channel_names, rec.units)])
     table = np.column_stack([rec.times, rec.data]) if len(rec) else np.empty((0, rec.n_channels + 1))
     with open(path, "w", encoding="utf-8", newline="\n") as fh:
         if rec.rate_hz is not None:
             fh.write(f"# rate_hz = {rec.rate_hz!r}\n")
         fh.write(header + "\n")
-        np.savetxt(fh, table, fmt="%.17g", delimiter=",")
+        np.savetxt(fh, table, fmt="%.17g", delimiter=delim)
