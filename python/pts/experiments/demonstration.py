@@ -8,6 +8,7 @@ N_dm teacher-supported sit-ups from the simulator, their PTS under the Table I s
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -118,21 +119,37 @@ def demonstration_phase(
     failed = [i for i, r in enumerate(recs) if not r.success]
     if failed:
         raise RuntimeError(f"TS demonstrations {failed} did not sit up; the simulator is not ready")
+    demos = [r.select(list(channels)) for r in recs]
+    phase = from_recordings(demos, specs, c_e=c_e, c_t=c_t)
+    phase.seconds["simulate"] = t_sim
+    return phase
+
+
+def from_recordings(
+    demos: Sequence[np.ndarray], specs: Sequence[SensorSpec], *, c_e: float | None = None, c_t: float | None = None
+) -> DemoPhase:
+    """Representation phase on given demonstrations (each (N_j, len(specs)): the spec channels in
+    spec order, sensor units): encode, select the reference by eq. (1), calibrate c^E, c^T."""
+    specs = tuple(specs)
+    channels = tuple(str(s.channel) for s in specs)
     t0 = time.perf_counter()
-    demos = tuple(np.ascontiguousarray(r.select(list(channels))) for r in recs)
-    encodings = tuple(encode(d, specs, channel_names=channels) for d in demos)
+    arrays = tuple(np.ascontiguousarray(d, dtype=np.float64) for d in demos)
+    for d in arrays:
+        if d.ndim != 2 or d.shape[1] != len(specs):
+            raise ValueError(f"each demonstration must be (samples, {len(specs)}), got {d.shape}")
+    encodings = tuple(encode(d, specs, channel_names=channels) for d in arrays)
     ref, scores = select_reference([e.codes for e in encodings])
     t_enc = time.perf_counter() - t0
     t0 = time.perf_counter()
-    if len(demos) > 1:
-        cal = calibrate_scales(list(demos), ref)
-    else:
+    if len(arrays) > 1:
+        cal = calibrate_scales(list(arrays), ref)
+    else:  # one demonstration: nothing to calibrate on
         cal = {"c_e": 1.0, "c_t": 1.0, "ed_distances": [], "tw_distances": []}
     t_cal = time.perf_counter() - t0
     return DemoPhase(
-        specs=specs, channels=channels, demos=demos, encodings=encodings, reference=int(ref),
+        specs=specs, channels=channels, demos=arrays, encodings=encodings, reference=int(ref),
         lcs_scores=np.asarray(scores), c_e=float(cal["c_e"] if c_e is None else c_e),
         c_t=float(cal["c_t"] if c_t is None else c_t),
         calibration={"ed_distances": cal["ed_distances"], "tw_distances": cal["tw_distances"]},
-        seconds={"simulate": t_sim, "encode": t_enc, "calibrate": t_cal},
+        seconds={"simulate": 0.0, "encode": t_enc, "calibrate": t_cal},
     )
