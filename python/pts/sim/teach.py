@@ -11,6 +11,7 @@ Needs a display (or Xvfb).
 
 from __future__ import annotations
 
+import threading
 import time
 
 import numpy as np
@@ -33,6 +34,7 @@ def teach_situp(path: str, *, max_s: float = 20.0, seed: int = 0) -> Recording:
     rec.sample(scene.data)
     dt = STEPS_PER_SAMPLE * scene.model.opt.timestep
     sat_at = None
+    before = set(threading.enumerate())
     with mujoco.viewer.launch_passive(scene.model, scene.data) as viewer:
         wall0 = time.perf_counter()
         while viewer.is_running() and scene.data.time < max_s:
@@ -46,6 +48,10 @@ def teach_situp(path: str, *, max_s: float = 20.0, seed: int = 0) -> Recording:
             lag = scene.data.time - (time.perf_counter() - wall0)
             if lag > 0:
                 time.sleep(lag)
+    # The viewer renders on a daemon thread: let it finish before returning, or the
+    # interpreter may tear GL down under it at exit (segfault).
+    for th in set(threading.enumerate()) - before:
+        th.join(timeout=5.0)
     out = Recording(
         values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
         symbols=sensors.table_i_channels("situp"), kind="ts", success=sat_at is not None,
