@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
         if not specs:
             raise ValueError(f"--channels {args.channels!r} matches no sensor")
     result = tune(demos, specs, n_r=args.n_r, n_c=args.n_c, tolerance=None if args.tolerance == 0 else args.tolerance,
-                  min_events=args.min_events, max_events=args.max_events)
+                  min_events=args.min_events, max_events=args.max_events, chance=not args.no_chance)
     print(format_tuning(result), end="")
     if args.output:
         save_specs(result.specs, args.output, header=(
@@ -64,8 +64,9 @@ def register(sub: Any) -> None:
         "tune", help="choose RSST n_r, n_c per sensor from demonstrations",
         description="For each sensor, try every (n_r, n_c) of the grid and keep the one whose "
         "transitions recur most consistently across the given demonstrations: the mean over "
-        "pairs of matched/max(|a|, |b|), matching transitions in order within --tolerance of "
-        "each other in normalised time (fraction of the demo's duration), among the grid points "
+        "pairs of r = matched/max(|a|, |b|), matching transitions in order within --tolerance of "
+        "each other in normalised time (fraction of the demo's duration), corrected for chance "
+        "as (r - e)/(1 - e) with e the mean r of circularly shifted copies (1 = perfect, 0 = chance), among the grid points "
         "with a mean number of transitions in [--min-events, --max-events]. It uses ONLY the "
         "demonstrations given here (no trials of a learner, no labels). Prints the table in the "
         "form of paper Table I and writes it as a specs TOML (-o).",
@@ -82,5 +83,7 @@ def register(sub: Any) -> None:
                    help="max normalised-time distance of matched transitions (default 0.1; 0 = counts only)")
     p.add_argument("--min-events", type=float, default=1.0, help="least mean transitions per demo (default 1)")
     p.add_argument("--max-events", type=float, default=12.0, help="most mean transitions per demo (default 12)")
+    p.add_argument("--no-chance", action="store_true",
+                   help="do not correct the pair ratios for chance matches (default: corrected, 0 = chance)")
     p.add_argument("-o", "--output", metavar="TOML", help="write the tuned specs there")
     p.set_defaults(func=run)
