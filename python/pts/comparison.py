@@ -61,7 +61,7 @@ def compare_recordings(
     default_c = 1.0 / max(float(np.linalg.norm(ref_x, axis=0).sum()), np.finfo(float).tiny)
     ce = default_c if c_e is None else float(c_e)
     ct = default_c if c_t is None else float(c_t)
-    common = lcs(e_r.codes, e_c.codes)
+    common = np.asarray(lcs(e_r.codes, e_c.codes), dtype=np.int64)  # codes in, codes out
     return Comparison(
         reference=e_r, current=e_c, lcs=render(common, e_r.symbols), lcs_len=len(common),
         pts=similarity_pts(e_r.codes, e_c.codes) if len(e_r) else 0.0,

@@ -278,6 +278,6 @@ def combine(recordings: Sequence[Recording], rate_hz: float) -> Recording:
     parts = [r.resample(rate_hz, start_s=t0, stop_s=t1) for r in recordings]
     n = min(len(p) for p in parts)  # equal up to float rounding of the grid ends
     return Recording(
-        np.column_stack([p.data[:n] for p in parts]), rate_hz=float(rate_hz), time=parts[0].time[:n],
+        np.column_stack([p.data[:n] for p in parts]), rate_hz=float(rate_hz), time=parts[0].times[:n],
         channel_names=tuple(names), units=tuple(u for p in parts for u in p.units),
     )

@@ -10,6 +10,7 @@ from __future__ import annotations
 import zipfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -67,7 +68,7 @@ def read(
 
 def write(rec: Recording, path: str | Path) -> None:
     """Write ``rec`` as an uncompressed NPZ file (fast to read; floats exact)."""
-    arrays: dict[str, np.ndarray] = dict(
+    arrays: dict[str, Any] = dict(
         data=rec.data, channel_names=np.array(rec.channel_names, dtype=str),
         units=np.array(rec.units, dtype=str),
     )

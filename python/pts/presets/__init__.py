@@ -10,7 +10,7 @@ rows into :class:`pts.SensorSpec` lists (reading it does not import the simulato
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from ..sim import presets as _sim_presets
 from ..spec import SensorSpec
@@ -67,7 +67,7 @@ def get(name: str) -> list[SensorSpec]:
     return table_i(task, robot)
 
 
-def format_table(specs: Sequence[SensorSpec], extra: dict[str, Sequence[str]] | None = None) -> str:
+def format_table(specs: Sequence[SensorSpec], extra: Mapping[str, Sequence[str]] | None = None) -> str:
     """``specs`` as a plain-text table in the form of paper Table I (symbol, name, channel,
     n_r, n_c), with optional ``extra`` columns (header → one cell per spec)."""
     extra = extra or {}
