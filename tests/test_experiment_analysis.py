@@ -136,3 +136,12 @@ def test_unique_drops_repeated_recordings() -> None:
     a, b = np.zeros((3, 2)), np.ones((3, 2))
     out = unique([a, b, a.copy(), b])
     assert len(out) == 2 and out[0] is a and out[1] is b
+
+
+def test_shaping_usage_finds_the_sub_goal_terms() -> None:
+    runs = {"PTS": [{"successes": [True, False], "rewards": [[0.0, 1.2], [0.3, -1.0]]}]}
+    u = analysis.shaping_usage(runs)["PTS"]
+    assert u == {"transitions": 4, "nonzero_f": 2, "nonzero_f_on_final_success": 1,
+                 "mean_f_on_final_success": pytest.approx(0.2)}
+    md = report.shaping_markdown({"PTS": u, "none": u})
+    assert "| PTS | 4 | 2 | 1 | 0.200 |" in md and "None" not in md

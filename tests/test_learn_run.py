@@ -125,3 +125,12 @@ def test_learn_needs_discrete_spaces() -> None:
 
     with pytest.raises(TypeError, match="Discrete"):
         learn(Box())
+
+
+def test_run_records_states_and_rewards_per_episode() -> None:
+    res = learn(ChainEnv(n=4, horizon=3), seed=1)
+    assert len(res.states) == len(res.rewards) == res.episodes
+    assert all(len(s) == 4 and len(r) == 3 for s, r in zip(res.states, res.rewards))
+    assert [sum(r) for r in res.rewards] == res.returns
+    d = res.to_dict()
+    assert d["states"] == res.states and d["rewards"] == res.rewards

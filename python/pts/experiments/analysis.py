@@ -101,3 +101,31 @@ def smooth(x: Sequence[float], window: int = 3) -> np.ndarray:
     n = np.arange(1, a.size + 1)
     lo = np.maximum(n - window, 0)
     return (c[n] - c[lo]) / (n - lo)
+
+
+def shaping_usage(runs: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, Any]]:
+    """Where the sub-goal terms f (eq. 7) entered the rewards: f = r − eq. (5)'s task reward.
+
+    Per reward kind: transitions, how many had f ≠ 0, how many of those were the last transition
+    of a successful episode (the only place eq. 6 keeps f when eq. 7 zeroes f out of s_s and every
+    intermediate state is s_s or leads straight to the end), and the mean f there.
+    """
+    out = {}
+    for kind, rs in runs.items():
+        n = nonzero = on_success = 0
+        f_success: list[float] = []
+        for r in rs:
+            for rewards, ok in zip(r.get("rewards", []), r["successes"]):
+                last = len(rewards) - 1
+                for k, rew in enumerate(rewards):
+                    task = (1.0 if ok else -1.0) if k == last else 0.0
+                    f = rew - task
+                    n += 1
+                    if abs(f) > 1e-12:
+                        nonzero += 1
+                        on_success += int(k == last and ok)
+                    if k == last and ok:
+                        f_success.append(f)
+        out[kind] = {"transitions": n, "nonzero_f": nonzero, "nonzero_f_on_final_success": on_success,
+                     "mean_f_on_final_success": float(np.mean(f_success)) if f_success else None}
+    return out

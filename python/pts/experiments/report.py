@@ -49,6 +49,17 @@ def fig12a_markdown(rob: dict[str, Any]) -> str:
     return head + "".join(rows)
 
 
+def shaping_markdown(usage: dict[str, Any]) -> str:
+    """How many transitions had a non-zero sub-goal term f, and where."""
+    head = ("| sub-goal reward | transitions | f ≠ 0 | of which on the last transition of a success "
+            "| mean f there |\n|---|---|---|---|---|\n")
+    return head + "".join(
+        f"| {paper.LABELS.get(k, k)} | {u['transitions']} | {u['nonzero_f']} | {u['nonzero_f_on_final_success']} "
+        f"| {_f(u['mean_f_on_final_success'], 3)} |\n"
+        for k, u in usage.items() if k != "none"
+    )
+
+
 def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
     """table_iii.csv/.md, table_iv.csv/.md, fig12a.csv/.md in ``out``."""
     with (out / "table_iii.csv").open("w", newline="") as fh:
@@ -119,6 +130,7 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
     ]
     notes = disagreements(rows, rob, t4)
     lines += [f"- {n}" for n in notes] or ["- Nowhere measured here."]
+    lines += ["", "## Where the sub-goal rewards entered", "", shaping_markdown(results["shaping_usage"])]
     lines += ["", "## Time", "", "| part | s |", "|---|---|"]
     lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
     lines += ["", "## Reference PTS", "", f"`{d['pts'][d['reference']]}` ({d['pts_lengths'][d['reference']]} symbols); "

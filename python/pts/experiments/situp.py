@@ -27,6 +27,10 @@ from .runs import Job, execute, run_seed
 from .store import RunStore, params_key
 
 
+#: Bumped when a run file's content changes, so that old run files are not resumed.
+RESULTS_FORMAT = 2
+
+
 @dataclass(frozen=True)
 class SitUpParams:
     """The experiment's parameters (all of them go into results.json and the resume key)."""
@@ -88,7 +92,7 @@ def run_situp(
     demo = demonstration_phase(p.n_demos, p.seed)
     progress(f"  reference i^r = {demo.reference}, PTS lengths {[len(e) for e in demo.encodings]}, "
              f"c^E = {demo.c_e:.3g}, c^T = {demo.c_t:.3g}")
-    key = params_key({"params": p.to_dict(), "version": __version__, "demo": demo.summary() | {"seconds": None}})
+    key = params_key({"format": RESULTS_FORMAT, "params": p.to_dict(), "version": __version__, "demo": demo.summary() | {"seconds": None}})
     store = RunStore(out)
     done: dict[tuple[str, int], dict[str, Any]] = {}
     jobs = []
@@ -129,6 +133,7 @@ def _finish(
     rows = analysis.table_iii(runs, p.run.max_episodes)
     rob = analysis.robustness(demo, ss)
     t4 = analysis.table_iv(demo, rob["ss_lengths"])
+    usage = analysis.shaping_usage(runs)
     t_analysis = time.perf_counter() - t0
     sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
     figs: list[str] = []
@@ -145,7 +150,7 @@ def _finish(
         "version": __version__, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
         "demonstrations": demo.summary(),
-        "table_iii": rows, "fig12a": rob, "table_iv": t4,
+        "table_iii": rows, "fig12a": rob, "table_iv": t4, "shaping_usage": usage,
         "runs": {r: rs for r, rs in runs.items()},
         "timing": {
             "wall_s": time.perf_counter() - t_start,

@@ -43,6 +43,8 @@ class RunResult:
         returns: each episode's total reward, (episodes,).
         successes: each episode's success.
         actions: each episode's actions.
+        states: each episode's states s_0 … s_T.
+        rewards: each episode's per-transition rewards (eq. 5 or 6).
         q: the final Q table (n_states × n_actions).
         seconds: summed wall time per part ("env", "subgoal", "learn").
         kept: the episodes kept by ``keep`` (with recordings).
@@ -53,6 +55,8 @@ class RunResult:
     returns: list[float]
     successes: list[bool]
     actions: list[list[int]]
+    states: list[list[int]]
+    rewards: list[list[float]]
     q: np.ndarray
     seconds: dict[str, float]
     kept: list[Episode] = field(default_factory=list)
@@ -67,7 +71,8 @@ class RunResult:
         return {
             "converged": self.converged, "speed": self.speed, "episodes": self.episodes,
             "returns": [float(r) for r in self.returns], "successes": [bool(s) for s in self.successes],
-            "actions": self.actions, "q": self.q.tolist(), "seconds": dict(self.seconds),
+            "actions": self.actions, "states": self.states, "rewards": self.rewards,
+            "q": self.q.tolist(), "seconds": dict(self.seconds),
         }
 
 
@@ -98,6 +103,8 @@ def learn(
     returns: list[float] = []
     successes: list[bool] = []
     actions: list[list[int]] = []
+    states: list[list[int]] = []
+    rewards: list[list[float]] = []
     seconds = {"env": 0.0, "subgoal": 0.0, "learn": 0.0}
     kept: list[Episode] = []
     streak, speed = 0, None
@@ -107,6 +114,8 @@ def learn(
         returns.append(ep.total_reward)
         successes.append(ep.success)
         actions.append(ep.actions)
+        states.append(ep.states)
+        rewards.append([float(r) for r in ep.rewards])
         for k, v in ep.seconds.items():
             seconds[k] += v
         if keep is not None and keep(i, ep):
@@ -115,4 +124,4 @@ def learn(
         if streak >= rc.n_consecutive:
             speed = i + 1
             break
-    return RunResult(speed is not None, speed, returns, successes, actions, agent.q.copy(), seconds, kept)
+    return RunResult(speed is not None, speed, returns, successes, actions, states, rewards, agent.q.copy(), seconds, kept)
