@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 from .encoding import Encoding, encode
@@ -43,14 +44,30 @@ def encode_many(
     specs: Sequence[SensorSpec],
     *,
     progress: Callable[[int, int], None] | None = None,
+    workers: int = 1,
 ) -> list[Encoding]:
-    """:func:`pts.encode` of each recording; ``progress(i, n)`` after each."""
-    out = []
-    for i, r in enumerate(recordings, start=1):
-        out.append(encode(r, specs))
-        if progress is not None:
-            progress(i, len(recordings))
-    return out
+    """:func:`pts.encode` of each recording, in order; ``progress(i, n)`` after each.
+
+    ``workers > 1`` encodes that many recordings at once on threads (the Rust core releases
+    the GIL, so this scales with cores).
+    """
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    n = len(recordings)
+    if workers == 1 or n < 2:
+        out = []
+        for i, r in enumerate(recordings, start=1):
+            out.append(encode(r, specs))
+            if progress is not None:
+                progress(i, n)
+        return out
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        results = []
+        for i, enc in enumerate(pool.map(lambda r: encode(r, specs), recordings), start=1):
+            results.append(enc)
+            if progress is not None:
+                progress(i, n)
+        return results
 
 
 def summary(enc: Encoding, rec: Recording, label: str = "") -> dict[str, Any]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, TextIO
@@ -62,6 +63,8 @@ def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None
     p.add_argument("--time-column", metavar="NAME", help="name of the time column (default: time, t or timestamp)")
     p.add_argument("--input-rate", type=float, metavar="HZ",
                    help="sampling rate of files that have no time column")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
+                   help="encode N trials at once on threads (default: all cores)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -97,6 +100,16 @@ def load_trials(paths: Sequence[str], args: argparse.Namespace, *, progress: boo
         return common_clock(recs, args.rate)
     except ValueError as e:
         raise ValueError(str(e).replace("trial ", "file #")) from None
+
+
+def encode_all(recs: Sequence[Recording], specs: Sequence[SensorSpec], paths: Sequence[str],
+               args: argparse.Namespace) -> list[Any]:
+    """:func:`pts.batch.encode_many` with ``--jobs`` threads and progress on stderr."""
+    from ..batch import encode_many
+
+    show = Progress(len(recs), not args.quiet)
+    return encode_many(recs, specs, progress=lambda i, n: show(i, n, f"encode {paths[i - 1]}"),
+                       workers=max(1, args.jobs))
 
 
 def choose_specs(args: argparse.Namespace, first: Recording) -> list[SensorSpec]:

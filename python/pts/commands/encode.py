@@ -9,17 +9,18 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, Progress, add_input_options, choose_specs, data_errors, load_trials, write_output
+from ._common import (
+    EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, encode_all, load_trials, write_output,
+)
 
 
 def encode_files(paths: Sequence[str], args: argparse.Namespace) -> dict[str, Any]:
     """The Python side of ``pts encode``: specs used and one :func:`pts.batch.summary` per file."""
-    from ..batch import encode_many, summary
+    from ..batch import summary
 
     recs = load_trials(paths, args)
     specs = choose_specs(args, recs[0])
-    progress = Progress(len(recs), not args.quiet)
-    encs = encode_many(recs, specs, progress=lambda i, n: progress(i, n, f"encode {paths[i - 1]}"))
+    encs = encode_all(recs, specs, paths, args)
     return {
         "specs": [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c} for s in specs],
         "trials": [summary(e, r, p) for e, r, p in zip(encs, recs, paths)],

@@ -5,19 +5,17 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, Progress, add_input_options, choose_specs, data_errors, load_trials
+from ._common import EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, encode_all, load_trials
 
 
 @data_errors("plot-matrix")
 def run(args: argparse.Namespace) -> int:
-    from ..batch import encode_many
     from ..plot import plot_similarity_matrix
     from ..ranking import choose_reference, similarity_matrix
 
     recs = load_trials(args.files, args)
     specs = choose_specs(args, recs[0])
-    progress = Progress(len(recs), not args.quiet)
-    encs = encode_many(recs, specs, progress=lambda i, n: progress(i, n, f"encode {args.files[i - 1]}"))
+    encs = encode_all(recs, specs, args.files, args)
     m = similarity_matrix(encs)
     ref = choose_reference(encs).index if len(encs) > 0 else None
     plot_similarity_matrix(m, args.files, reference=ref, path=args.output)

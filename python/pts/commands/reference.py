@@ -7,7 +7,9 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, Progress, add_input_options, choose_specs, data_errors, load_trials, write_output
+from ._common import (
+    EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, encode_all, load_trials, write_output,
+)
 
 
 def format_reference(paths: Sequence[str], encs: Sequence[Any], choice: Any) -> str:
@@ -28,13 +30,11 @@ def format_reference(paths: Sequence[str], encs: Sequence[Any], choice: Any) -> 
 
 @data_errors("reference")
 def run(args: argparse.Namespace) -> int:
-    from ..batch import encode_many
     from ..ranking import choose_reference
 
     recs = load_trials(args.files, args)
     specs = choose_specs(args, recs[0])
-    progress = Progress(len(recs), not args.quiet)
-    encs = encode_many(recs, specs, progress=lambda i, n: progress(i, n, f"encode {args.files[i - 1]}"))
+    encs = encode_all(recs, specs, args.files, args)
     choice = choose_reference(encs)
     if args.json:
         text = json.dumps({

@@ -1,0 +1,57 @@
+"""pts.batch: one clock for many trials, encoding them (also on threads), and their summaries."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import pts
+from pts.batch import common_clock, encode_many, summary
+from pts.demo import example_recordings, example_specs
+from pts.recording import Recording
+
+
+def _trials(n: int = 5) -> list[Recording]:
+    return [Recording(example_recordings(s)[s % 2], rate_hz=200.0, channel_names=tuple("ABCD")) for s in range(n)]
+
+
+def _specs() -> list[pts.SensorSpec]:
+    return [pts.SensorSpec(s.symbol, 10, 10, channel=s.symbol) for s in example_specs()]
+
+
+def test_threads_give_the_same_encodings_in_order() -> None:
+    recs, specs = _trials(), _specs()
+    seen: list[tuple[int, int]] = []
+    one = encode_many(recs, specs)
+    many = encode_many(recs, specs, workers=3, progress=lambda i, n: seen.append((i, n)))
+    assert [e.string for e in one] == [e.string for e in many] == [pts.encode(r, specs).string for r in recs]
+    for a, b in zip(one, many):
+        np.testing.assert_array_equal(a.scores, b.scores)
+    assert seen == [(i, 5) for i in range(1, 6)]
+    with pytest.raises(ValueError, match="workers must be >= 1"):
+        encode_many(recs, specs, workers=0)
+
+
+def test_common_clock() -> None:
+    recs = _trials(2)
+    assert common_clock(recs) == recs
+    slow = Recording(np.zeros((50, 4)), rate_hz=100.0, channel_names=tuple("ABCD"))
+    with pytest.raises(ValueError, match=r"different rates \(100 to 200 Hz\)"):
+        common_clock([recs[0], slow])
+    both = common_clock([recs[0], slow], rate_hz=100.0)
+    assert [r.rate_hz for r in both] == [100.0, 100.0] and len(both[0]) == 200
+    uneven = Recording(np.zeros((4, 1)), time=[0.0, 0.1, 0.3, 0.4])
+    with pytest.raises(ValueError, match="trial 1: time stamps are not evenly spaced"):
+        common_clock([recs[0], uneven])
+    stamped = Recording(np.zeros((4, 1)), time=[1.0, 1.005, 1.01, 1.015])  # 200 Hz by its stamps
+    assert common_clock([recs[0], stamped])[1] is stamped
+
+
+def test_summary_lists_every_event_with_its_time() -> None:
+    rec = Recording(example_recordings(0)[0], time=2.0 + np.arange(400) / 200.0, channel_names=tuple("ABCD"))
+    enc = pts.encode(rec, _specs())
+    s = summary(enc, rec, "t.csv")
+    assert s["trial"] == "t.csv" and s["pts"] == enc.string and s["n_events"] == len(enc) > 0
+    assert s["rate_hz"] == pytest.approx(200.0) and s["duration_s"] == pytest.approx(399 / 200)
+    assert [e["symbol"] for e in s["events"]] == list(enc.string)
+    np.testing.assert_allclose([e["time_s"] for e in s["events"]], 2.0 + enc.event_times / 200.0)
