@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import itertools
 import time
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -27,6 +28,12 @@ def physics_speed(scene: Scene, seconds: float = 2.0) -> float:
     for _ in range(n):
         mujoco.mj_step(m, d)
     return n / (time.perf_counter() - t)
+
+
+def _timed(fn: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
 
 
 def hip_sweep(limits: tuple[float, ...] = (14, 15, 16, 16.5, 17, 18, 20, 25), seeds: int = 10) -> list[str]:
@@ -72,22 +79,22 @@ def main(seeds: int = 20, demos: int = 10, sweep: bool = False) -> str:
     scene = Scene()
     t_build = time.perf_counter() - t0
     task = SitUpTask(scene)
-    out.append("## Speed\n")
-    sps = physics_speed(scene)
-    t = time.perf_counter()
-    for k in range(10):
-        run_episode(task, (1, 1), k)
-    t_ep = (time.perf_counter() - t) / 10
-    t = time.perf_counter()
-    ts = [demonstrate_one(scene, k) for k in range(demos)]
-    t_ts = (time.perf_counter() - t) / demos
+    out.append("## Speed (best of 5 repeats: the machine may be shared)\n")
+    sps = max(physics_speed(scene, 1.0) for _ in range(5))
+    t_ep = min(_timed(lambda k=k: run_episode(task, (1, 1), k)) for k in range(5))
+    ts, t_ts_all = [], []
+    for k in range(demos):
+        t = time.perf_counter()
+        ts.append(demonstrate_one(scene, k))
+        t_ts_all.append(time.perf_counter() - t)
+    t_ts = min(t_ts_all)
     ts_sim = float(np.mean([d.times[-1] for d in ts]))
     out += [
         "| quantity | value |", "|---|---|",
         f"| physics, `mj_step` on the bed (steps/s) | {sps:,.0f} |",
         f"| real-time factor at dt = 1 ms | {sps / 1000:.1f}x |",
         f"| one 1.2 s SS episode with 200 Hz logging (wall s) | {t_ep:.3f} |",
-        f"| one TS demonstration, mean {ts_sim:.2f} s simulated (wall s) | {t_ts:.3f} |",
+        f"| one TS demonstration (mean {ts_sim:.2f} s simulated; fastest, wall s) | {t_ts:.3f} |",
         f"| building the scene (fit + compile + settle, wall s) | {t_build:.2f} |",
         "",
     ]
@@ -106,13 +113,14 @@ def main(seeds: int = 20, demos: int = 10, sweep: bool = False) -> str:
     out += ["| seed | TS sits | TS duration (s) | pulls | peak l_arm_ft_force_x (N) | peak hip speed (deg/s) "
             "| replay sitting at 1.2 s | replay sitting at end (+0.5 s) | replay squeezed to 1.0 s sitting |",
             "|---|---|---|---|---|---|---|---|---|"]
-    rp_own, rp_end, rp_fast = [], [], []
+    rp_own, rp_end, rp_fast, rp_lean = [], [], [], []
     for k, d in enumerate(ts):
         r1 = replay(scene, d, k)
         r2 = replay(scene, d, k, duration_s=1.0)
         lo, hi = scene.config.upright_min_deg, scene.config.upright_max_deg
         at12 = lo <= r1.meta["lean_at_1_2_s"] <= hi
         rp_own.append(at12)
+        rp_lean.append(r1.meta["lean_at_1_2_s"])
         rp_end.append(r1.success)
         rp_fast.append(r2.success)
         hipv = np.abs(np.gradient(d.channel("l_hip_pitch_enc"), d.times)).max()
@@ -125,7 +133,8 @@ def main(seeds: int = 20, demos: int = 10, sweep: bool = False) -> str:
     out += [
         "",
         f"TS success {np.mean([d.success for d in ts]):.2f}; replays sitting at t_e = 1.2 s: {np.mean(rp_own):.2f}, "
-        f"at their own end: {np.mean(rp_end):.2f}, squeezed to 1.0 s: {np.mean(rp_fast):.2f}.",
+        f"at their own end: {np.mean(rp_end):.2f}, squeezed to 1.0 s: {np.mean(rp_fast):.2f}; "
+        f"replay lean at 1.2 s: {min(rp_lean):.0f} ... {max(rp_lean):.0f} deg.",
         f"SS {{a1, a1}} for comparison: 1.20 s, peak l_arm_ft_force_x {ss_fx:.1f} N, peak hip speed {ss_hv:.0f} deg/s.",
         "",
     ]

@@ -57,6 +57,19 @@ class MinJerk:
         return q, v, a
 
 
+    def sample(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity, acceleration at the times ``ts`` (s, shape (k,)), each (k, n).
+
+        One vectorised evaluation for a block of servo steps (cheaper than k calls).
+        """
+        t = np.clip(np.asarray(ts, dtype=float), 0.0, self.duration)[:, None]
+        c = self.coef
+        q = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
+        v = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
+        a = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
+        return q, v, a
+
+
 def move_duration(delta: np.ndarray, max_velocity: float, min_duration: float) -> float:
     """Duration (s) of a synchronised minimum-jerk move of ``delta`` (rad) at peak ``max_velocity`` (rad/s)."""
     if not max_velocity > 0:

@@ -64,7 +64,7 @@ class SitUpEnv(gym.Env[np.int64, np.int64]):
             raise TypeError(f"seed must be an int or None, got {type(seed).__name__} {seed!r}")
         if seed is not None and seed < 0:
             raise ValueError(f"seed must be >= 0, got {seed}")
-        super().reset(seed=seed)
+        super().reset(seed=None if seed is None else int(seed))
         obs = self.task.begin(self.np_random)
         self._started = True
         return np.int64(obs), self._info()

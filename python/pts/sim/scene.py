@@ -201,10 +201,14 @@ class Scene:
         m, d = self.model, self.data
         n_samples = int(round(duration * sensors.RATE_HZ))
         warn = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+        offsets = np.arange(STEPS_PER_SAMPLE) * m.opt.timestep
         for _ in range(n_samples):
-            for _ in range(STEPS_PER_SAMPLE):
-                if self.traj is not None:
-                    self.ref, self._ref_v, self._ref_a = self.traj(d.time - self.traj_t0)
+            refs = None
+            if self.traj is not None:  # the block's servo references in one evaluation
+                refs, vs, accs = self.traj.sample(d.time - self.traj_t0 + offsets)
+            for i in range(STEPS_PER_SAMPLE):
+                if refs is not None:
+                    self.ref, self._ref_v, self._ref_a = refs[i], vs[i], accs[i]
                 d.ctrl[:] = self.ref
                 if before_step is not None:
                     before_step(d)

@@ -124,6 +124,13 @@ class Recorder:
         return row
 
     @property
+    def last(self) -> np.ndarray:
+        """The latest sample (a view), shape (n_channels,)."""
+        if self.n == 0:
+            raise RuntimeError("no sample recorded yet")
+        return self._buf[self.n - 1]
+
+    @property
     def values(self) -> np.ndarray:
         """The samples so far, float64 (n_samples, n_channels) (a copy)."""
         return self._buf[: self.n].copy()

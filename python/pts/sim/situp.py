@@ -129,7 +129,7 @@ class SitUpTask:
         """s = (head roll, pitch, yaw, l/r shoulder pitch, l/r hip pitch) in deg from the last sample, (7,)."""
         if self.recorder is None or self.recorder.n == 0:
             raise RuntimeError("no sample yet: call begin() first")
-        return self.recorder._buf[self.recorder.n - 1, self._col].copy()
+        return self.recorder.last[self._col]
 
     def state(self) -> int:
         """Index of the nearest reference vector (eq. 12)."""
