@@ -6,6 +6,7 @@ wall-clock on the calling machine, one core.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import time
 from collections.abc import Callable
@@ -81,7 +82,7 @@ def main(seeds: int = 20, demos: int = 10, sweep: bool = False) -> str:
     task = SitUpTask(scene)
     out.append("## Speed (best of 5 repeats: the machine may be shared)\n")
     sps = max(physics_speed(scene, 1.0) for _ in range(5))
-    t_ep = min(_timed(lambda k=k: run_episode(task, (1, 1), k)) for k in range(5))
+    t_ep = min(_timed(functools.partial(run_episode, task, (1, 1), k)) for k in range(5))
     ts, t_ts_all = [], []
     for k in range(demos):
         t = time.perf_counter()
