@@ -10,7 +10,7 @@ import pytest
 
 import pts
 from pts.experiments import analysis, paper, report
-from pts.experiments.demonstration import from_recordings
+from pts.experiments.demonstration import DemoPhase, from_recordings
 from pts.experiments.situp import unique
 from pts.experiments.store import RunStore, params_key
 
@@ -51,7 +51,7 @@ def test_smooth_is_a_trailing_three_episode_mean() -> None:
     assert analysis.mean_convergence([_run(None)]) is None
 
 
-def _phase() -> object:
+def _phase() -> DemoPhase:
     demos = [_motion(150 + 7 * j, 3 * j, 1.0 + 0.1 * j, j) for j in range(6)]  # odd count of others: exact median
     return from_recordings(demos, SPECS)
 
@@ -63,7 +63,8 @@ def test_demo_phase_selects_the_reference_by_eq_1_and_calibrates() -> None:
     ref = ph.demos[ph.reference]
     g = [pts.similarity_ed(ref, d, c_e=ph.c_e) for j, d in enumerate(ph.demos) if j != ph.reference]
     assert np.median(g) == pytest.approx(0.5)
-    assert ph.subgoal("none") is None and ph.subgoal("PTS").name == "PTS"
+    sg = ph.subgoal("PTS")
+    assert ph.subgoal("none") is None and sg is not None and sg.name == "PTS"
     with pytest.raises(ValueError, match="reward"):
         ph.subgoal("XX")
     with pytest.raises(ValueError, match="samples, 2"):

@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 
-class ChainEnv(gym.Env[int, int]):
+class ChainEnv(gym.Env[Any, Any]):
     """A walk on states 0 … n−1 for ``horizon`` steps: action 0 left, 1 right, 2 stay.
 
     Success: being on the last state when the episode ends. ``info["recording"]`` is the
@@ -52,7 +52,7 @@ class ChainEnv(gym.Env[int, int]):
         return self._t * self.n + self._pos if self.timed else self._pos
 
 
-class FixedOutcomeEnv(gym.Env[int, int]):
+class FixedOutcomeEnv(gym.Env[Any, Any]):
     """One-step episodes whose success is fixed by a list (cycled): for run bookkeeping tests."""
 
     def __init__(self, outcomes: list[bool]) -> None:

@@ -35,6 +35,7 @@ def test_episode_ends_are_the_sample_counts_when_each_state_was_reached() -> Non
     assert ep.states == [0, 1, 2, 3] and ep.actions == [1, 1, 1]
     assert ep.ends == [1, 5, 9, 13]
     assert sg.calls == [[5, 9, 13]]  # one offline call, at the end; g(s_0) is not computed
+    assert ep.g is not None
     np.testing.assert_allclose(ep.g[1:], [0.1, 0.2, 0.3])
     assert not ep.success
     # f from the start = 0, then g(s2) − g(s1) = 0.1, and the failure is −1 (eq. 6).
@@ -117,7 +118,7 @@ def test_keep_selects_episodes_with_their_recordings() -> None:
 
 def test_learn_needs_discrete_spaces() -> None:
     class Box(FixedOutcomeEnv):
-        observation_space = gym.spaces.Box(0, 1, (1,))
+        observation_space = gym.spaces.Box(0, 1, (1,))  # type: ignore[assignment]
 
         def __init__(self) -> None:
             super().__init__([True])

@@ -89,7 +89,9 @@ def run_episode(
     """
     t0 = time.perf_counter()
     obs, info = env.reset(seed=seed)
-    states, actions, ends = [int(obs)], [], [samples_so_far(info) if subgoal is not None else 0]
+    states: list[int] = [int(obs)]
+    actions: list[int] = []
+    ends = [samples_so_far(info) if subgoal is not None else 0]
     t_env = time.perf_counter() - t0
     done = False
     while not done:
@@ -112,7 +114,7 @@ def run_episode(
     if subgoal is not None:
         s_s = states[0] if start_state is None else int(start_state)
         g = np.full(len(states), np.nan)
-        need = [k for k in range(1, len(states))]  # g(s_0) of the start state is never read
+        need = list(range(1, len(states)))  # g(s_0) of the start state is never read
         g[need] = subgoal.values(info["recording"], [ends[k] for k in need], names)
         rewards = episode_rewards(states, success, g=g, start_state=s_s)
     else:
