@@ -146,3 +146,21 @@ def test_shaping_usage_finds_the_sub_goal_terms() -> None:
                  "mean_f_on_final_success": pytest.approx(0.2)}
     md = report.shaping_markdown({"PTS": u, "none": u})
     assert "| PTS | 4 | 2 | 1 | 0.200 |" in md and "None" not in md
+
+
+def test_shaping_note_says_when_sub_goals_only_rescaled_successes() -> None:
+    only = {"transitions": 4, "nonzero_f": 1, "nonzero_f_on_final_success": 1, "mean_f_on_final_success": 0.1}
+    assert "only rescale" in report.shaping_note({"PTS": only})
+    mixed = only | {"nonzero_f": 2}
+    assert "intermediate" in report.shaping_note({"PTS": mixed})
+    assert "No sub-goal term" in report.shaping_note({"PTS": only | {"nonzero_f": 0, "nonzero_f_on_final_success": 0}})
+
+
+def test_situp_specs_are_table_i_simulation_column() -> None:
+    from pts.experiments.demonstration import situp_specs
+
+    specs = situp_specs()
+    assert [s.symbol for s in specs] == list("012345678ab")
+    nrc = {s.symbol: (s.n_r, s.n_c) for s in specs}
+    assert nrc["3"] == (8, 6) and nrc["4"] == (10, 10) and nrc["6"] == (10, 10) and nrc["b"] == (16, 4)
+    assert specs[0].channel == "l_arm_ft_force_x" and specs[-1].channel == "head_gyro_y"

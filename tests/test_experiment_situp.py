@@ -93,3 +93,21 @@ def test_cli_rejects_bad_arguments(tmp_path: Path) -> None:
         main(["experiment", "situp", "--runs", "0", "--out", str(tmp_path)])
     with pytest.raises(SystemExit):
         main(["experiment"])  # the experiment name is required
+
+
+def test_an_interrupted_experiment_keeps_finished_runs_and_resumes(tmp_path: Path) -> None:
+    seen: list[str] = []
+
+    def stop_after_two(msg: str) -> None:
+        seen.append(msg)
+        if msg.startswith("[  2/4]"):
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_situp(tmp_path, TINY, workers=1, progress=stop_after_two)
+    assert len(list((tmp_path / "runs").glob("*.json"))) == 2
+    assert not (tmp_path / "results.json").exists()
+    msgs: list[str] = []
+    res = run_situp(tmp_path, TINY, workers=1, progress=msgs.append)
+    assert any("resuming: 2 of 4" in m for m in msgs)
+    assert all(len(v) == 1 for v in res["runs"].values())

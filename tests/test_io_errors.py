@@ -139,10 +139,13 @@ def test_unwritable_names(tmp_path: Path) -> None:
     bad = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=("a,b",))
     with pytest.raises(ValueError, match="cannot be written to CSV"):
         io.save(bad, tmp_path / "x.csv")
-    clash = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=("time",))
-    for suffix in (".csv", ".parquet"):
-        with pytest.raises(ValueError, match="clashes with the time column"):
-            io.save(clash, tmp_path / f"x{suffix}")
+    for name in ("time", "T", "timestamp"):
+        clash = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=(name,))
+        for suffix in (".csv", ".parquet"):
+            with pytest.raises(ValueError, match="clash with the time column"):
+                io.save(clash, tmp_path / f"x{suffix}")
+    quoted = io.load(_write(tmp_path, '"time","a"\n"0","1"\n"1",2\n'))
+    np.testing.assert_array_equal(quoted.data[:, 0], [1.0, 2.0])
 
 
 def test_bad_npz(tmp_path: Path) -> None:

@@ -95,3 +95,21 @@ def test_bad_demonstrate_arguments(scene):
         pts.sim.demonstrate("situp", n=0, scene=scene)
     with pytest.raises(TypeError, match="seed must be an int"):
         pts.sim.demonstrate("situp", n=1, seed=1.5, scene=scene)
+
+
+def test_a_weak_teacher_fails_within_the_time_limit():
+    weak = Scene(SitUpConfig.from_toml({"teacher": {"max_n": 20.0, "pull_peak_n": [1.0, 2.0], "max_s": 1.5}}))
+    d = demonstrate_one(weak, 0)
+    assert not d.success and d.times[-1] == pytest.approx(1.5)
+
+
+def test_replay_arguments(scene, demos):
+    with pytest.raises(ValueError, match="duration_s must be > 0"):
+        replay(scene, demos[0], 0, duration_s=0.0)
+    squeezed = replay(scene, demos[0], 0, duration_s=1.0, settle_s=0.2)
+    assert squeezed.times[-1] == pytest.approx(1.2) and squeezed.kind == "replay"
+
+
+def test_bad_config_table():
+    with pytest.raises(ValueError, match="unknown config table 'teachr'"):
+        SitUpConfig.from_toml({"teachr": {}})

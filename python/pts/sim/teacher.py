@@ -160,7 +160,7 @@ def demonstrate_one(
             teacher.update(t)
             scene.run(STEPS_PER_SAMPLE * scene.model.opt.timestep, rec, before_step=teacher.apply, on_sample=on_sample)
             lean.append(scene.torso_lean_deg())
-            if scene.data.time >= teacher.released_at + c["tail_s"] - 1e-9 or scene.data.time >= c["max_s"]:
+            if scene.data.time >= min(teacher.released_at + c["tail_s"], c["max_s"]) - 1e-9:
                 break
     except DivergedError:
         diverged = True
