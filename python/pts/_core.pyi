@@ -3,7 +3,23 @@
 import numpy as np
 from numpy.typing import NDArray
 
-__all__: list[str]
+__all__ = [
+    "rsst",
+    "find_transitions",
+    "encode",
+    "encode_prefixes",
+    "lcs_len",
+    "lcs",
+    "lcs_many",
+    "lcs_matrix",
+    "similarity_pts",
+    "select_reference",
+    "dtw",
+    "euclidean_sum",
+    "dtw_sum",
+    "__version__",
+]
+
 __version__: str
 
 def rsst(

@@ -112,6 +112,8 @@ def check_int(v: Any, name: str, minimum: int | None = None) -> int:
     v = int(v)
     if minimum is not None and v < minimum:
         raise ValueError(f"{name} must be >= {minimum}, got {v}")
+    if abs(v) >= 2**62:  # beyond any meaningful sample count; keeps the native conversion exact
+        raise ValueError(f"{name} is out of range (|{name}| < 2**62), got {v}")
     return v
 
 

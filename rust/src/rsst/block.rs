@@ -3,14 +3,22 @@
 //! The block `B_k` (n_r × n_c, `B_k[i][c] = x[k + c + i]`) is decomposed once, through the
 //! eigendecomposition of its Gram matrix `B·Bᵀ` (λ = σ², same vectors as the thin SVD to ~1e-12;
 //! signs never matter). Workspaces are allocated once per scan and reused for every block.
+//!
+//! Small blocks (n_r ≤ [`SMALL_LIMIT`], every size RSST is used at) go through
+//! [`SmallEigen`], which computes all eigenvalues but only the l leading vectors; larger ones
+//! through faer's full self-adjoint eigendecomposition.
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::{Mat, Par};
 
+use super::eigen::SmallEigen;
 use super::params::{LRule, RsstParams};
 use crate::error::{Error, Result};
+
+/// Largest n_r decomposed by [`SmallEigen`]; beyond it faer's blocked algorithms win.
+pub(crate) const SMALL_LIMIT: usize = 64;
 
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
@@ -37,13 +45,24 @@ pub(crate) struct BlockSolver {
     vals: Diag<f64>,
     sigma_all: Vec<f64>,
     buf: MemBuffer,
+    small: Option<SmallEigen>,
+    /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
+    hankel_gram: Vec<f64>,
+    last_k: Option<usize>,
 }
 
 impl BlockSolver {
     /// Allocates the workspace for n_r × n_c blocks.
     pub(crate) fn new(n_r: usize, n_c: usize) -> Self {
+        Self::with_solver(n_r, n_c, n_r <= SMALL_LIMIT)
+    }
+
+    /// A workspace that uses [`SmallEigen`] if `small`, else faer.
+    pub(crate) fn with_solver(n_r: usize, n_c: usize, small: bool) -> Self {
+        let small = small.then(|| SmallEigen::new(n_r));
+        let n_faer = if small.is_some() { 1 } else { n_r };
         let req = self_adjoint_evd_scratch::<f64>(
-            n_r,
+            n_faer,
             ComputeEigenvectors::Yes,
             Par::Seq,
             Default::default(),
@@ -51,31 +70,37 @@ impl BlockSolver {
         BlockSolver {
             n_r,
             n_c,
-            gram: Mat::zeros(n_r, n_r),
-            vecs: Mat::zeros(n_r, n_r),
-            vals: Diag::zeros(n_r),
+            gram: Mat::zeros(n_faer, n_faer),
+            vecs: Mat::zeros(n_faer, n_faer),
+            vals: Diag::zeros(n_faer),
             sigma_all: vec![0.0; n_r.min(n_c)],
             buf: MemBuffer::new(req),
+            small,
+            hankel_gram: vec![0.0; n_r * n_r],
+            last_k: None,
         }
     }
 
-    /// Decomposes the block starting at `x[k]` into `out` (reusing its allocations).
+    /// Decomposes the block starting at `x[k]` into `out` (reusing its allocations). `x` is
+    /// the series divided by `scale` (its largest magnitude, so that no Gram entry overflows or
+    /// underflows); the singular values are scaled back.
     pub(crate) fn decompose(
         &mut self,
         x: &[f64],
         k: usize,
+        scale: f64,
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        let (n_r, n_c) = (self.n_r, self.n_c);
-        let seg = &x[k..k + n_r + n_c - 1];
-        // Gram matrix of the Hankel block, lower triangle: G[i][j] = Σ_c x[k+i+c]·x[k+j+c].
+        if self.small.is_some() {
+            return self.decompose_small(x, k, scale, params, out);
+        }
+        self.update_gram(x, k);
+        let n_r = self.n_r;
+        // Gram matrix of the Hankel block: G[i][j] = Σ_c x[k+i+c]·x[k+j+c].
         for j in 0..n_r {
             for i in j..n_r {
-                let a = &seg[i..i + n_c];
-                let b = &seg[j..j + n_c];
-                let dot: f64 = a.iter().zip(b).map(|(p, q)| p * q).sum();
-                self.gram[(i, j)] = dot;
+                self.gram[(i, j)] = self.hankel_gram[i * n_r + j];
             }
         }
         let stack = MemStack::new(&mut self.buf);
@@ -93,7 +118,7 @@ impl BlockSolver {
         let vals = self.vals.column_vector();
         let rank = self.sigma_all.len();
         for (i, s) in self.sigma_all.iter_mut().enumerate() {
-            *s = vals[n_r - 1 - i].max(0.0).sqrt();
+            *s = vals[n_r - 1 - i].max(0.0).sqrt() * scale;
         }
         out.degenerate = self.sigma_all[0] < DEGENERATE_SIGMA;
         let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(rank);
@@ -107,6 +132,94 @@ impl BlockSolver {
         }
         Ok(())
     }
+}
+
+impl BlockSolver {
+    /// Brings `self.hankel_gram` to block `k` of `x`: when k follows the previous block,
+    /// the Hankel structure gives G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new
+    /// (n_r dots instead of n_r²/2); the entries are the same dot products either way.
+    fn update_gram(&mut self, x: &[f64], k: usize) {
+        let (n, n_c) = (self.n_r, self.n_c);
+        let g = &mut self.hankel_gram;
+        if self.last_k.is_some_and(|last| last + 1 == k) {
+            for i in 0..n - 1 {
+                for j in 0..n - 1 {
+                    g[i * n + j] = g[(i + 1) * n + j + 1];
+                }
+            }
+            let last = &x[k + n - 1..k + n - 1 + n_c];
+            for j in 0..n {
+                let v = dot(last, &x[k + j..k + j + n_c]);
+                g[(n - 1) * n + j] = v;
+                g[j * n + n - 1] = v;
+            }
+        } else {
+            for i in 0..n {
+                for j in 0..=i {
+                    let v = dot(&x[k + i..k + i + n_c], &x[k + j..k + j + n_c]);
+                    g[i * n + j] = v;
+                    g[j * n + i] = v;
+                }
+            }
+        }
+        self.last_k = Some(k);
+    }
+
+    fn decompose_small(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        self.update_gram(x, k);
+        let n_r = self.n_r;
+        let Some(eig) = self.small.as_mut() else {
+            return Err(Error::Numerical("small solver missing".into()));
+        };
+        eig.a.copy_from_slice(&self.hankel_gram);
+        if !eig.solve() {
+            return Err(Error::Numerical(
+                "tridiagonal QL did not converge on a Hankel block".into(),
+            ));
+        }
+        for (i, s) in self.sigma_all.iter_mut().enumerate() {
+            *s = eig.values[i].max(0.0).sqrt() * scale;
+        }
+        out.degenerate = self.sigma_all[0] < DEGENERATE_SIGMA;
+        let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(self.sigma_all.len());
+        out.l = l;
+        out.sigma.clear();
+        out.sigma.extend_from_slice(&self.sigma_all[..l]);
+        out.u.resize(l * n_r, 0.0);
+        if out.degenerate {
+            return Ok(()); // never read: a degenerate block scores 0
+        }
+        for i in 0..l {
+            let (done, rest) = out.u.split_at_mut(i * n_r);
+            eig.vector(i, done, &mut rest[..n_r]);
+        }
+        Ok(())
+    }
+}
+
+/// Dot product with four accumulators (a serial sum is latency-bound).
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let chunks = n / 4;
+    for c in 0..chunks {
+        for l in 0..4 {
+            acc[l] += a[4 * c + l] * b[4 * c + l];
+        }
+    }
+    let mut tail = 0.0;
+    for i in chunks * 4..n {
+        tail += a[i] * b[i];
+    }
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
 /// Number of leading vectors to keep for descending singular values `sigma` (len = rank ≥ 1).
@@ -174,6 +287,35 @@ mod tests {
     }
 
     #[test]
+    fn small_solver_agrees_with_faer() {
+        let x: Vec<f64> = (0..80)
+            .map(|i| ((i * 13 % 7) as f64).cos() + 0.03 * i as f64)
+            .collect();
+        for (n_r, n_c) in [(2, 1), (3, 5), (8, 4), (10, 10), (16, 4), (30, 30)] {
+            let mut p = RsstParams::new(n_r, n_c);
+            p.l_rule = LRule::Fixed(n_r.min(n_c).min(4));
+            let mut a = BlockSolver::with_solver(n_r, n_c, true);
+            let mut b = BlockSolver::with_solver(n_r, n_c, false);
+            let (mut fa, mut fb) = (BlockFeatures::default(), BlockFeatures::default());
+            for k in [0, 5, 17] {
+                a.decompose(&x, k, 1.0, &p, &mut fa).expect("small");
+                b.decompose(&x, k, 1.0, &p, &mut fb).expect("faer");
+                assert_eq!(fa.l, fb.l);
+                for i in 0..fa.l {
+                    assert!((fa.sigma[i] - fb.sigma[i]).abs() < 1e-9 * fb.sigma[0]);
+                    let dot: f64 = (0..n_r)
+                        .map(|r| fa.u[i * n_r + r] * fb.u[i * n_r + r])
+                        .sum();
+                    assert!(
+                        (dot.abs() - 1.0).abs() < 1e-8,
+                        "{n_r}x{n_c} k={k} i={i}: {dot}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn decomposition_reproduces_the_gram_matrix() {
         let x: Vec<f64> = (0..40)
             .map(|i| ((i * 7 % 11) as f64).sin() + 0.1 * i as f64)
@@ -182,7 +324,9 @@ mod tests {
         p.l_rule = LRule::Fixed(4);
         let mut solver = BlockSolver::new(5, 4);
         let mut f = BlockFeatures::default();
-        solver.decompose(&x, 3, &p, &mut f).expect("decomposes");
+        solver
+            .decompose(&x, 3, 1.0, &p, &mut f)
+            .expect("decomposes");
         assert_eq!(f.l, 4);
         // B·Bᵀ = Σ σ_i² u_i u_iᵀ (rank 4 ≤ n_r = 5).
         for i in 0..5 {

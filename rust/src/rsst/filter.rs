@@ -1,37 +1,71 @@
 //! The noise filter (paper eq. 16) and the normalisation that follow the preliminary score.
+//!
+//! Both work on ln x̃ = ln x̂ + e_μ·ln|Δμ| + e_σ·ln|Δs|: the factor |Δμ|^e_μ·|Δs|^e_σ of a large
+//! signal or a large exponent overflows f64 (1e155² already does), while its logarithm does
+//! not, and global or local normalisation only needs differences of logarithms.
 
 use super::params::{NoiseFilter, Normalize, RsstParams, Spread};
 
-/// Mean and spread (ddof 0) of a window.
-fn mean_spread(w: &[f64], spread: Spread) -> (f64, f64) {
-    let n = w.len() as f64;
-    let mean = w.iter().sum::<f64>() / n;
-    let var = w.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
-    match spread {
-        Spread::Std => (mean, var.sqrt()),
-        Spread::Var => (mean, var),
+/// ln|μ_f − μ_p| and ln|s_f − s_p| of two windows, computed on the windows divided by their
+/// largest magnitude so that no square overflows (−inf where the difference is 0).
+fn log_contrast(past: &[f64], future: &[f64], spread: Spread) -> (f64, f64) {
+    let scale = past
+        .iter()
+        .chain(future)
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    if scale == 0.0 {
+        return (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    }
+    let stats = |w: &[f64]| {
+        let n = w.len() as f64;
+        let mean = w.iter().map(|v| v / scale).sum::<f64>() / n;
+        let var = w.iter().map(|v| (v / scale - mean).powi(2)).sum::<f64>() / n;
+        (mean, var)
+    };
+    let (mp, vp) = stats(past);
+    let (mf, vf) = stats(future);
+    let ln_scale = scale.ln();
+    let ln_dmu = (mf - mp).abs().ln() + ln_scale;
+    let ln_ds = match spread {
+        Spread::Std => (vf.sqrt() - vp.sqrt()).abs().ln() + ln_scale,
+        Spread::Var => (vf - vp).abs().ln() + 2.0 * ln_scale,
+    };
+    (ln_dmu, ln_ds)
+}
+
+/// `e·ln v`, with the convention v^0 = 1 (also for v = 0).
+fn pow_log(e: f64, ln_v: f64) -> f64 {
+    if e == 0.0 {
+        0.0
+    } else {
+        e * ln_v
     }
 }
 
-/// `|μ_f − μ_p|^e_μ · |s_f − s_p|^e_σ` for a past and a future window (0^0 = 1).
-fn contrast(past: &[f64], future: &[f64], p: &RsstParams) -> f64 {
-    let (mp, sp) = mean_spread(past, p.spread);
-    let (mf, sf) = mean_spread(future, p.spread);
-    (mf - mp).abs().powf(p.e_mu) * (sf - sp).abs().powf(p.e_sigma)
-}
-
-/// Applies the noise filter to the preliminary score `xhat` (len N) of input `x` (len N).
-pub(crate) fn noise_filter(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> {
+/// ln x̃ for every t: the noise filter applied to the preliminary score `xhat` (len N) of
+/// input `x` (len N); −inf where x̃ = 0.
+pub(crate) fn log_filtered(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> {
     let n = xhat.len();
-    let mut out = vec![0.0; n];
+    let mut out = vec![f64::NEG_INFINITY; n];
+    let mut put = |t: usize, past: &[f64], future: &[f64]| {
+        let (ln_dmu, ln_ds) = log_contrast(past, future, p.spread);
+        let v = xhat[t].ln() + pow_log(p.e_mu, ln_dmu) + pow_log(p.e_sigma, ln_ds);
+        out[t] = if v.is_nan() { f64::NEG_INFINITY } else { v };
+    };
     match p.noise_filter {
-        NoiseFilter::None => out.copy_from_slice(xhat),
+        NoiseFilter::None => {
+            for t in 0..n {
+                if xhat[t] > 0.0 {
+                    out[t] = xhat[t].ln();
+                }
+            }
+        }
         NoiseFilter::Signal => {
             // Past x[t-n_r..t], future x[t..t+n_r]; 0 where they do not fit.
             let w = p.n_r;
             for t in w..=n.saturating_sub(w) {
-                if xhat[t] != 0.0 {
-                    out[t] = xhat[t] * contrast(&x[t - w..t], &x[t..t + w], p);
+                if xhat[t] > 0.0 {
+                    put(t, &x[t - w..t], &x[t..t + w]);
                 }
             }
         }
@@ -40,8 +74,8 @@ pub(crate) fn noise_filter(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> 
             // past xhat[t-h..t], future xhat[t+1..t+1+h].
             let h = p.n_r.div_ceil(2);
             for t in h..n.saturating_sub(h) {
-                if xhat[t] != 0.0 {
-                    out[t] = xhat[t] * contrast(&xhat[t - h..t], &xhat[t + 1..t + 1 + h], p);
+                if xhat[t] > 0.0 {
+                    put(t, &xhat[t - h..t], &xhat[t + 1..t + 1 + h]);
                 }
             }
         }
@@ -49,25 +83,40 @@ pub(crate) fn noise_filter(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> 
     out
 }
 
-/// Normalises the filtered score in place.
-pub(crate) fn normalize(y: &mut [f64], p: &RsstParams) {
+/// The normalised score from ln x̃.
+pub(crate) fn normalize_log(logs: &[f64], p: &RsstParams) -> Vec<f64> {
     match p.normalize {
-        Normalize::None => {}
+        Normalize::None => logs.iter().map(|v| v.exp()).collect(),
         Normalize::Global => {
-            let m = y.iter().copied().fold(0.0_f64, f64::max);
-            if m > 0.0 {
-                y.iter_mut().for_each(|v| *v /= m);
-            } else {
-                y.iter_mut().for_each(|v| *v = 0.0);
+            let m = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if m == f64::NEG_INFINITY {
+                return vec![0.0; logs.len()];
             }
+            logs.iter().map(|&v| ratio(v, m)).collect()
         }
         Normalize::Local => {
-            let h = p.n_r + p.n_c;
-            let maxima = running_max(y, h);
-            for (v, m) in y.iter_mut().zip(maxima) {
-                *v = if m > 0.0 { *v / m } else { 0.0 };
-            }
+            let maxima = running_max(logs, p.n_r + p.n_c);
+            logs.iter()
+                .zip(maxima)
+                .map(|(&v, m)| {
+                    if m == f64::NEG_INFINITY {
+                        0.0
+                    } else {
+                        ratio(v, m)
+                    }
+                })
+                .collect()
         }
+    }
+}
+
+/// exp(v − m) for ln-values v ≤ m; 1 where both are +inf (an exponent so large that the
+/// factor is infinite: those samples share the maximum).
+fn ratio(v: f64, m: f64) -> f64 {
+    if v == m {
+        1.0
+    } else {
+        (v - m).exp()
     }
 }
 
@@ -114,9 +163,22 @@ mod tests {
     }
 
     #[test]
-    fn global_normalisation_of_zeros_stays_zero() {
-        let mut y = vec![0.0; 5];
-        normalize(&mut y, &RsstParams::new(2, 2));
-        assert!(y.iter().all(|&v| v == 0.0));
+    fn log_contrast_matches_the_direct_formula_and_survives_huge_inputs() {
+        let past = [1.0, 2.0, 4.0, 3.0];
+        let future = [6.0, 9.0, 5.0, 8.0];
+        let (a, b) = log_contrast(&past, &future, Spread::Std);
+        // μ_p = 2.5, μ_f = 7; s_p = sqrt(1.25), s_f = sqrt(2.5)
+        assert!((a.exp() - 4.5).abs() < 1e-12);
+        assert!((b.exp() - (2.5f64.sqrt() - 1.25f64.sqrt())).abs() < 1e-12);
+        let big: Vec<f64> = past.iter().map(|v| v * 1e200).collect();
+        let bigf: Vec<f64> = future.iter().map(|v| v * 1e200).collect();
+        let (c, _) = log_contrast(&big, &bigf, Spread::Var);
+        assert!((c - (4.5f64.ln() + 200.0 * 10f64.ln())).abs() < 1e-9);
+    }
+
+    #[test]
+    fn zero_to_the_zero_is_one() {
+        assert_eq!(pow_log(0.0, f64::NEG_INFINITY), 0.0);
+        assert_eq!(pow_log(2.0, f64::NEG_INFINITY), f64::NEG_INFINITY);
     }
 }

@@ -7,6 +7,7 @@
 //! Each block is decomposed once, kept in a ring buffer while it is still needed as a past.
 
 mod block;
+mod eigen;
 mod filter;
 mod params;
 
@@ -48,9 +49,8 @@ pub fn preliminary_checked(x: &[f64], params: &RsstParams) -> Result<Vec<f64>> {
 
 /// Noise filter and normalisation of a preliminary score `xhat` of input `x` (same length).
 pub fn finish(xhat: &[f64], x: &[f64], params: &RsstParams) -> Vec<f64> {
-    let mut y = filter::noise_filter(xhat, x, params);
-    filter::normalize(&mut y, params);
-    y
+    let logs = filter::log_filtered(xhat, x, params);
+    filter::normalize_log(&logs, params)
 }
 
 /// x̂ for valid, long-enough, finite input (unchecked).
@@ -66,6 +66,14 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     let ring_len = dist + 1;
     let mut ring: Vec<BlockFeatures> = vec![BlockFeatures::default(); ring_len];
     let mut solver = BlockSolver::new(p.n_r, p.n_c);
+    // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
+    // subnormals) without breaking the shift structure that block.rs exploits.
+    let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if scale == 0.0 {
+        return Ok(out);
+    }
+    let xs: Vec<f64> = x.iter().map(|v| v / scale).collect();
+    let x = xs.as_slice();
 
     // Blocks needed: pasts k = t - span for t in range, futures k = t + g.
     let k_first = t_min - span; // = 0
@@ -75,7 +83,7 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         let kf = (t as isize + p.g) as usize;
         while decomposed_upto <= kf.min(k_last) {
             let k = decomposed_upto;
-            solver.decompose(x, k, p, &mut ring[k % ring_len])?;
+            solver.decompose(x, k, scale, p, &mut ring[k % ring_len])?;
             decomposed_upto += 1;
         }
         let kp = t - span;
@@ -106,7 +114,8 @@ fn score_pair(past: &BlockFeatures, fut: &BlockFeatures, p: &RsstParams) -> f64 
             ScoreKind::Cos2 => 1.0 - cosine * cosine,
             ScoreKind::Angle => cosine.acos() * std::f64::consts::FRAC_2_PI,
         };
-        let s = fut.sigma[i];
+        // Relative to σ_0: the weighted mean is unchanged and σ² cannot overflow.
+        let s = fut.sigma[i] / fut.sigma[0];
         let w = match p.weights {
             Weights::Eig => s * s,
             Weights::Sv => s,

@@ -1,0 +1,481 @@
+//! A small symmetric eigensolver tuned for RSST blocks: all eigenvalues, leading vectors only.
+//!
+//! faer (like LAPACK) is built for large matrices; for the thousands of 10×10 … 30×30 Gram
+//! matrices of a scan its per-call overhead dominates. This solver reuses one workspace and
+//! computes only what RSST needs:
+//! 1. Householder reduction to tridiagonal form T = Qᵀ G Q (LAPACK `dsytd2`, lower),
+//! 2. every eigenvalue of T by implicit QL with Wilkinson shifts (EISPACK `tql1`) — the l rule
+//!    needs the whole spectrum,
+//! 3. the top `k` eigenvectors of T by inverse iteration on a pivoted tridiagonal LU
+//!    (LAPACK `dgttrf`/`dstein`), re-orthogonalised against each other,
+//! 4. back-transformation by the stored reflectors, z = Q y.
+//!
+//! Cost ≈ (4/3)n³ + O(n²)·(iterations + k) flop, against ≈ 9n³ for a full decomposition.
+
+/// Reusable workspace for n × n symmetric problems.
+pub(crate) struct SmallEigen {
+    n: usize,
+    /// The matrix (row-major); overwritten by the reflectors below the subdiagonal.
+    pub(crate) a: Vec<f64>,
+    tau: Vec<f64>,
+    d: Vec<f64>,
+    e: Vec<f64>,
+    /// Eigenvalues, descending (valid after [`SmallEigen::solve`]).
+    pub(crate) values: Vec<f64>,
+    // Inverse-iteration scratch.
+    dd: Vec<f64>,
+    du: Vec<f64>,
+    du2: Vec<f64>,
+    mult: Vec<f64>,
+    piv: Vec<bool>,
+    y: Vec<f64>,
+    w: Vec<f64>,
+    /// Eigenvectors of T found so far (tridiagonal coordinates), n per vector.
+    ty: Vec<f64>,
+    /// (eigenvalue, first row, end row) of the unreduced block of T each value belongs to,
+    /// sorted by value descending (ties in block order).
+    owner: Vec<(f64, usize, usize)>,
+    scratch_d: Vec<f64>,
+    scratch_e: Vec<f64>,
+}
+
+impl SmallEigen {
+    /// A workspace for `n × n` matrices (n ≥ 1).
+    pub(crate) fn new(n: usize) -> Self {
+        SmallEigen {
+            n,
+            a: vec![0.0; n * n],
+            tau: vec![0.0; n],
+            d: vec![0.0; n],
+            e: vec![0.0; n],
+            values: vec![0.0; n],
+            dd: vec![0.0; n],
+            du: vec![0.0; n],
+            du2: vec![0.0; n],
+            mult: vec![0.0; n],
+            piv: vec![false; n],
+            y: vec![0.0; n],
+            w: vec![0.0; n],
+            ty: Vec::with_capacity(n * n),
+            owner: Vec::with_capacity(n),
+            scratch_d: vec![0.0; n],
+            scratch_e: vec![0.0; n],
+        }
+    }
+
+    /// Eigenvalues of the symmetric matrix in `self.a` (lower triangle read), into
+    /// `self.values` descending. Returns false if QL did not converge.
+    ///
+    /// T is first split where an off-diagonal is negligible (as LAPACK does); each unreduced
+    /// block is solved alone, and its eigenvectors live on its rows only. So an already
+    /// diagonal or block-diagonal matrix gets the same, axis-aligned basis as LAPACK, also for
+    /// repeated eigenvalues (where the basis is otherwise arbitrary).
+    pub(crate) fn solve(&mut self) -> bool {
+        self.tridiagonalize();
+        self.ty.clear();
+        self.owner.clear();
+        let n = self.n;
+        let mut start = 0;
+        for i in 0..n {
+            let split = i + 1 == n
+                || self.e[i].abs() <= f64::EPSILON * (self.d[i].abs() + self.d[i + 1].abs());
+            if !split {
+                continue;
+            }
+            if i + 1 < n {
+                self.e[i] = 0.0;
+            }
+            let end = i + 1;
+            let m = end - start;
+            self.scratch_d[..m].copy_from_slice(&self.d[start..end]);
+            self.scratch_e[..m].copy_from_slice(&self.e[start..end]);
+            if !tql1(&mut self.scratch_d[..m], &mut self.scratch_e[..m]) {
+                return false;
+            }
+            for &v in &self.scratch_d[..m] {
+                self.owner.push((v, start, end));
+            }
+            start = end;
+        }
+        self.owner.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (v, o) in self.values.iter_mut().zip(&self.owner) {
+            *v = o.0;
+        }
+        true
+    }
+
+    /// Householder reduction of `a` to (d, e), reflectors stored in `a` and `tau`.
+    ///
+    /// Works on the full symmetric matrix (the lower triangle is mirrored first) so that
+    /// A22·v is a sequence of contiguous row dots and the rank-2 update a contiguous axpy.
+    fn tridiagonalize(&mut self) {
+        let n = self.n;
+        let a = &mut self.a;
+        for i in 0..n {
+            for j in 0..i {
+                a[j * n + i] = a[i * n + j];
+            }
+        }
+        let v = &mut self.y; // reflector scratch (y is free until `vector`)
+        let w = &mut self.w;
+        for k in 0..n.saturating_sub(2) {
+            // Reflector annihilating a[k+2.., k].
+            let alpha = a[(k + 1) * n + k];
+            let mut xnorm2 = 0.0;
+            for i in k + 2..n {
+                xnorm2 += a[i * n + k] * a[i * n + k];
+            }
+            if xnorm2 == 0.0 {
+                self.tau[k] = 0.0;
+                self.e[k] = alpha;
+                continue;
+            }
+            let norm = (alpha * alpha + xnorm2).sqrt();
+            let beta = if alpha > 0.0 { -norm } else { norm };
+            let tau = (beta - alpha) / beta;
+            let scale = 1.0 / (alpha - beta);
+            let m = n - k - 1;
+            v[0] = 1.0;
+            for i in 1..m {
+                let x = a[(k + 1 + i) * n + k] * scale;
+                a[(k + 1 + i) * n + k] = x;
+                v[i] = x;
+            }
+            self.tau[k] = tau;
+            self.e[k] = beta;
+            // w = tau·A22·v, A22 = a[k+1.., k+1..].
+            let vv = &v[..m];
+            for i in 0..m {
+                let row = &a[(k + 1 + i) * n + k + 1..(k + 1 + i) * n + n];
+                w[i] = tau * super::block::dot(row, vv);
+            }
+            let wv: f64 = w[..m].iter().zip(vv).map(|(p, q)| p * q).sum();
+            let alpha2 = -0.5 * tau * wv;
+            for i in 0..m {
+                w[i] += alpha2 * vv[i];
+            }
+            // A22 -= v wᵀ + w vᵀ (full matrix).
+            let ww = &w[..m];
+            for i in 0..m {
+                let (vi, wi) = (vv[i], ww[i]);
+                let row = &mut a[(k + 1 + i) * n + k + 1..(k + 1 + i) * n + n];
+                for ((r, &vj), &wj) in row.iter_mut().zip(vv).zip(ww) {
+                    *r -= vi * wj + wi * vj;
+                }
+            }
+        }
+        for k in 0..n {
+            self.d[k] = a[k * n + k];
+        }
+        if n >= 2 {
+            self.e[n - 2] = a[(n - 1) * n + n - 2];
+        }
+        if n >= 1 {
+            self.e[n - 1] = 0.0;
+        }
+    }
+
+    /// The unit eigenvector of the `index`-th largest eigenvalue into `out` (len n). Call
+    /// for index 0, 1, … in order after [`SmallEigen::solve`]; each vector is made orthogonal
+    /// to the earlier ones, which `previous` holds (n per vector, original coordinates).
+    pub(crate) fn vector(&mut self, index: usize, previous: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let (lambda, b0, b1) = self.owner[index];
+        let m = b1 - b0;
+        self.y.iter_mut().for_each(|v| *v = 0.0);
+        if m == 1 {
+            self.y[b0] = 1.0;
+        } else {
+            let norm_t = (b0..b1)
+                .map(|i| self.d[i].abs() + 2.0 * self.e[i].abs())
+                .fold(0.0_f64, f64::max)
+                .max(f64::MIN_POSITIVE);
+            let tiny = norm_t * f64::EPSILON;
+            self.factor(lambda, tiny, b0, b1);
+            // Deterministic pseudo-random starts, different per vector and per restart, so no
+            // start is (nearly) inside the span of the vectors already found.
+            let fill = |y: &mut [f64], restart: u64| {
+                for (i, v) in y[b0..b1].iter_mut().enumerate() {
+                    let h = splitmix64(((index as u64) << 32) ^ (i as u64) ^ (restart << 48));
+                    *v = (h >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                }
+            };
+            let mut restart = 0u64;
+            fill(&mut self.y, restart);
+            let mut iterations = 0;
+            while iterations < 3 {
+                self.lu_solve(b0, b1);
+                orthogonalize(&mut self.y, &self.ty, n);
+                orthogonalize(&mut self.y, &self.ty, n); // twice is enough (Kahan–Parlett)
+                let nrm = self.y.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if nrm == 0.0 || !nrm.is_finite() {
+                    restart += 1;
+                    if restart > 8 {
+                        break;
+                    }
+                    fill(&mut self.y, restart);
+                    continue;
+                }
+                self.y.iter_mut().for_each(|v| *v /= nrm);
+                iterations += 1;
+            }
+        }
+        self.ty.extend_from_slice(&self.y);
+        // z = Q y = H_0 (H_1 (… H_{n-3} y)).
+        out.copy_from_slice(&self.y);
+        for k in (0..n.saturating_sub(2)).rev() {
+            let tau = self.tau[k];
+            if tau == 0.0 {
+                continue;
+            }
+            let mut s = out[k + 1];
+            for i in k + 2..n {
+                s += self.a[i * n + k] * out[i];
+            }
+            s *= tau;
+            out[k + 1] -= s;
+            for i in k + 2..n {
+                out[i] -= s * self.a[i * n + k];
+            }
+        }
+        // Q is orthogonal only to rounding; one more pass keeps ‖Uᵀχ‖ ≤ 1 honest.
+        orthogonalize(out, previous, n);
+        let nrm = out.iter().map(|v| v * v).sum::<f64>().sqrt();
+        out.iter_mut().for_each(|v| *v /= nrm);
+    }
+
+    /// Pivoted LU of the block rows b0..b1 of T − λI (LAPACK `dgttrf`); pivots below `tiny`
+    /// are replaced by `tiny` (λ is an eigenvalue: the matrix is singular on purpose).
+    fn factor(&mut self, lambda: f64, tiny: f64, b0: usize, b1: usize) {
+        let m = b1 - b0;
+        for i in 0..m {
+            self.dd[i] = self.d[b0 + i] - lambda;
+            self.du[i] = self.e[b0 + i];
+            self.du2[i] = 0.0;
+        }
+        for i in 0..m - 1 {
+            let sub = self.e[b0 + i]; // M[i+1][i]
+            if self.dd[i].abs() >= sub.abs() {
+                if self.dd[i] == 0.0 {
+                    self.dd[i] = tiny;
+                }
+                let l = sub / self.dd[i];
+                self.mult[i] = l;
+                self.piv[i] = false;
+                self.dd[i + 1] -= l * self.du[i];
+            } else {
+                let l = self.dd[i] / sub;
+                self.mult[i] = l;
+                self.piv[i] = true;
+                self.dd[i] = sub;
+                let tmp = self.du[i];
+                self.du[i] = self.dd[i + 1];
+                self.dd[i + 1] = tmp - l * self.dd[i + 1];
+                if i + 1 < m - 1 {
+                    self.du2[i] = self.du[i + 1];
+                    self.du[i + 1] *= -l;
+                }
+            }
+        }
+        for v in self.dd[..m].iter_mut() {
+            if v.abs() < tiny {
+                *v = if *v < 0.0 { -tiny } else { tiny };
+            }
+        }
+    }
+
+    /// Solves (T − λI) y ← y on rows b0..b1 with the factorisation of [`SmallEigen::factor`].
+    fn lu_solve(&mut self, b0: usize, b1: usize) {
+        let m = b1 - b0;
+        let y = &mut self.y[b0..b1];
+        for i in 0..m - 1 {
+            if self.piv[i] {
+                y.swap(i, i + 1);
+            }
+            y[i + 1] -= self.mult[i] * y[i];
+        }
+        y[m - 1] /= self.dd[m - 1];
+        y[m - 2] = (y[m - 2] - self.du[m - 2] * y[m - 1]) / self.dd[m - 2];
+        for i in (0..m.saturating_sub(2)).rev() {
+            y[i] = (y[i] - self.du[i] * y[i + 1] - self.du2[i] * y[i + 2]) / self.dd[i];
+        }
+    }
+}
+
+/// A well-mixed 64-bit hash (SplitMix64's finaliser).
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Removes from `v` its components along the unit vectors in `previous` (n per vector).
+fn orthogonalize(v: &mut [f64], previous: &[f64], n: usize) {
+    for p in previous.chunks_exact(n) {
+        let dot: f64 = p.iter().zip(v.iter()).map(|(a, b)| a * b).sum();
+        for (vi, pi) in v.iter_mut().zip(p) {
+            *vi -= dot * pi;
+        }
+    }
+}
+
+/// Eigenvalues of the symmetric tridiagonal (d, e[..n-1]) by implicit QL (EISPACK `tql1`,
+/// as in JAMA). Overwrites `d` with the eigenvalues (unordered) and destroys `e`.
+fn tql1(d: &mut [f64], e: &mut [f64]) -> bool {
+    let n = d.len();
+    if n <= 1 {
+        return true;
+    }
+    // Shift e so that e[i] couples d[i] and d[i+1]; e[n-1] = 0.
+    e[n - 1] = 0.0;
+    let mut f = 0.0;
+    let mut tst1 = 0.0_f64;
+    let eps = f64::EPSILON;
+    for l in 0..n {
+        tst1 = tst1.max(d[l].abs() + e[l].abs());
+        let mut m = l;
+        while m < n {
+            if e[m].abs() <= eps * tst1 {
+                break;
+            }
+            m += 1;
+        }
+        if m > l {
+            let mut iter = 0;
+            loop {
+                iter += 1;
+                if iter > 60 {
+                    return false;
+                }
+                let g = d[l];
+                let mut p = (d[l + 1] - g) / (2.0 * e[l]);
+                let mut r = (p * p + 1.0).sqrt();
+                if p < 0.0 {
+                    r = -r;
+                }
+                d[l] = e[l] / (p + r);
+                d[l + 1] = e[l] * (p + r);
+                let dl1 = d[l + 1];
+                let mut h = g - d[l];
+                for di in d.iter_mut().take(n).skip(l + 2) {
+                    *di -= h;
+                }
+                f += h;
+                p = d[m];
+                let mut c = 1.0;
+                let mut c2 = c;
+                let mut c3 = c;
+                let el1 = e[l + 1];
+                let mut s = 0.0;
+                let mut s2 = 0.0;
+                for i in (l..m).rev() {
+                    c3 = c2;
+                    c2 = c;
+                    s2 = s;
+                    let g = c * e[i];
+                    h = c * p;
+                    r = (p * p + e[i] * e[i]).sqrt();
+                    e[i + 1] = s * r;
+                    s = e[i] / r;
+                    c = p / r;
+                    p = c * d[i] - s * g;
+                    d[i + 1] = h + s * (c * g + s * d[i]);
+                }
+                p = -s * s2 * c3 * el1 * e[l] / dl1;
+                e[l] = s * p;
+                d[l] = c * p;
+                if e[l].abs() <= eps * tst1 {
+                    break;
+                }
+            }
+        }
+        d[l] += f;
+        e[l] = 0.0;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sym(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        let mut b = vec![0.0; n * (n + 3)];
+        for v in b.iter_mut() {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            *v = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+        }
+        // Gram matrix of an n × (n+3) random matrix: positive semi-definite, like RSST blocks.
+        let m = n + 3;
+        let mut g = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                g[i * n + j] = (0..m).map(|c| b[i * m + c] * b[j * m + c]).sum();
+            }
+        }
+        g
+    }
+
+    #[test]
+    fn eigenpairs_satisfy_g_v_equals_lambda_v() {
+        for &n in &[1usize, 2, 3, 5, 10, 17, 30] {
+            let g = sym(n, n as u64 + 3);
+            let mut s = SmallEigen::new(n);
+            s.a.copy_from_slice(&g);
+            assert!(s.solve());
+            let trace: f64 = (0..n).map(|i| g[i * n + i]).sum();
+            let sum: f64 = s.values.iter().sum();
+            assert!((trace - sum).abs() < 1e-10 * trace.abs().max(1.0));
+            let k = n.min(4);
+            let mut vecs = vec![0.0; n * k];
+            for i in 0..k {
+                let lam = s.values[i];
+                let (done, rest) = vecs.split_at_mut(i * n);
+                s.vector(i, done, &mut rest[..n]);
+                let v = &rest[..n];
+                for r in 0..n {
+                    let gv: f64 = (0..n).map(|c| g[r * n + c] * v[c]).sum();
+                    assert!(
+                        (gv - lam * v[r]).abs() < 1e-9 * s.values[0].max(1.0),
+                        "n={n} i={i}"
+                    );
+                }
+            }
+            for i in 0..k {
+                for j in 0..k {
+                    let dot: f64 = (0..n).map(|r| vecs[i * n + r] * vecs[j * n + r]).sum();
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    assert!((dot - want).abs() < 1e-10);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn repeated_eigenvalues_give_orthonormal_vectors() {
+        // diag(2, 2, 2, 1): the top three vectors must span e0..e2 orthonormally.
+        let n = 4;
+        let mut s = SmallEigen::new(n);
+        s.a.iter_mut().for_each(|v| *v = 0.0);
+        for (i, v) in [2.0, 2.0, 2.0, 1.0].iter().enumerate() {
+            s.a[i * n + i] = *v;
+        }
+        assert!(s.solve());
+        let mut vecs = vec![0.0; n * 3];
+        for i in 0..3 {
+            let (done, rest) = vecs.split_at_mut(i * n);
+            s.vector(i, done, &mut rest[..n]);
+        }
+        for i in 0..3 {
+            assert!(vecs[i * n + 3].abs() < 1e-12);
+            for j in 0..3 {
+                let dot: f64 = (0..n).map(|r| vecs[i * n + r] * vecs[j * n + r]).sum();
+                assert!((dot - if i == j { 1.0 } else { 0.0 }).abs() < 1e-12);
+            }
+        }
+    }
+}
