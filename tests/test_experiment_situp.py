@@ -41,7 +41,7 @@ def test_tiny_experiment_writes_every_output(tiny: tuple[Path, dict, list[str]])
     assert on_disk["timing"]["physics_s (summed over runs)"] > 0
     assert any(m.startswith("[  4/4]") for m in msgs)  # progress per finished run
     report = (out / "report.md").read_text()
-    assert "Table III" in report and "disagree" in report
+    assert "Table III" in report and "disagree" in report and "can score at most" in report
     if figures.available():
         assert all((out / f).is_file() for f in ("fig8a.png", "fig12a.png", "fig3.png"))
 

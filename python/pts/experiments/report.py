@@ -14,6 +14,14 @@ def _f(v: Any, nd: int = 1) -> str:
     return "-" if v is None else (f"{v:.{nd}f}" if isinstance(v, float) else str(v))
 
 
+def _range(x: list[int]) -> str:
+    return f"{min(x)}–{max(x)}" if x else "no"
+
+
+def _bound(x: list[int], n_ref: int) -> str:
+    return f"{max(x) / n_ref:.2f}" if x else "-"
+
+
 def table_iii_markdown(rows: list[dict[str, Any]]) -> str:
     """Table III, ours next to the paper's."""
     head = ("| sub-goal reward | runs | avg speed | (paper) | avg speed, converged runs | successful runs | (paper) "
@@ -58,6 +66,18 @@ def shaping_markdown(usage: dict[str, Any]) -> str:
         f"| {_f(u['mean_f_on_final_success'], 3)} |\n"
         for k, u in usage.items() if k != "none"
     )
+
+
+def shaping_note(usage: dict[str, Any]) -> str:
+    """One sentence on what the sub-goal terms could do, read off :func:`shaping_markdown`'s numbers."""
+    used = [u for k, u in usage.items() if k != "none" and u["nonzero_f"]]
+    if not used:
+        return "No sub-goal term was ever non-zero."
+    if all(u["nonzero_f"] == u["nonzero_f_on_final_success"] for u in used):
+        return ("Every non-zero sub-goal term fell on the last transition of a successful episode (eq. 7 gives 0 out "
+                "of the start state, eq. 6 gives −1 without f on a failure): the sub-goal rewards could only rescale "
+                "the value of a success already found, never guide a decision before the first success.")
+    return "Sub-goal terms also entered intermediate or failed transitions."
 
 
 def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
@@ -125,12 +145,16 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
         "## Fig. 12(a): similarity to the reference, TS boundary", "", fig12a_markdown(rob),
         f"{rob['n_ts']} TS demonstrations (reference excluded), {rob['n_ss']} distinct SS sit-ups (the successful "
         "streaks that ended the converged runs).", "",
+        f"g^P = |LCS(o_r, o_c)| / |o_r| is at most |o_c| / |o_r|: with |o_r| = {d['pts_lengths'][d['reference']]} and SS "
+        f"PTS of {_range(rob['ss_lengths'])} symbols, an SS sit-up can score at most "
+        f"{_bound(rob['ss_lengths'], d['pts_lengths'][d['reference']])}.", "",
         "## Table IV: PTS lengths", "", table_iv_markdown(t4), "",
         "## Where the results disagree with the paper", "",
     ]
     notes = disagreements(rows, rob, t4)
     lines += [f"- {n}" for n in notes] or ["- Nowhere measured here."]
-    lines += ["", "## Where the sub-goal rewards entered", "", shaping_markdown(results["shaping_usage"])]
+    lines += ["", "## Where the sub-goal rewards entered", "", shaping_markdown(results["shaping_usage"]),
+              shaping_note(results["shaping_usage"]), ""]
     lines += ["", "## Time", "", "| part | s |", "|---|---|"]
     lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
     lines += ["", "## Reference PTS", "", f"`{d['pts'][d['reference']]}` ({d['pts_lengths'][d['reference']]} symbols); "
