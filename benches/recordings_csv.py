@@ -52,6 +52,7 @@ def _write(folder: Path, recs: list[pts.Recording], digits: int) -> list[Path]:
 
 
 def _best(f, repeat: int) -> float:  # type: ignore[no-untyped-def]
+    """Best wall time of ``repeat`` runs (s)."""
     times = []
     for _ in range(repeat):
         t = time.perf_counter()
@@ -81,7 +82,9 @@ def run(n_trials: int, n_samples: int, repeat: int) -> str:
             with contextlib.redirect_stdout(stdio.StringIO()):
                 t_cli = _best(lambda: main(argv), repeat)
             rows.append((digits, mb, t_read, t_enc1, t_encn, t_cli))
-    head = (f"{n_trials} trials × 11 channels × {n_samples} samples, CSV; {cores} cores; best of {repeat}\n"
+    load = os.getloadavg()[0]
+    head = (f"{n_trials} trials × 11 channels × {n_samples} samples, CSV; {cores} cores; best of {repeat}; "
+            f"load average {load:.1f} at the end\n"
             f"{'digits':>6} {'MB':>6} {'read s':>7} {'encode 1 thread s':>17} {f'encode {cores} threads s':>18} "
             f"{'pts encode s':>12} {'read share':>10}")
     lines = [head]

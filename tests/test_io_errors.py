@@ -167,6 +167,7 @@ def test_bad_npz(tmp_path: Path) -> None:
     with pytest.raises(RecordingFileError, match="row 1, channel 'a': missing or NaN"):
         io.load(p)
     assert io.load(p, nan="interpolate").data[1, 0] == 1.0
+    assert io.load(p, nan="interpolate", time_column="stamp").rate_hz is None  # NPZ keeps 'time'
     np.savez(p, data=np.zeros((2, 1)), channel_names=np.array(["a"]), time=np.array([1.0, 0.0]))
     with pytest.raises(RecordingFileError, match="row 1: time is not increasing"):
         io.load(p)

@@ -67,6 +67,13 @@ def find_time_column(
     return i, TIME_UNITS[unit] if unit else 1.0
 
 
+def check_writable_names(names: Sequence[str]) -> None:
+    """A channel may not be named like a time column: the file would not read back."""
+    clash = [n for n in names if n.lower() in TIME_NAMES]
+    if clash:
+        raise ValueError(f"channel names {clash} clash with the time column (names {list(TIME_NAMES)} are read as time)")
+
+
 def _interpolate_nan(path: str | Path, t: FloatArray, x: FloatArray, names: Sequence[str]) -> FloatArray:
     x = x.copy()
     for c in range(x.shape[1]):

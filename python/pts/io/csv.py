@@ -9,7 +9,8 @@ Layout read and written::
 
 Units may instead stand in a second row (``s,deg,N``: a row with no number in it). The time column
 is the one named ``time``, ``t``, ``timestamp`` (or ``time_s``/``time_ms``/…), in s unless its unit
-says ms/us/ns; without one, pass ``rate_hz``. An empty cell is a missing value (NaN).
+says ms/us/ns; without one, pass ``rate_hz``. An empty cell is a missing value (NaN). Fields are not quoted CSV: a field may be wrapped in
+double quotes, but may not contain the delimiter.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 
 from .._validate import FloatArray
 from ..recording import Recording
-from ._common import RecordingFileError, build, find_time_column, join_header, split_header
+from ._common import RecordingFileError, build, check_writable_names, find_time_column, join_header, split_header
 
 SUFFIXES = (".csv", ".tsv")
 
@@ -60,7 +61,7 @@ def _parse_slow(path: str | Path, body: list[tuple[int, str]], n_cols: int, deli
                 path, f"line {lineno}: {len(cells)} fields, but the header has {n_cols} (ragged row)"
             )
         for c, cell in enumerate(cells):
-            cell = cell.strip()
+            cell = cell.strip().strip('"')
             if not cell:
                 out[r, c] = np.nan
                 continue
@@ -150,8 +151,7 @@ def write(rec: Recording, path: str | Path, *, delimiter: str | None = None) -> 
     for n in rec.channel_names:
         if delim in n or "\n" in n or "[" in n or '"' in n or n.startswith("#"):
             raise ValueError(f"channel name {n!r} cannot be written to CSV ({delim!r}, '[', '\"', newline, leading '#')")
-    if "time" in rec.channel_names:
-        raise ValueError("a channel named 'time' clashes with the time column")
+    check_writable_names(rec.channel_names)
     header = delim.join([join_header("time", "s")] + [join_header(n, u) for n, u in zip(rec.channel_names, rec.units)])
     table = np.column_stack([rec.times, rec.data]) if len(rec) else np.empty((0, rec.n_channels + 1))
     with open(path, "w", encoding="utf-8", newline="\n") as fh:

@@ -29,8 +29,10 @@ def read(
     rate_hz: float | None = None,
     channels: Sequence[str] | None = None,
     nan: str = "reject",
+    time_column: str | None = None,
 ) -> Recording:
-    """Read an NPZ recording; arguments as :func:`pts.io.csv.read`.
+    """Read an NPZ recording; arguments as :func:`pts.io.csv.read`. ``time_column`` is not
+    used: an NPZ file keeps its stamps in the array ``time`` (pts.sim's: ``times``).
 
     Raises:
         RecordingFileError: not an NPZ file, unknown keys, or bad contents.

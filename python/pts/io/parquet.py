@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..recording import Recording
-from ._common import RecordingFileError, build, find_time_column, split_header
+from ._common import RecordingFileError, build, check_writable_names, find_time_column, split_header
 
 SUFFIXES = (".parquet", ".pq")
 _META_KEY = b"pts"
@@ -72,8 +72,7 @@ def read(
 def write(rec: Recording, path: str | Path) -> None:
     """Write ``rec`` as Parquet: ``time`` (s, always written) and one float64 column per channel."""
     pa, pq = _pyarrow()
-    if "time" in rec.channel_names:
-        raise ValueError("a channel named 'time' clashes with the time column")
+    check_writable_names(rec.channel_names)
     arrays = [pa.array(rec.times)] + [pa.array(np.ascontiguousarray(rec.data[:, c])) for c in range(rec.n_channels)]
     meta = {"rate_hz": rec.rate_hz, "units": dict(zip(rec.channel_names, rec.units)), "time_unit": "s"}
     table = pa.table(arrays, names=["time", *rec.channel_names]).replace_schema_metadata(
