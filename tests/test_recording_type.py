@@ -164,3 +164,13 @@ def test_from_any() -> None:
     s = Recording.from_any(SimLike())
     assert s.rate_hz == 200.0 and s.channel_names == ("q",)
     np.testing.assert_array_equal(s.times, SimLike.times)
+
+
+def test_uniform_means_intervals_within_a_thousandth() -> None:
+    k = np.arange(100)
+    rounded = np.round(1000.0 + k * 0.005, 6)  # stamps a text log rounded to microseconds
+    assert Recording(np.zeros((100, 1)), time=rounded).is_uniform
+    jitter = k * 0.005 + np.where(k % 2, 0.0001, 0.0)  # ±2 % jitter
+    assert not Recording(np.zeros((100, 1)), time=jitter).is_uniform
+    dropped = np.delete(k, 50) * 0.005  # one lost sample
+    assert not Recording(np.zeros((99, 1)), time=dropped).is_uniform

@@ -10,8 +10,9 @@ from .encoding import Encoding, encode
 from .recording import Recording
 from .spec import SensorSpec
 
-# Two trials' rates are "the same" within this relative difference (float noise in stamps).
-_RATE_RTOL = 1e-6
+# Two trials' rates are "the same" within this relative difference (rates estimated from
+# rounded stamps differ a little).
+_RATE_RTOL = 1e-3
 
 
 def common_clock(recordings: Sequence[Recording], rate_hz: float | None = None) -> list[Recording]:

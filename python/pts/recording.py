@@ -17,8 +17,9 @@ import numpy as np
 
 from ._validate import FloatArray
 
-# Relative spread of sample intervals still called "uniform" (float noise in stored stamps).
-_UNIFORM_RTOL = 1e-6
+# Spread of sample intervals still called "uniform", relative to the mean interval: float noise
+# and rounded stamps in text logs, far below what would move a transition by a sample.
+_UNIFORM_RTOL = 1e-3
 
 
 def _as_time(time: Any, n: int) -> FloatArray:
@@ -156,7 +157,8 @@ class Recording:
 
     @property
     def is_uniform(self) -> bool:
-        """Whether the samples are evenly spaced (always true without explicit stamps)."""
+        """Whether the samples are evenly spaced (intervals within 0.1 % of their mean; always
+        true without explicit stamps)."""
         if self.time is None or len(self) < 3:
             return True
         d = np.diff(self.time)
