@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
+from concurrent.futures import ThreadPoolExecutor
 from itertools import combinations
 
 import numpy as np
@@ -129,21 +130,25 @@ def _column(demo: object, spec: SensorSpec, position: int) -> FloatArray:
     return x
 
 
-def _grid_events(columns: Sequence[FloatArray], spec: SensorSpec, grid: list[tuple[int, int]]) -> list[list[IntArray]]:
-    """Transition sample indices ``[grid point][demo]`` (one encode call per demo for all points)."""
+def _grid_events(
+    columns: Sequence[FloatArray], spec: SensorSpec, grid: list[tuple[int, int]], workers: int
+) -> list[list[IntArray]]:
+    """Transition sample indices ``[grid point][demo]`` (one encode call per demo for all points,
+    demos on ``workers`` threads: the core releases the GIL)."""
     grid_specs = [
         dataclasses.replace(spec, symbol=str(k), channel=0, n_r=nr, n_c=nc) for k, (nr, nc) in enumerate(grid)
     ]
-    per_demo = [encode(x, grid_specs).times for x in columns]
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        per_demo = list(pool.map(lambda x: encode(x, grid_specs).times, columns))
     return [[times[k] for times in per_demo] for k in range(len(grid))]
 
 
 def _tune_one(
     columns: Sequence[FloatArray], spec: SensorSpec, n_r: Sequence[int], n_c: Sequence[int],
-    tolerance: float | None, min_events: float, max_events: float, chance: bool,
+    tolerance: float | None, min_events: float, max_events: float, chance: bool, workers: int,
 ) -> SensorTuning:
     grid = [(int(a), int(b)) for a in n_r for b in n_c]
-    per_grid = _grid_events(columns, spec, grid)
+    per_grid = _grid_events(columns, spec, grid, workers)
     counts = np.array([np.mean([len(e) for e in evs]) for evs in per_grid])
     span = [max(len(x) - 1, 1) for x in columns]  # normalised time t / (N - 1)
     scores = np.array([consistency([e / n for e, n in zip(evs, span)], tolerance, chance=chance) for evs in per_grid])
@@ -170,6 +175,7 @@ def tune(
     min_events: float = 1.0,
     max_events: float = 12.0,
     chance: bool = True,
+    workers: int = 1,
 ) -> TuneResult:
     """Pick (n_r, n_c) per sensor from the grid ``n_r × n_c`` by consistency across ``demos``.
 
@@ -183,6 +189,7 @@ def tune(
             matched transitions may be; None = compare counts only.
         min_events, max_events: allowed mean number of transitions per demonstration.
         chance: correct each pair's ratio for chance matches (see the module doc).
+        workers: threads encoding the demonstrations.
 
     Raises:
         ValueError: fewer than 2 demos, an empty grid, a bad tolerance, a missing channel.
@@ -198,5 +205,5 @@ def tune(
     out = []
     for position, spec in enumerate(specs):
         columns = [_column(d, spec, position) for d in demos]
-        out.append(_tune_one(columns, spec, n_r, n_c, tolerance, min_events, max_events, chance))
+        out.append(_tune_one(columns, spec, n_r, n_c, tolerance, min_events, max_events, chance, max(1, workers)))
     return TuneResult(tuple(out), tuple(int(v) for v in n_r), tuple(int(v) for v in n_c))

@@ -29,6 +29,16 @@ exit status: 0 ok, 1 data error (unreadable file, missing channel, NaN, bad spec
 """
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """Wraps one-paragraph texts (descriptions) to the terminal; keeps multi-line texts (the
+    epilog's aligned notes) as written."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if "\n" in text.strip():
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
+
+
 class Progress:
     """``[i/n] file`` on stderr: one line rewritten in place on a terminal, else every ~10 %."""
 

@@ -6,7 +6,10 @@ import argparse
 import json
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, load_trials, write_output
+from ._common import (
+    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials,
+    write_output,
+)
 
 
 def format_comparison(c: Any, ref_name: str, cur_name: str) -> str:
@@ -51,7 +54,7 @@ def register(sub: Any) -> None:
         "(0, 1]: PTS |LCS|/|o_r| (eq. 11), TW (eq. 10: 1/(1 + c_t sum_i DTW)) and ED (eq. 9: "
         "1/(1 + c_e sum_i ||cur_i - ref_i||)), over the specs' channels in their own units. "
         "c_e and c_t default to 1 / sum_i ||reference channel i||.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("reference", metavar="REFERENCE", help="reference trial file")
     p.add_argument("current", metavar="CURRENT", help="trial file compared with it")

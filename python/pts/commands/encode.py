@@ -10,7 +10,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, encode_all, load_trials, write_output,
+    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
+    load_trials, write_output,
 )
 
 
@@ -53,7 +54,7 @@ def register(sub: Any) -> None:
         description="Encode each trial: RSST change score per sensor, peaks -> transitions, the "
         "symbols sorted by time. Prints, per trial, the PTS string and each event's symbol, "
         "sample index and time (s).",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
     add_input_options(p)

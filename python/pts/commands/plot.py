@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, load_trials
+from ._common import EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials
 
 
 @data_errors("plot")
@@ -26,7 +26,7 @@ def register(sub: Any) -> None:
         description="Draw, for each sensor, its signal (channel units), its normalised RSST change "
         "score (0..1, shaded; dotted: the peak threshold) and its detected transitions (dashed), "
         "and the PTS symbols along the time axis (s). Needs matplotlib (pip install 'pts[plot]').",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("file", metavar="FILE", help="trial recording")
     p.add_argument("-o", "--output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")

@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, encode_all, load_trials
+from ._common import (
+    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
+    load_trials,
+)
 
 
 @data_errors("plot-matrix")
@@ -29,7 +32,7 @@ def register(sub: Any) -> None:
         "plot-matrix", help="heat map of the PTS similarity of many trials",
         description="Encode every trial and draw S[i, j] = |LCS(o_i, o_j)| / |o_i| (row i as the "
         "reference), with the eq. (1) reference outlined. Needs matplotlib (pip install 'pts[plot]').",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
     p.add_argument("-o", "--output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")

@@ -8,7 +8,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, encode_all, load_trials, write_output,
+    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
+    load_trials, write_output,
 )
 
 
@@ -57,7 +58,7 @@ def register(sub: Any) -> None:
         description="Encode every trial and choose the reference i^r = argmax_i sum_{j != i} "
         "|LCS(o_i, o_j)| (eq. 1; ties -> the first). Prints each trial's score and its PTS "
         "similarity |LCS(o_r, o_j)| / |o_r| to the reference.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings (demonstrations)")
     add_input_options(p)

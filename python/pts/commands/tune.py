@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, add_input_options, choose_specs, data_errors, load_trials
+from ._common import EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials
 
 
 def _ints(text: str) -> tuple[int, ...]:
@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
         if not specs:
             raise ValueError(f"--channels {args.channels!r} matches no sensor")
     result = tune(demos, specs, n_r=args.n_r, n_c=args.n_c, tolerance=None if args.tolerance == 0 else args.tolerance,
-                  min_events=args.min_events, max_events=args.max_events, chance=not args.no_chance)
+                  min_events=args.min_events, max_events=args.max_events, chance=not args.no_chance, workers=args.jobs)
     print(format_tuning(result), end="")
     if args.output:
         save_specs(result.specs, args.output, header=(
@@ -70,7 +70,7 @@ def register(sub: Any) -> None:
         "with a mean number of transitions in [--min-events, --max-events]. It uses ONLY the "
         "demonstrations given here (no trials of a learner, no labels). Prints the table in the "
         "form of paper Table I and writes it as a specs TOML (-o).",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("files", nargs="+", metavar="DEMO", help="demonstration recordings (at least 2)")
     add_input_options(p)
