@@ -55,3 +55,24 @@ def test_summary_lists_every_event_with_its_time() -> None:
     assert s["rate_hz"] == pytest.approx(200.0) and s["duration_s"] == pytest.approx(399 / 200)
     assert [e["symbol"] for e in s["events"]] == list(enc.string)
     np.testing.assert_allclose([e["time_s"] for e in s["events"]], 2.0 + enc.event_times / 200.0)
+
+
+def test_load_trials_puts_files_on_one_clock(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from pts import io
+    from pts.batch import load_trials
+
+    a, b = tmp_path / "a.npz", tmp_path / "b.csv"
+    io.save(Recording(np.zeros((40, 1)), rate_hz=200.0, channel_names=("q",)), a)
+    io.save(Recording(np.ones((20, 1)), rate_hz=100.0, channel_names=("q",)), b)
+    with pytest.raises(ValueError, match=r"different rates \(100 to 200 Hz\)"):
+        load_trials([a, b])
+    same = load_trials([a, b], rate_hz=100.0)
+    assert [len(r) for r in same] == [20, 20] and [r.rate_hz for r in same] == [100.0, 100.0]
+    raw = tmp_path / "raw.csv"
+    raw.write_text("q\n1\n2\n3\n")
+    (r,) = load_trials([raw], input_rate_hz=50.0)
+    np.testing.assert_allclose(r.times, [0.0, 0.02, 0.04])
+    uneven = tmp_path / "uneven.csv"
+    uneven.write_text("time,q\n0,1\n0.1,2\n0.3,3\n")
+    with pytest.raises(ValueError, match=r"uneven\.csv: time stamps are not evenly spaced"):
+        load_trials([a, uneven])

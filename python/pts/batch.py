@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from typing import Any
 
 from .encoding import Encoding, encode
@@ -38,6 +40,35 @@ def common_clock(recordings: Sequence[Recording], rate_hz: float | None = None) 
             "so resample them to one rate (rate_hz= / --rate HZ)"
         )
     return list(recordings)
+
+
+def load_trials(
+    paths: Sequence[str | Path],
+    *,
+    rate_hz: float | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+    **load_options: Any,
+) -> list[Recording]:
+    """Read trial files (:func:`pts.io.load_many`) and put them on one clock
+    (:func:`common_clock`): the first step of ``pts encode`` / ``reference`` / ``tune``.
+
+    Args:
+        rate_hz: resample every trial to this rate (Hz); None = keep, but check they agree.
+        load_options: passed to :func:`pts.io.load` (``nan=``, ``channels=``, ``time_column=``,
+            and ``input_rate_hz=`` for files without time stamps).
+    """
+    from . import io
+
+    if "input_rate_hz" in load_options:
+        load_options["rate_hz"] = load_options.pop("input_rate_hz")
+    recs = io.load_many(paths, progress=progress, **load_options)
+    try:
+        return common_clock(recs, rate_hz)
+    except ValueError as e:
+        m = re.match(r"trial (\d+): (.*)", str(e))
+        if m:  # name the file rather than its position
+            raise ValueError(f"{paths[int(m[1])]}: {m[2]}") from None
+        raise
 
 
 def encode_many(

@@ -98,18 +98,13 @@ def data_errors(name: str) -> Callable[[Callable[[argparse.Namespace], int]], Ca
 
 def load_trials(paths: Sequence[str], args: argparse.Namespace, *, progress: bool = True) -> list[Recording]:
     """The files as Recordings on one clock (``--rate``), with progress on stderr."""
-    from .. import io
-    from ..batch import common_clock
+    from .. import batch
 
-    options: dict[str, Any] = {"nan": args.nan, "rate_hz": args.input_rate}
+    options: dict[str, Any] = {"nan": args.nan, "input_rate_hz": args.input_rate}
     if args.time_column:
         options["time_column"] = args.time_column
     show = Progress(len(paths), progress and not args.quiet)
-    recs = io.load_many(paths, progress=lambda i, n, p: show(i, n, f"read {p}"), **options)
-    try:
-        return common_clock(recs, args.rate)
-    except ValueError as e:
-        raise ValueError(str(e).replace("trial ", "file #")) from None
+    return batch.load_trials(paths, rate_hz=args.rate, progress=lambda i, n, p: show(i, n, f"read {p}"), **options)
 
 
 def encode_all(recs: Sequence[Recording], specs: Sequence[SensorSpec], paths: Sequence[str],
