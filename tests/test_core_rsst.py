@@ -486,3 +486,28 @@ def test_prefix_locality(n_r, n_c, g, noise_filter):
         hi = R.scored_range(e, n_r, n_c, g)[1]
         np.testing.assert_allclose(pre[: hi + 1 - h], full[: hi + 1 - h], rtol=1e-12, atol=1e-15)
         assert np.all(pre[hi + 1 :] == 0.0)
+
+
+@pytest.mark.parametrize("amp_loud,amp_quiet", [(1e3, 1e-2), (1e6, 1e-3), (1.0, 1e-6), (1e8, 1.0)])
+def test_loud_then_quiet(amp_loud, amp_quiet):
+    # guards incremental (rank-update / downdate) Gram schemes: after a loud stretch, the quiet
+    # stretch's blocks must be decomposed as accurately as if the loud part never happened
+    x = np.concatenate([amp_loud * signal(93, 300), amp_quiet * signal(94, 300),
+                        amp_loud * signal(95, 120)])
+    kw = {"noise_filter": "none", "normalize": "none"}
+    assert_matches(pts.rsst(x, 8, 6, **kw), R.rsst(x, 8, 6, **kw), "loud/quiet")
+
+
+@pytest.mark.parametrize("n,n_r,n_c", [(60_000, 10, 10), (8_000, 30, 30)])
+def test_long_series_no_drift(n, n_r, n_c):
+    # the end of a long series scores like a short series holding only its end (no accumulated
+    # drift), and that short series matches the reference
+    x = signal(96, n)
+    kw = {"noise_filter": "none", "normalize": "none"}
+    y = pts.rsst(x, n_r, n_c, **kw)
+    s = n - 400
+    tail = pts.rsst(x[s:], n_r, n_c, **kw)
+    lo, hi = R.scored_range(400, n_r, n_c)
+    np.testing.assert_allclose(y[s + lo : s + hi + 1], tail[lo : hi + 1], rtol=0, atol=1e-9)
+    assert_matches(tail, R.rsst(x[s:], n_r, n_c, **kw), "tail")
+    assert np.all(np.isfinite(y)) and np.all(y[lo : n - n_r - n_c + 2] > 0)
