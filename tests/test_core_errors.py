@@ -465,26 +465,26 @@ def test_similarity_bad_shapes_and_options():
 HUGE = 2**64
 
 
-@pytest.mark.parametrize("call", [
-    lambda: pts.rsst(X, HUGE, 5),
-    lambda: pts.rsst(X, 5, HUGE),
-    lambda: pts.rsst(X, 5, 5, g=HUGE),
-    lambda: pts.rsst(X, 5, 5, g=-HUGE),
-    lambda: pts.rsst(X, 5, 5, l_rule="fixed", l_fixed=HUGE),
-    lambda: pts.rsst(X, 5, 5, l_max=HUGE),
-    lambda: pts.find_transitions(X, w=HUGE),
-    lambda: pts.dtw(X, X[:50], window=HUGE),
-    lambda: pts.encode(REC, [SensorSpec("a", 5, 5, peak_window=HUGE)]),
-    lambda: pts.encode_prefixes(REC, [SensorSpec("a", 5, 5)], [HUGE]),
+@pytest.mark.parametrize("call,must_raise", [
+    (lambda: pts.rsst(X, HUGE, 5), True),
+    (lambda: pts.rsst(X, 5, HUGE), True),
+    (lambda: pts.rsst(X, 5, 5, g=HUGE), True),
+    (lambda: pts.rsst(X, 5, 5, g=-HUGE), True),
+    (lambda: pts.rsst(X, 5, 5, l_rule="fixed", l_fixed=HUGE), False),  # may clamp to r
+    (lambda: pts.rsst(X, 5, 5, l_max=HUGE), False),
+    (lambda: pts.find_transitions(X, w=HUGE), False),
+    (lambda: pts.dtw(X, X[:50], window=HUGE), False),
+    (lambda: pts.encode(REC, [SensorSpec("a", 5, 5, peak_window=HUGE)]), False),
+    (lambda: pts.encode_prefixes(REC, [SensorSpec("a", 5, 5)], [HUGE]), True),
 ], ids=["n_r", "n_c", "g", "-g", "l_fixed", "l_max", "w", "window", "peak_window", "ends"])
-def test_huge_integers(call):
+def test_huge_integers(call, must_raise):
     try:
         call()
     except (ValueError, TypeError):
         return
     except OverflowError as e:
         pytest.fail(f"OverflowError reached the user: {e}")
-    # accepting a huge l_fixed/l_max/w/window (they only clamp) is fine too
+    assert not must_raise, "a huge value was accepted"
 
 
 def test_options_are_keyword_only():

@@ -45,8 +45,7 @@ def ref_rsst(seed, n, n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=No
 
 
 def assert_matches(got, want, what="") -> None:
-    got = np.asarray(got)
-    assert isinstance(got, np.ndarray)
+    assert isinstance(got, np.ndarray), type(got)
     assert got.dtype == np.float64, got.dtype
     assert got.shape == want.shape, (got.shape, want.shape)
     assert np.all(np.isfinite(got)), f"non-finite output {what}"
