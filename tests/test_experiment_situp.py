@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -55,7 +57,7 @@ def test_rerun_resumes_and_gives_the_same_numbers(tiny: tuple[Path, dict, list[s
 
 
 def test_changed_parameters_do_not_reuse_finished_runs(tiny: tuple[Path, dict, list[str]], tmp_path: Path) -> None:
-    out, _, _ = tiny
+    out = shutil.copytree(tiny[0], tmp_path / "copy")  # leave the shared folder as it was
     other = SitUpParams(runs=1, seed=1, n_demos=2, run=TINY.run)
     msgs: list[str] = []
     run_situp(out, other, workers=1, progress=msgs.append)
@@ -111,3 +113,12 @@ def test_an_interrupted_experiment_keeps_finished_runs_and_resumes(tmp_path: Pat
     res = run_situp(tmp_path, TINY, workers=1, progress=msgs.append)
     assert any("resuming: 2 of 4" in m for m in msgs)
     assert all(len(v) == 1 for v in res["runs"].values())
+
+
+def test_online_variant_runs_and_is_a_different_experiment(tiny: tuple[Path, dict, list[str]], tmp_path: Path) -> None:
+    res = tiny[1]
+    out = shutil.copytree(tiny[0], tmp_path / "copy")
+    msgs: list[str] = []
+    on = run_situp(out, dataclasses.replace(TINY, online=True), workers=1, progress=msgs.append)
+    assert not any("resuming" in m for m in msgs)  # online runs are not the offline ones
+    assert on["params"]["online"] is True and res["params"]["online"] is False

@@ -64,3 +64,20 @@ def test_shaping_telescopes_when_the_start_is_left_for_good(gs: list[float]) -> 
     g = [np.nan] + gs[1:]
     f = shaping(states, g, start_state=0)
     assert f.sum() == pytest.approx(gs[-1] - gs[1], abs=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.integers(0, 3), min_size=2, max_size=8),
+    st.lists(st.floats(0.0, 1.0), min_size=8, max_size=8),
+    st.booleans(),
+)
+def test_transition_rewards_add_up_to_the_episode_rewards(states: list[int], gs: list[float], success: bool) -> None:
+    from pts.learn import transition_reward
+
+    g = gs[: len(states)]
+    whole = episode_rewards(states, success, g=g, start_state=states[0])
+    n = len(states) - 1
+    each = [transition_reward(states[k], states[k + 1], g[k], g[k + 1], start_state=states[0],
+                              terminal=k == n - 1, success=success) for k in range(n)]
+    np.testing.assert_allclose(each, whole)

@@ -135,3 +135,33 @@ def test_run_records_states_and_rewards_per_episode() -> None:
     assert [sum(r) for r in res.rewards] == res.returns
     d = res.to_dict()
     assert d["states"] == res.states and d["rewards"] == res.rewards
+
+
+def test_online_episode_has_the_offline_rewards_and_updates_within_the_episode() -> None:
+    env = ChainEnv(n=4, horizon=3, samples_per_step=2)
+    off = QLearner(4, 3, QConfig(epsilon=0.0, alpha=1.0, discount=0.5), rng=0)
+    on = QLearner(4, 3, QConfig(epsilon=0.0, alpha=1.0, discount=0.5), rng=0)
+    for ag in (off, on):
+        ag.q[:, 1] = 1e-9
+    e_off = run_episode(env, off, subgoal=PositionGoal(), seed=0)
+    sg = PositionGoal()
+    e_on = run_episode(env, on, subgoal=sg, seed=0, online=True)
+    np.testing.assert_allclose(e_on.rewards, e_off.rewards)
+    assert e_on.ends == e_off.ends and e_on.states == e_off.states
+    assert sg.calls == [[3], [5], [7]]  # one prefix per step, as it is reached
+    # Same order of updates, so with one pass the tables agree too.
+    np.testing.assert_allclose(on.q, off.q)
+
+
+def test_online_updates_change_the_next_choice_within_the_episode() -> None:
+    def agent() -> QLearner:
+        ag = QLearner(3, 3, QConfig(epsilon=0.0, alpha=1.0, discount=0.9), rng=0)
+        ag.q[0, :] = [0.48, 0.0, 0.5]  # "stay" greedy at position 0, "left" (also stays) close behind
+        return ag
+
+    # Online: after step 1, Q(0, stay) = 0 + 0.9 · 0.5 = 0.45 < 0.48, so step 2 takes "left".
+    assert run_episode(ChainEnv(n=3, horizon=2), agent(), seed=0, online=True).actions == [2, 0]
+    # Offline: the table is unchanged until the end, so "stay" twice.
+    assert run_episode(ChainEnv(n=3, horizon=2), agent(), seed=0).actions == [2, 2]
+    res = learn(ChainEnv(), seed=0, online=True, subgoal=PositionGoal())
+    assert res.episodes >= 3 and len(res.rewards) == res.episodes

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from typing import Any
 
 
@@ -14,8 +15,7 @@ def _situp(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise SystemExit(f"pts experiment situp: --workers must be >= 1, got {args.workers}")
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
-    if args.runs is not None:
-        p = SitUpParams(runs=args.runs, seed=p.seed, n_demos=p.n_demos, rewards=p.rewards, q=p.q, run=p.run)
+    p = dataclasses.replace(p, online=args.online, **({} if args.runs is None else {"runs": args.runs}))
     try:
         run_situp(args.out, p, workers=args.workers)
     except KeyboardInterrupt:
@@ -43,4 +43,6 @@ def register(subparsers: Any) -> None:
     s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
     s.add_argument("--workers", type=int, default=None, help="worker processes (default: both cores)")
     s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")
+    s.add_argument("--online", action="store_true",
+                   help="reward and update after every step (the paper: offline, at the end of each episode)")
     s.set_defaults(func=_situp)

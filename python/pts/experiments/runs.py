@@ -8,7 +8,7 @@ worker processes does not change any number.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from multiprocessing import get_context
@@ -39,13 +39,13 @@ def run_seed(seed: int, run: int) -> int:
 _WORKER: dict[str, Any] = {}
 
 
-def _init(demo: DemoPhase, q: QConfig, rc: RunConfig) -> None:
+def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False) -> None:
     import gymnasium as gym
 
     from .. import sim
 
     sim.register_envs()
-    _WORKER.update(env=gym.make(ENV_ID).unwrapped, demo=demo, q=q, rc=rc)
+    _WORKER.update(env=gym.make(ENV_ID).unwrapped, demo=demo, q=q, rc=rc, online=online)
 
 
 def _keep_successes(i: int, ep: Episode) -> bool:
@@ -56,7 +56,7 @@ def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
     demo: DemoPhase = _WORKER["demo"]
     t0 = time.perf_counter()
     res = learn(_WORKER["env"], subgoal=demo.subgoal(job.reward), seed=job.seed, q_config=_WORKER["q"],
-                run_config=_WORKER["rc"], keep=_keep_successes)
+                run_config=_WORKER["rc"], keep=_keep_successes, online=_WORKER["online"])
     wall = time.perf_counter() - t0
     summary = res.to_dict() | {"reward": job.reward, "run": job.run, "seed": job.seed, "wall_s": wall}
     # The SS sit-ups a converged run ended with (its streak), Table I channels only.
@@ -70,7 +70,7 @@ def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
 
 
 def execute(
-    jobs: list[Job], demo: DemoPhase, q: QConfig, rc: RunConfig, workers: int,
+    jobs: list[Job], demo: DemoPhase, q: QConfig, rc: RunConfig, workers: int, online: bool = False,
 ) -> Iterator[tuple[Job, dict[str, Any], list[np.ndarray]]]:
     """Run ``jobs``; yields each (job, summary, SS recordings) as it finishes (any order).
 
@@ -78,12 +78,12 @@ def execute(
     not fork-safe). Interrupting the generator cancels the runs not yet started.
     """
     if workers <= 1 or len(jobs) <= 1:
-        _init(demo, q, rc)
+        _init(demo, q, rc, online)
         for job in jobs:
             yield _run(job)
         return
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
-                               initializer=_init, initargs=(demo, q, rc))
+                               initializer=_init, initargs=(demo, q, rc, online))
     try:
         pending = {pool.submit(_run, j) for j in jobs}
         while pending:
@@ -93,5 +93,3 @@ def execute(
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
-
-ProgressFn = Callable[[str], None]

@@ -41,6 +41,7 @@ class SitUpParams:
     rewards: tuple[str, ...] = paper.REWARDS
     q: QConfig = QConfig()
     run: RunConfig = RunConfig()
+    online: bool = False  # the paper updates offline, at the end of each episode
 
     @classmethod
     def quick(cls, seed: int = 0) -> SitUpParams:
@@ -108,7 +109,7 @@ def run_situp(
         progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
     t_runs = time.perf_counter()
     w = workers or default_workers()
-    for job, summary, recs in execute(jobs, demo, p.q, p.run, w):
+    for job, summary, recs in execute(jobs, demo, p.q, p.run, w, p.online):
         summary["key"] = key
         store.save(job.reward, job.run, summary, recs)
         done[(job.reward, job.run)] = summary

@@ -17,7 +17,7 @@ from __future__ import annotations
 from .calibration import calibrate_scales, ed_distance, scale_from_distances, tw_distance
 from .episode import Episode, run_episode, samples_so_far
 from .qlearning import QConfig, QLearner
-from .rewards import episode_rewards, shaping, task_reward
+from .rewards import episode_rewards, shaping, task_reward, transition_reward
 from .run import RunConfig, RunResult, learn
 from .subgoals import EuclideanSubGoal, PTSSubGoal, SubGoal, TimeWarpSubGoal, select_channels
 
@@ -25,5 +25,5 @@ __all__ = [
     "Episode", "EuclideanSubGoal", "PTSSubGoal", "QConfig", "QLearner", "RunConfig", "RunResult",
     "SubGoal", "TimeWarpSubGoal", "calibrate_scales", "ed_distance", "episode_rewards",
     "learn", "run_episode", "samples_so_far", "scale_from_distances", "select_channels", "shaping",
-    "task_reward", "tw_distance",
+    "task_reward", "transition_reward", "tw_distance",
 ]

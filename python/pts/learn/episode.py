@@ -1,9 +1,11 @@
 """One learning episode through the Gymnasium API, with the paper's offline update.
 
 The agent acts ε-greedily; the environment's own reward is ignored (the rewards are
-eqs. 5–8, built from ``info["success"]`` and ``info["recording"]``). At the end of the
-episode the sub-goal values are computed from the final recording's prefixes, the
-rewards assembled, and eq. (4) applied to the transitions in the order they happened.
+eqs. 5–8, built from ``info["success"]`` and ``info["recording"]``). Offline (the paper's
+choice): at the end of the episode the sub-goal values are computed from the final
+recording's prefixes, the rewards assembled, and eq. (4) applied to the transitions in the
+order they happened. Online: after each step, g of the new state from the recording so
+far, that transition's reward, and its update, before the next action.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 from .qlearning import QLearner
-from .rewards import episode_rewards
+from .rewards import episode_rewards, transition_reward
 from .subgoals import SubGoal
 
 
@@ -74,6 +76,7 @@ def run_episode(
     start_state: int | None = None,
     learn: bool = True,
     keep_recording: bool = False,
+    online: bool = False,
     max_steps: int = 10_000,
 ) -> Episode:
     """Run one episode of ``env`` with ``agent``; update the agent at the end (offline) if ``learn``.
@@ -86,7 +89,10 @@ def run_episode(
         seed: passed to ``env.reset``.
         start_state: s_s of eq. (7); default the observation ``reset`` returns.
         keep_recording: keep the final recording in the result (memory: samples × channels floats).
+        online: update after every step (rewards equal the offline ones; the table changes within the episode).
     """
+    if online and learn:
+        return _online_episode(env, agent, subgoal, seed, start_state, keep_recording, max_steps)
     t0 = time.perf_counter()
     obs, info = env.reset(seed=seed)
     states: list[int] = [int(obs)]
@@ -129,3 +135,52 @@ def run_episode(
     rec = np.array(info["recording"], dtype=np.float64) if keep_recording and "recording" in info else None
     return Episode(states, actions, ends, g, rewards, success, rec, names,
                    {"env": t_env, "subgoal": t_sub, "learn": t_learn})
+
+
+def _online_episode(
+    env: gym.Env, agent: QLearner, subgoal: SubGoal | None, seed: int | None, start_state: int | None,
+    keep_recording: bool, max_steps: int,
+) -> Episode:
+    """:func:`run_episode` with ``online=True``: each transition is rewarded and learnt as it happens."""
+    t0 = time.perf_counter()
+    obs, info = env.reset(seed=seed)
+    states: list[int] = [int(obs)]
+    actions: list[int] = []
+    ends = [samples_so_far(info) if subgoal is not None else 0]
+    s_s = states[0] if start_state is None else int(start_state)
+    g = [np.nan]
+    rewards: list[float] = []
+    sec = {"env": time.perf_counter() - t0, "subgoal": 0.0, "learn": 0.0}
+    done = False
+    while not done:
+        if len(actions) >= max_steps:
+            raise RuntimeError(f"the episode did not end within {max_steps} steps")
+        a = agent.act(states[-1])
+        t0 = time.perf_counter()
+        obs, _, terminated, truncated, info = env.step(a)
+        sec["env"] += time.perf_counter() - t0
+        done = bool(terminated or truncated)
+        if done and "success" not in info:
+            raise KeyError("the environment's final info has no 'success'")
+        success = bool(info.get("success", False))
+        actions.append(a)
+        states.append(int(obs))
+        t0 = time.perf_counter()
+        if subgoal is not None:
+            ends.append(samples_so_far(info))
+            names = tuple(info["channel_names"]) if "channel_names" in info else None
+            g.append(float(subgoal.values(info["recording"], [ends[-1]], names)[0]))
+            r = transition_reward(states[-2], states[-1], g[-2], g[-1], start_state=s_s, terminal=done, success=success)
+        else:
+            ends.append(0)
+            g.append(np.nan)
+            r = (1.0 if success else -1.0) if done else 0.0
+        sec["subgoal"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        agent.update(states[-2], a, r, states[-1], terminal=done)
+        sec["learn"] += time.perf_counter() - t0
+        rewards.append(r)
+    names = tuple(info["channel_names"]) if "channel_names" in info else None
+    rec = np.array(info["recording"], dtype=np.float64) if keep_recording and "recording" in info else None
+    return Episode(states, actions, ends, np.array(g) if subgoal is not None else None, np.array(rewards),
+                   bool(info["success"]), rec, names, sec)

@@ -73,3 +73,18 @@ def episode_rewards(
     if not success:
         f[-1] = 0.0  # eq. (6): a failure is −1, whatever the shaping
     return r + f
+
+
+def transition_reward(
+    state: int, next_state: int, g_state: float, g_next: float, *, start_state: int, terminal: bool, success: bool
+) -> float:
+    """The eq. (6) reward of one transition s → s' (the online form of :func:`episode_rewards`).
+
+    ``g_state`` is not read when ``state`` is the start state; ``success`` only when ``terminal``.
+    """
+    if terminal and not success:
+        return -1.0
+    f = 0.0 if int(state) == int(start_state) else float(g_next) - float(g_state)
+    if np.isnan(f):
+        raise ValueError("g is NaN at a state that is not the start state")
+    return task_reward(terminal, success) + f

@@ -85,6 +85,7 @@ def learn(
     run_config: RunConfig | None = None,
     start_state: int | None = None,
     keep: Callable[[int, Episode], bool] | None = None,
+    online: bool = False,
 ) -> RunResult:
     """One run of Q-learning on ``env`` (Discrete observations and actions).
 
@@ -92,6 +93,7 @@ def learn(
         subgoal: g of eq. (8), or None for the plain reward of eq. (5).
         seed: seeds the agent's generator and every episode's ``reset`` (independent streams).
         keep: ``keep(episode_index, episode)`` selects episodes whose recordings are kept.
+        online: reward and update after every step instead of at the end of the episode.
     """
     if not isinstance(env.observation_space, gym.spaces.Discrete) or not isinstance(env.action_space, gym.spaces.Discrete):
         raise TypeError("learn() needs Discrete observation and action spaces (tabular Q-learning)")
@@ -110,7 +112,7 @@ def learn(
     streak, speed = 0, None
     for i in range(rc.max_episodes):
         ep = run_episode(env, agent, subgoal=subgoal, seed=seeds[i], start_state=start_state,
-                         keep_recording=keep is not None)
+                         keep_recording=keep is not None, online=online)
         returns.append(ep.total_reward)
         successes.append(ep.success)
         actions.append(ep.actions)
