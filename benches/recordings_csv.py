@@ -7,7 +7,8 @@ Writes ``--trials`` CSV files of the 11 Table I sit-up channels × ``--samples``
 significant digits (what ``pts.io.save`` writes; float64 exact) and with 6 (a typical logger).
 Then times, in one run: reading them all (``pts.io.load_many``), encoding them all with the
 Table I sit-up (simulation) specs on 1 thread and on every core (``pts.batch.encode_many``), and
-the whole ``pts encode`` command. Prints a table.
+the whole ``pts encode`` command. Prints a table of wall and CPU seconds; the read share is
+reading's part of read + encode CPU time.
 """
 
 from __future__ import annotations
@@ -51,14 +52,16 @@ def _write(folder: Path, recs: list[pts.Recording], digits: int) -> list[Path]:
     return paths
 
 
-def _best(f, repeat: int) -> float:  # type: ignore[no-untyped-def]
-    """Best wall time of ``repeat`` runs (s)."""
-    times = []
+def _best(f, repeat: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Best wall time and best process CPU time of ``repeat`` runs (s). CPU time barely moves
+    when other jobs share the machine; wall time does."""
+    walls, cpus = [], []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         f()
-        times.append(time.perf_counter() - t)
-    return min(times)
+        walls.append(time.perf_counter() - t)
+        cpus.append(time.process_time() - c)
+    return min(walls), min(cpus)
 
 
 def run(n_trials: int, n_samples: int, repeat: int) -> str:
@@ -83,13 +86,15 @@ def run(n_trials: int, n_samples: int, repeat: int) -> str:
                 t_cli = _best(lambda: main(argv), repeat)
             rows.append((digits, mb, t_read, t_enc1, t_encn, t_cli))
     load = os.getloadavg()[0]
-    head = (f"{n_trials} trials × 11 channels × {n_samples} samples, CSV; {cores} cores; best of {repeat}; "
-            f"load average {load:.1f} at the end\n"
-            f"{'digits':>6} {'MB':>6} {'read s':>7} {'encode 1 thread s':>17} {f'encode {cores} threads s':>18} "
-            f"{'pts encode s':>12} {'read share':>10}")
-    lines = [head]
+    lines = [
+        f"{n_trials} trials × 11 channels × {n_samples} samples, CSV; {cores} cores; best of {repeat}; "
+        f"load average {load:.1f} at the end; seconds as wall (CPU)",
+        f"{'digits':>6} {'MB':>5} {'read':>12} {'encode 1 thread':>16} {f'encode {cores} threads':>17} "
+        f"{'pts encode':>13} {'read share':>10}",
+    ]
     for d, mb, r, e1, en, c in rows:
-        lines.append(f"{d:>6} {mb:>6.1f} {r:>7.2f} {e1:>17.2f} {en:>18.2f} {c:>12.2f} {r / c:>10.0%}")
+        lines.append(f"{d:>6} {mb:>5.1f} {r[0]:>5.2f} ({r[1]:>4.2f}) {e1[0]:>7.2f} ({e1[1]:>5.2f}) "
+                     f"{en[0]:>7.2f} ({en[1]:>5.2f}) {c[0]:>6.2f} ({c[1]:>5.2f}) {r[1] / (r[1] + e1[1]):>10.0%}")
     return "\n".join(lines)
 
 
