@@ -37,6 +37,22 @@ def _as_time(time: Any, n: int) -> FloatArray:
     return t
 
 
+def _labels(channel_names: Any, units: Any, c: int) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Checked channel names (default ch0, ch1, …) and units (default "") for C channels."""
+    names = tuple(channel_names) or tuple(f"ch{i}" for i in range(c))
+    if len(names) != c:
+        raise ValueError(f"{len(names)} channel names for {c} channels")
+    for nm in names:
+        if not isinstance(nm, str) or not nm:
+            raise ValueError(f"channel names must be non-empty str, got {nm!r}")
+    if len(set(names)) != c:
+        raise ValueError(f"channel names must be unique; repeated: {sorted({x for x in names if names.count(x) > 1})}")
+    u = tuple(units) or ("",) * c
+    if len(u) != c or not all(isinstance(x, str) for x in u):
+        raise ValueError(f"units must be {c} str (one per channel), got {units!r}")
+    return names, u
+
+
 @dataclass(frozen=True, eq=False)
 class Recording:
     """One trial: ``data`` (samples × channels) with its clock, channel names and units.
@@ -49,6 +65,8 @@ class Recording:
             ``k / rate_hz``. At least one of ``rate_hz`` and ``time`` must be given; with both,
             ``rate_hz`` is the nominal rate and ``time`` the stamps.
         units: ``C`` unit strings (``"N"``, ``"deg"``, ``""`` for unknown); default all ``""``.
+        meta: free-form labels (trial kind, seed, …); kept by slicing, not written to files,
+            not compared by ``==``.
     """
 
     data: FloatArray
@@ -72,18 +90,7 @@ class Recording:
             raise ValueError(f"data must be finite (no NaN or inf); first bad value at sample {r}, channel {c}")
         d.setflags(write=False)
         n, c = d.shape
-        names = tuple(self.channel_names) or tuple(f"ch{i}" for i in range(c))
-        if len(names) != c:
-            raise ValueError(f"{len(names)} channel names for {c} channels")
-        for nm in names:
-            if not isinstance(nm, str) or not nm:
-                raise ValueError(f"channel names must be non-empty str, got {nm!r}")
-        if len(set(names)) != c:
-            dup = sorted({x for x in names if names.count(x) > 1})
-            raise ValueError(f"channel names must be unique; repeated: {dup}")
-        units = tuple(self.units) or ("",) * c
-        if len(units) != c or not all(isinstance(u, str) for u in units):
-            raise ValueError(f"units must be {c} str (one per channel), got {self.units!r}")
+        names, units = _labels(self.channel_names, self.units, c)
         if self.rate_hz is None and self.time is None:
             raise ValueError("a Recording needs rate_hz (Hz) or time (s stamps, one per sample)")
         rate = None
