@@ -68,6 +68,9 @@ def build_spec(
     spec.option.timestep = TIMESTEP
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    # Soft contacts let a body creep under a sustained tangential load; the real robot's
+    # static friction does not. The noslip pass removes that creep (~10 % slower steps).
+    spec.option.noslip_iterations = 2
     spec.compiler.fusestatic = True
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480

@@ -62,6 +62,7 @@ class Teacher:
         # torso's rate of rise (pull harder if it is not coming up, ease off if too fast).
         self.rate_goal = float(rng.uniform(*self.cfg["lift_rate_deg_s"]))
         self._lean_prev: float | None = None
+        self._effort = 0.0
         self._rate = 0.0
         self._sustain = 0.0
         self._add_pull()
@@ -95,7 +96,15 @@ class Teacher:
         if self._lean_prev is not None:  # low-passed rate of rise, deg/s
             self._rate += 0.3 * ((lean - self._lean_prev) * sensors.RATE_HZ - self._rate)
         self._lean_prev = lean
-        self._sustain = float(np.clip(c["base_n"] + c["rate_gain"] * (self.rate_goal - self._rate), 0.0, c["max_n"]))
+        # a person pulls harder and harder while the robot does not come up, and relaxes
+        # that extra effort again once it rises at (half) the intended pace
+        dt = 1.0 / sensors.RATE_HZ
+        if t >= c["lead_s"] + c["ramp_s"] and self._rate < 0.5 * self.rate_goal:
+            self._effort += c["effort_rise_n_s"] * dt
+        else:
+            self._effort -= c["effort_relax_per_s"] * self._effort * dt
+        pull = c["base_n"] + c["rate_gain"] * (self.rate_goal - self._rate) + self._effort
+        self._sustain = float(np.clip(pull, 0.0, c["max_n"]))
         if self.phase == "pull":
             if lean >= c["sit_deg"]:
                 self.phase = "hold"
