@@ -510,3 +510,16 @@ def test_long_series_no_drift(n, n_r, n_c):
     np.testing.assert_allclose(y[s + lo : s + hi + 1], tail[lo : hi + 1], rtol=0, atol=1e-9)
     assert_matches(tail, R.rsst(x[s:], n_r, n_c, **kw), "tail")
     assert np.all(np.isfinite(y)) and np.all(y[lo : n - n_r - n_c + 2] > 0)
+
+
+@pytest.mark.parametrize("n_r,n_c,l_rule,l_fixed", [
+    (30, 20, "fixed", 20), (30, 20, "fixed", 12), (30, 20, "energy", None), (25, 25, "gap", None),
+    (40, 12, "energy", None), (16, 16, "tangent", None),
+])
+def test_large_windows_many_vectors(n_r, n_c, l_rule, l_fixed):
+    # many kept vectors, including the clustered noise part of the spectrum
+    x = R.piecewise_signal(np.random.default_rng([n_r, n_c]), 400, noise=0.3)
+    for score, weights in [("cos", "eig"), ("angle", "sv"), ("cos2", "uniform")]:
+        kw = {"l_rule": l_rule, "l_fixed": l_fixed, "score": score, "weights": weights,
+              "noise_filter": "none", "normalize": "none"}
+        assert_matches(pts.rsst(x, n_r, n_c, **kw), R.rsst(x, n_r, n_c, **kw), str(kw))
