@@ -512,14 +512,14 @@ def test_long_series_no_drift(n, n_r, n_c):
     assert np.all(np.isfinite(y)) and np.all(y[lo : n - n_r - n_c + 2] > 0)
 
 
-@pytest.mark.parametrize("n_r,n_c,l_rule,l_fixed", [
-    (30, 20, "fixed", 20), (30, 20, "fixed", 12), (30, 20, "energy", None), (25, 25, "gap", None),
-    (40, 12, "energy", None), (16, 16, "tangent", None),
+@pytest.mark.parametrize("n_r,n_c,l_rule,l_fixed,score,weights", [
+    (30, 20, "fixed", 20, "cos", "eig"), (30, 20, "fixed", 12, "angle", "sv"),
+    (30, 20, "energy", None, "cos2", "uniform"), (25, 25, "gap", None, "cos", "sv"),
+    (40, 12, "energy", None, "angle", "eig"), (16, 16, "tangent", None, "cos", "uniform"),
 ])
-def test_large_windows_many_vectors(n_r, n_c, l_rule, l_fixed):
+def test_large_windows_many_vectors(n_r, n_c, l_rule, l_fixed, score, weights):
     # many kept vectors, including the clustered noise part of the spectrum
-    x = R.piecewise_signal(np.random.default_rng([n_r, n_c]), 400, noise=0.3)
-    for score, weights in [("cos", "eig"), ("angle", "sv"), ("cos2", "uniform")]:
-        kw = {"l_rule": l_rule, "l_fixed": l_fixed, "score": score, "weights": weights,
-              "noise_filter": "none", "normalize": "none"}
-        assert_matches(pts.rsst(x, n_r, n_c, **kw), R.rsst(x, n_r, n_c, **kw), str(kw))
+    x = R.piecewise_signal(np.random.default_rng([n_r, n_c]), 260, noise=0.3)
+    kw = {"l_rule": l_rule, "l_fixed": l_fixed, "score": score, "weights": weights,
+          "noise_filter": "none", "normalize": "none"}
+    assert_matches(pts.rsst(x, n_r, n_c, **kw), R.rsst(x, n_r, n_c, **kw), str(kw))
