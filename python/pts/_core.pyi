@@ -9,6 +9,7 @@ __all__ = [
     "encode",
     "encode_prefixes",
     "lcs_len",
+    "lcs_len_str",
     "lcs",
     "lcs_many",
     "lcs_matrix",
@@ -17,6 +18,8 @@ __all__ = [
     "dtw",
     "euclidean_sum",
     "dtw_sum",
+    "RsstStream",
+    "PtsStream",
     "__version__",
 ]
 
@@ -47,6 +50,7 @@ def encode_prefixes(
     x: NDArray[np.float64], specs: list[dict[str, object]], ends: list[int]
 ) -> list[NDArray[np.int64]]: ...
 def lcs_len(a: NDArray[np.int64], b: NDArray[np.int64]) -> int: ...
+def lcs_len_str(a: str, b: str) -> int: ...
 def lcs(a: NDArray[np.int64], b: NDArray[np.int64]) -> NDArray[np.int64]: ...
 def lcs_many(a: NDArray[np.int64], seqs: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
 def lcs_matrix(seqs_a: list[NDArray[np.int64]], seqs_b: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
@@ -63,3 +67,36 @@ def dtw_sum(
     window: int | None = None,
     metric: str = "euclidean",
 ) -> float: ...
+
+class RsstStream:
+    def __init__(
+        self,
+        n_r: int,
+        n_c: int,
+        *,
+        g: int = 0,
+        l_rule: str = "tangent",
+        l_fixed: int | None = None,
+        l_max: int | None = None,
+        score: str = "cos",
+        weights: str = "eig",
+        noise_filter: str = "signal",
+        e_mu: float | None = None,
+        e_sigma: float | None = None,
+        spread: str = "std",
+        normalize: str = "local",
+    ) -> None: ...
+    def push(self, samples: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def finish(self) -> NDArray[np.float64]: ...
+    @property
+    def latency(self) -> int: ...
+    @property
+    def rsst_latency(self) -> int: ...
+    def __len__(self) -> int: ...
+
+class PtsStream:
+    def __init__(self, specs: list[dict[str, object]]) -> None: ...
+    def push(self, frames: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+    def finish(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+    @property
+    def n_channels(self) -> int: ...

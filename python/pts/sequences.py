@@ -16,6 +16,8 @@ from ._validate import IntArray, as_symbol_list, as_symbols
 
 def lcs_len(a: Any, b: Any) -> int:
     """|LCS(a, b)|, bit-parallel (O(⌈|a|/64⌉·|b|))."""
+    if type(a) is str and type(b) is str:  # the common one-comparison case, no array round trip
+        return _core.lcs_len_str(a, b)
     return int(_core.lcs_len(as_symbols(a, "a"), as_symbols(b, "b")))
 
 

@@ -129,6 +129,36 @@ pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
     }
 }
 
+/// |LCS(a, b)| of two strings, one symbol per `char`. ASCII strings of up to 64 bytes take an
+/// allocation-free path (a stack table of match masks), the case of a single PTS comparison.
+pub fn lcs_len_str(a: &str, b: &str) -> usize {
+    let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    if a.len() <= 64 && a.is_ascii() {
+        let m = a.len();
+        if m == 0 || b.is_empty() {
+            return 0;
+        }
+        let mut masks = [0u64; 128];
+        for (i, c) in a.bytes().enumerate() {
+            masks[c as usize] |= 1u64 << i;
+        }
+        let mut v: u64 = !0;
+        for c in b.chars() {
+            let cu = c as usize;
+            if cu < 128 {
+                let mk = masks[cu];
+                let u = v & mk;
+                v = v.wrapping_add(u) | (v & !mk);
+            }
+        }
+        let valid = if m == 64 { !0 } else { (1u64 << m) - 1 };
+        return (!v & valid).count_ones() as usize;
+    }
+    let a: Vec<u32> = a.chars().map(u32::from).collect();
+    let b: Vec<u32> = b.chars().map(u32::from).collect();
+    lcs_len(&a, &b)
+}
+
 /// One longest common subsequence of `a` and `b` (the DP of eq. 3 with a traceback that
 /// prefers matches, then moving up in `a`).
 pub fn lcs(a: &[u32], b: &[u32]) -> Result<Vec<u32>> {
@@ -265,6 +295,27 @@ mod tests {
                 assert_eq!(s.len(), want);
             }
         }
+    }
+
+    #[test]
+    fn string_path_equals_the_integer_path() {
+        let cases = [
+            ("ABBA", "BAAB"),
+            ("", "x"),
+            ("abcde", "ace"),
+            ("aé b", "éab"),
+            ("x", ""),
+        ];
+        for (a, b) in cases {
+            let ia: Vec<u32> = a.chars().map(u32::from).collect();
+            let ib: Vec<u32> = b.chars().map(u32::from).collect();
+            assert_eq!(lcs_len_str(a, b), lcs_len(&ia, &ib), "{a} {b}");
+        }
+        let long: String = (0..64).map(|i| (b'a' + (i % 7) as u8) as char).collect();
+        let other: String = (0..90).map(|i| (b'a' + (i % 5) as u8) as char).collect();
+        let il: Vec<u32> = long.chars().map(u32::from).collect();
+        let io: Vec<u32> = other.chars().map(u32::from).collect();
+        assert_eq!(lcs_len_str(&long, &other), lcs_len(&il, &io));
     }
 
     #[test]

@@ -9,6 +9,7 @@ pub mod encode;
 pub mod error;
 pub mod lcs;
 pub mod peaks;
+pub mod pts_stream;
 pub mod rsst;
 pub mod similarity;
 

@@ -13,6 +13,7 @@ use crate::encode::{self, ChannelSpec};
 use crate::error::Error;
 use crate::lcs;
 use crate::peaks::{self, PeakParams};
+use crate::pts_stream;
 use crate::rsst::{
     self, default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
 };
@@ -390,6 +391,12 @@ fn lcs_len(a: PyReadonlyArray1<'_, i64>, b: PyReadonlyArray1<'_, i64>) -> PyResu
     Ok(lcs::lcs_len(&a, &b))
 }
 
+/// |LCS(a, b)| of two strings (one symbol per character).
+#[pyfunction]
+fn lcs_len_str(a: &str, b: &str) -> usize {
+    lcs::lcs_len_str(a, b)
+}
+
 /// One longest common subsequence of two int64 symbol arrays.
 #[pyfunction]
 #[pyo3(name = "lcs")]
@@ -514,6 +521,150 @@ fn dtw_sum(
     })?)
 }
 
+/// Streaming RSST over Rust state; see `pts.RsstStream`.
+#[pyclass(name = "RsstStream", module = "pts._core")]
+struct PyRsstStream {
+    inner: rsst::RsstStream,
+}
+
+#[pymethods]
+impl PyRsstStream {
+    #[new]
+    #[pyo3(signature = (n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=None,
+        score="cos", weights="eig", noise_filter="signal", e_mu=None, e_sigma=None,
+        spread="std", normalize="local"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        n_r: i64,
+        n_c: i64,
+        g: i64,
+        l_rule: &str,
+        l_fixed: Option<i64>,
+        l_max: Option<i64>,
+        score: &str,
+        weights: &str,
+        noise_filter: &str,
+        e_mu: Option<f64>,
+        e_sigma: Option<f64>,
+        spread: &str,
+        normalize: &str,
+    ) -> PyResult<Self> {
+        let p = rsst_params(
+            n_r,
+            n_c,
+            g,
+            l_rule,
+            l_fixed,
+            l_max,
+            score,
+            weights,
+            noise_filter,
+            e_mu,
+            e_sigma,
+            spread,
+            normalize,
+        )?;
+        Ok(PyRsstStream {
+            inner: rsst::RsstStream::new(p)?,
+        })
+    }
+
+    /// Appends samples (1-D float64); returns the scores that became final.
+    fn push<'py>(
+        &mut self,
+        py: Python<'py>,
+        samples: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = samples.as_array().to_vec();
+        let inner = &mut self.inner;
+        Ok(py.detach(|| inner.push(&v))?.into_pyarray(py))
+    }
+
+    /// Ends the stream; returns the remaining scores.
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.inner.finish()?.into_pyarray(py))
+    }
+
+    /// Look-ahead (samples) of an emitted score.
+    #[getter]
+    fn latency(&self) -> usize {
+        self.inner.latency()
+    }
+
+    /// Look-ahead of the RSST window alone, g + n_r + n_c − 2.
+    #[getter]
+    fn rsst_latency(&self) -> usize {
+        self.inner.rsst_latency()
+    }
+
+    /// Samples pushed so far.
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+}
+
+/// The online PTS encoder over Rust state; see `pts.PtsStream`.
+#[pyclass(name = "PtsStream", module = "pts._core")]
+struct PyPtsStream {
+    inner: pts_stream::PtsStream,
+}
+
+#[pymethods]
+impl PyPtsStream {
+    #[new]
+    fn new(specs: Vec<SpecArgs>) -> PyResult<Self> {
+        let specs = specs_of(&specs)?;
+        Ok(PyPtsStream {
+            inner: pts_stream::PtsStream::new(&specs)?,
+        })
+    }
+
+    /// Pushes frames (samples × channels float64); returns (codes, times) newly released.
+    fn push<'py>(
+        &mut self,
+        py: Python<'py>,
+        frames: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<CodesTimes<'py>> {
+        let a = frames.as_array();
+        if a.ncols() != self.inner.n_channels() {
+            return Err(PyValueError::new_err(format!(
+                "frames have {} channels, the encoder has {}",
+                a.ncols(),
+                self.inner.n_channels()
+            )));
+        }
+        let flat: Vec<f64> = a.iter().copied().collect(); // row-major whatever the strides
+        let inner = &mut self.inner;
+        let (c, t) = py.detach(|| inner.push(&flat))?;
+        Ok(codes_times(py, c, t))
+    }
+
+    /// Ends the stream; returns the remaining (codes, times).
+    fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<CodesTimes<'py>> {
+        let (c, t) = self.inner.finish()?;
+        Ok(codes_times(py, c, t))
+    }
+
+    /// Number of channels.
+    #[getter]
+    fn n_channels(&self) -> usize {
+        self.inner.n_channels()
+    }
+}
+
+/// (codes, times) int64 arrays.
+type CodesTimes<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>);
+
+fn codes_times(py: Python<'_>, c: Vec<u32>, t: Vec<usize>) -> CodesTimes<'_> {
+    (
+        c.into_iter()
+            .map(i64::from)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+        to_i64(t).into_pyarray(py),
+    )
+}
+
 /// The native core of pts (Rust). Use the `pts` package, which validates and documents it.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -522,6 +673,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_encode, m)?)?;
     m.add_function(wrap_pyfunction!(encode_prefixes, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_len_str, m)?)?;
     m.add_function(wrap_pyfunction!(py_lcs, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_many, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;
@@ -530,6 +682,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_dtw, m)?)?;
     m.add_function(wrap_pyfunction!(euclidean_sum, m)?)?;
     m.add_function(wrap_pyfunction!(dtw_sum, m)?)?;
+    m.add_class::<PyRsstStream>()?;
+    m.add_class::<PyPtsStream>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

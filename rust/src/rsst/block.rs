@@ -92,10 +92,24 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
+        self.decompose_at(x, k, k, scale, params, out)
+    }
+
+    /// [`BlockSolver::decompose`] of the block at `x[k..]` whose position in its series is
+    /// `id` (the stream passes each block as its own buffer: k = 0, id = block number).
+    pub(crate) fn decompose_at(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        id: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        self.update_gram(x, k, id);
         if self.small.is_some() {
-            return self.decompose_small(x, k, scale, params, out);
+            return self.decompose_small(scale, params, out);
         }
-        self.update_gram(x, k);
         let n_r = self.n_r;
         // Gram matrix of the Hankel block: G[i][j] = Σ_c x[k+i+c]·x[k+j+c].
         for j in 0..n_r {
@@ -138,10 +152,10 @@ impl BlockSolver {
     /// Brings `self.hankel_gram` to block `k` of `x`: when k follows the previous block,
     /// the Hankel structure gives G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new
     /// (n_r dots instead of n_r²/2); the entries are the same dot products either way.
-    fn update_gram(&mut self, x: &[f64], k: usize) {
+    fn update_gram(&mut self, x: &[f64], k: usize, id: usize) {
         let (n, n_c) = (self.n_r, self.n_c);
         let g = &mut self.hankel_gram;
-        if self.last_k.is_some_and(|last| last + 1 == k) {
+        if self.last_k.is_some_and(|last| last + 1 == id) {
             for i in 0..n - 1 {
                 for j in 0..n - 1 {
                     g[i * n + j] = g[(i + 1) * n + j + 1];
@@ -162,18 +176,15 @@ impl BlockSolver {
                 }
             }
         }
-        self.last_k = Some(k);
+        self.last_k = Some(id);
     }
 
     fn decompose_small(
         &mut self,
-        x: &[f64],
-        k: usize,
         scale: f64,
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        self.update_gram(x, k);
         let n_r = self.n_r;
         let Some(eig) = self.small.as_mut() else {
             return Err(Error::Numerical("small solver missing".into()));

@@ -42,15 +42,24 @@ fn pow_log(e: f64, ln_v: f64) -> f64 {
     }
 }
 
+/// ln x̃ at one t from x̂(t) > 0 and the filter's past and future windows; −inf for x̃ = 0.
+pub(crate) fn log_filtered_at(xhat_t: f64, past: &[f64], future: &[f64], p: &RsstParams) -> f64 {
+    let (ln_dmu, ln_ds) = log_contrast(past, future, p.spread);
+    let v = xhat_t.ln() + pow_log(p.e_mu, ln_dmu) + pow_log(p.e_sigma, ln_ds);
+    if v.is_nan() {
+        f64::NEG_INFINITY
+    } else {
+        v
+    }
+}
+
 /// ln x̃ for every t: the noise filter applied to the preliminary score `xhat` (len N) of
 /// input `x` (len N); −inf where x̃ = 0.
 pub(crate) fn log_filtered(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> {
     let n = xhat.len();
     let mut out = vec![f64::NEG_INFINITY; n];
     let mut put = |t: usize, past: &[f64], future: &[f64]| {
-        let (ln_dmu, ln_ds) = log_contrast(past, future, p.spread);
-        let v = xhat[t].ln() + pow_log(p.e_mu, ln_dmu) + pow_log(p.e_sigma, ln_ds);
-        out[t] = if v.is_nan() { f64::NEG_INFINITY } else { v };
+        out[t] = log_filtered_at(xhat[t], past, future, p);
     };
     match p.noise_filter {
         NoiseFilter::None => {
@@ -112,7 +121,7 @@ pub(crate) fn normalize_log(logs: &[f64], p: &RsstParams) -> Vec<f64> {
 
 /// exp(v − m) for ln-values v ≤ m; 1 where both are +inf (an exponent so large that the
 /// factor is infinite: those samples share the maximum).
-fn ratio(v: f64, m: f64) -> f64 {
+pub(crate) fn ratio(v: f64, m: f64) -> f64 {
     if v == m {
         1.0
     } else {

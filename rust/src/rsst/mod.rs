@@ -10,6 +10,9 @@ mod block;
 mod eigen;
 mod filter;
 mod params;
+mod stream;
+
+pub use stream::RsstStream;
 
 pub use params::{
     default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
@@ -67,11 +70,14 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     let mut ring: Vec<BlockFeatures> = vec![BlockFeatures::default(); ring_len];
     let mut solver = BlockSolver::new(p.n_r, p.n_c);
     // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
-    // subnormals) without breaking the shift structure that block.rs exploits.
-    let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    if scale == 0.0 {
+    // subnormals) without breaking the shift structure that block.rs exploits. A power of two:
+    // IEEE arithmetic scales exactly, so the result equals the unscaled one bit for bit
+    // (which the stream, that cannot know max|x|, relies on).
+    let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if max == 0.0 {
         return Ok(out);
     }
+    let scale = pow2_at_or_below(max);
     let xs: Vec<f64> = x.iter().map(|v| v / scale).collect();
     let x = xs.as_slice();
 
@@ -92,8 +98,16 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     Ok(out)
 }
 
+/// The largest power of two ≤ `v` for normal `v` (1 for subnormal `v`).
+fn pow2_at_or_below(v: f64) -> f64 {
+    if v < f64::MIN_POSITIVE {
+        return 1.0;
+    }
+    f64::from_bits(v.to_bits() & 0x7ff0_0000_0000_0000)
+}
+
 /// The preliminary score of one (past, future) pair of decomposed blocks.
-fn score_pair(past: &BlockFeatures, fut: &BlockFeatures, p: &RsstParams) -> f64 {
+pub(crate) fn score_pair(past: &BlockFeatures, fut: &BlockFeatures, p: &RsstParams) -> f64 {
     if past.degenerate || fut.degenerate {
         return 0.0;
     }
