@@ -22,6 +22,7 @@ from .encoding import Encoding, encode, encode_prefixes, render
 from .scores import find_transitions, rsst
 from .sequences import lcs, lcs_len, lcs_many, lcs_matrix, select_reference, similarity_pts
 from .spec import SensorSpec
+from .stream import PtsStream, RsstStream
 from .recording import Recording, combine
 from .specs_toml import load_specs, save_specs
 from .comparison import compare_recordings
