@@ -30,7 +30,9 @@ from . import io, presets
 
 __all__ = [
     "Encoding",
+    "PtsStream",
     "Recording",
+    "RsstStream",
     "SensorSpec",
     "__version__",
     "combine",
