@@ -67,11 +67,13 @@ def test_free_joints_without_teacher_stay_down(scene):
     assert not scene.is_sitting() and scene.torso_lean_deg() < -70
 
 
-def test_replayed_demonstration_fails_the_ss_task(scene, demos):
-    """TS joint trajectories replayed without the teacher: not sitting at t_e = 1.2 s."""
+def test_replayed_demonstration_does_not_sit_up(scene, demos):
+    """TS joint trajectories replayed at the person's pace without the teacher: the weak hips
+    stall where the chest leaves the bed; not sitting at t_e = 1.2 s, nor at the replay's end."""
     for k, d in enumerate(demos[:3]):
         rp = replay(scene, d, k)
         assert rp.meta["lean_at_1_2_s"] < scene.config.upright_min_deg
+        assert not rp.success and -65 < rp.meta["lean_deg"] < -35, rp.meta
 
 
 def test_weak_hips_are_the_limit():
