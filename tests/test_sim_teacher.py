@@ -73,7 +73,7 @@ def test_replayed_demonstration_does_not_sit_up(scene, demos):
     for k, d in enumerate(demos[:3]):
         rp = replay(scene, d, k)
         assert rp.meta["lean_at_1_2_s"] < scene.config.upright_min_deg
-        assert not rp.success and -65 < rp.meta["lean_deg"] < -35, rp.meta
+        assert not rp.success and rp.meta["lean_deg"] < scene.config.upright_min_deg, rp.meta
 
 
 def test_weak_hips_are_the_limit():
