@@ -93,7 +93,9 @@ def run_situp(
     demo = demonstration_phase(p.n_demos, p.seed)
     progress(f"  reference i^r = {demo.reference}, PTS lengths {[len(e) for e in demo.encodings]}, "
              f"c^E = {demo.c_e:.3g}, c^T = {demo.c_t:.3g}")
-    key = params_key({"format": RESULTS_FORMAT, "params": p.to_dict(), "version": __version__, "demo": demo.summary() | {"seconds": None}})
+    # A finished run is reused only under the same parameters, code version and demonstrations.
+    key = params_key({"format": RESULTS_FORMAT, "params": p.to_dict(), "version": __version__,
+                      "demo": demo.summary() | {"seconds": None}})
     store = RunStore(out)
     done: dict[tuple[str, int], dict[str, Any]] = {}
     jobs = []
@@ -117,7 +119,7 @@ def run_situp(
         el = time.perf_counter() - t_runs
         fresh = n - (total - len(jobs))
         eta = el / fresh * (total - n) if fresh else 0.0
-        state = f"converged in {summary['speed']}" if summary["converged"] else f"failed ({summary['episodes']})"
+        state = f"converged in {summary['speed']}" if summary["converged"] else f"failed after {summary['episodes']}"
         progress(f"[{n:>3}/{total}] {job.reward:>4} run {job.run}: {state} episodes  "
                  f"({summary['wall_s']:.1f} s; elapsed {el:.0f} s, ~{eta:.0f} s left)")
     t_runs = time.perf_counter() - t_runs
