@@ -7,6 +7,7 @@ worker processes does not change any number.
 
 from __future__ import annotations
 
+import signal
 import time
 from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -48,6 +49,12 @@ def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False) -> N
     _WORKER.update(env=gym.make(ENV_ID).unwrapped, demo=demo, q=q, rc=rc, online=online)
 
 
+def _init_worker(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool) -> None:
+    # Ctrl-C is the parent's to handle: it stops submitting, saves what finished, and exits.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _init(demo, q, rc, online)
+
+
 def _keep_successes(i: int, ep: Episode) -> bool:
     return ep.success
 
@@ -83,7 +90,7 @@ def execute(
             yield _run(job)
         return
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
-                               initializer=_init, initargs=(demo, q, rc, online))
+                               initializer=_init_worker, initargs=(demo, q, rc, online))
     try:
         pending = {pool.submit(_run, j) for j in jobs}
         while pending:
