@@ -38,6 +38,8 @@ def test_table_iii_counts_speed_success_and_fast_runs() -> None:
     assert (rows["none"]["successful"], rows["none"]["under_14"]) == (2, 1)
     assert (rows["PTS"]["successful"], rows["PTS"]["under_14"]) == (3, 2)  # 14 counts, 15 does not
     assert (rows["PTS"]["paper_avg_speed"], rows["PTS"]["paper_successful"], rows["PTS"]["paper_under_14"]) == (14.3, 9, 8)
+    # Paired by run index: 3 < 10, 14 < 20, 15 < 40 (the failed run counts as 40).
+    assert rows["PTS"]["vs_none"] == {"faster": 3, "same": 0, "slower": 0} and rows["none"]["vs_none"] is None
 
 
 def test_paper_numbers_are_the_papers() -> None:
@@ -114,8 +116,10 @@ def test_tables_are_written_with_the_papers_numbers_adjacent(tmp_path: Path) -> 
     report.write_tables(tmp_path, rows, t4, rob)
     md = (tmp_path / "table_iii.md").read_text()
     assert "| PTS | 1 | 5.0 | 14.3 |" in md and "| Euclidean | 1 | 5.0 | 19.9 |" in md
+    assert md.splitlines()[3].endswith("| 0/1/0 |")  # PTS vs none, same speed
     csv_lines = (tmp_path / "table_iii.csv").read_text().splitlines()
     assert csv_lines[0].startswith("reward,label,runs,avg_speed") and len(csv_lines) == 5
+    assert csv_lines[0].endswith("vs_none_faster,vs_none_same,vs_none_slower") and csv_lines[2].endswith(",0,1,0")
     assert "35.39" in (tmp_path / "table_iv.md").read_text()
     assert len((tmp_path / "fig12a.csv").read_text().splitlines()) == 1 + 3 * (5 + 1)
 

@@ -24,6 +24,7 @@ def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int) -> list[
     averages the converged runs only (the paper does not say which it printed).
     """
     rows = []
+    base = [r["speed"] if r["converged"] else max_episodes for r in runs.get("none", [])]
     for reward in paper.REWARDS:
         rs = runs.get(reward, [])
         if not rs:
@@ -35,9 +36,16 @@ def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int) -> list[
             "reward": reward, "label": paper.LABELS[reward], "runs": len(rs),
             "avg_speed": float(np.mean(used)), "avg_speed_converged": float(np.mean(conv)) if conv else None,
             "successful": len(conv), "under_14": sum(s <= FAST_EPISODES for s in conv),
+            # Run k of every reward shares its seed: a paired comparison with the same run without sub-goals.
+            "vs_none": _paired(used, base) if reward != "none" and len(base) == len(used) else None,
             "paper_avg_speed": p[0], "paper_successful": p[1], "paper_under_14": p[2],
         })
     return rows
+
+
+def _paired(used: list[int], base: list[int]) -> dict[str, int]:
+    return {"faster": sum(u < b for u, b in zip(used, base)), "same": sum(u == b for u, b in zip(used, base)),
+            "slower": sum(u > b for u, b in zip(used, base))}
 
 
 def similarities(demo: DemoPhase, motion: np.ndarray) -> dict[str, float]:

@@ -25,13 +25,19 @@ def _bound(x: list[int], n_ref: int) -> str:
 def table_iii_markdown(rows: list[dict[str, Any]]) -> str:
     """Table III, ours next to the paper's."""
     head = ("| sub-goal reward | runs | avg speed | (paper) | avg speed, converged runs | successful runs | (paper) "
-            "| under 14 episodes | (paper) |\n|---|---|---|---|---|---|---|---|---|\n")
+            "| under 14 episodes | (paper) | same-seed run vs none: faster/same/slower |\n"
+            "|---|---|---|---|---|---|---|---|---|---|\n")
     body = "".join(
         f"| {r['label']} | {r['runs']} | {_f(r['avg_speed'])} | {r['paper_avg_speed']} | {_f(r['avg_speed_converged'])} "
-        f"| {r['successful']} | {r['paper_successful']} | {r['under_14']} | {r['paper_under_14']} |\n"
+        f"| {r['successful']} | {r['paper_successful']} | {r['under_14']} | {r['paper_under_14']} | {_paired(r)} |\n"
         for r in rows
     )
     return head + body
+
+
+def _paired(row: dict[str, Any]) -> str:
+    v = row.get("vs_none")
+    return "-" if v is None else f"{v['faster']}/{v['same']}/{v['slower']}"
 
 
 def table_iv_markdown(t4: dict[str, Any]) -> str:
@@ -82,10 +88,12 @@ def shaping_note(usage: dict[str, Any]) -> str:
 
 def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
     """table_iii.csv/.md, table_iv.csv/.md, fig12a.csv/.md in ``out``."""
+    flat = [{k: v for k, v in r.items() if k != "vs_none"}
+            | {f"vs_none_{k}": (r["vs_none"] or {}).get(k) for k in ("faster", "same", "slower")} for r in rows]
     with (out / "table_iii.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["reward"])
+        w = csv.DictWriter(fh, fieldnames=list(flat[0]) if flat else ["reward"])
         w.writeheader()
-        w.writerows(rows)
+        w.writerows(flat)
     (out / "table_iii.md").write_text(table_iii_markdown(rows))
     with (out / "table_iv.csv").open("w", newline="") as fh:
         w2 = csv.writer(fh)
