@@ -1,5 +1,7 @@
 """Type stubs of the Rust extension ``pts._core`` (kept honest by ``mypy.stubtest``)."""
 
+from typing import final
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -68,9 +70,10 @@ def dtw_sum(
     metric: str = "euclidean",
 ) -> float: ...
 
+@final
 class RsstStream:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         n_r: int,
         n_c: int,
         *,
@@ -85,7 +88,7 @@ class RsstStream:
         e_sigma: float | None = None,
         spread: str = "std",
         normalize: str = "local",
-    ) -> None: ...
+    ) -> RsstStream: ...
     def push(self, samples: NDArray[np.float64]) -> NDArray[np.float64]: ...
     def finish(self) -> NDArray[np.float64]: ...
     @property
@@ -94,8 +97,9 @@ class RsstStream:
     def rsst_latency(self) -> int: ...
     def __len__(self) -> int: ...
 
+@final
 class PtsStream:
-    def __init__(self, specs: list[dict[str, object]]) -> None: ...
+    def __new__(cls, specs: list[dict[str, object]]) -> PtsStream: ...
     def push(self, frames: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
     def finish(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
     @property
