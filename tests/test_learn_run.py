@@ -165,3 +165,16 @@ def test_online_updates_change_the_next_choice_within_the_episode() -> None:
     assert run_episode(ChainEnv(n=3, horizon=2), agent(), seed=0).actions == [2, 2]
     res = learn(ChainEnv(), seed=0, online=True, subgoal=PositionGoal())
     assert res.episodes >= 3 and len(res.rewards) == res.episodes
+
+
+def test_sub_goal_shaping_speeds_learning_where_there_are_intermediate_states() -> None:
+    # The control for the sit-up finding: on a 5-state chain the transitions between intermediate
+    # states carry f, and a sub-goal that grows towards the goal shortens the runs.
+    def mean_speed(subgoal: PositionGoal | None) -> float:
+        rc = RunConfig(max_episodes=300)
+        speeds = [learn(ChainEnv(n=5, horizon=4), subgoal=subgoal, seed=s, q_config=QConfig(epsilon=0.1),
+                        run_config=rc).speed or 300 for s in range(20)]
+        return float(np.mean(speeds))
+
+    plain, shaped = mean_speed(None), mean_speed(PositionGoal())
+    assert shaped < 0.85 * plain, (shaped, plain)
