@@ -201,18 +201,20 @@ class Scene:
         m, d = self.model, self.data
         n_samples = int(round(duration * sensors.RATE_HZ))
         warn = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
-        offsets = np.arange(STEPS_PER_SAMPLE) * m.opt.timestep
+        n_steps = n_samples * STEPS_PER_SAMPLE
+        refs = None
+        if self.traj is not None:  # all servo references of this call in one evaluation
+            refs, vs, accs = self.traj.sample(d.time - self.traj_t0 + np.arange(n_steps) * m.opt.timestep)
+        k = 0
         for _ in range(n_samples):
-            refs = None
-            if self.traj is not None:  # the block's servo references in one evaluation
-                refs, vs, accs = self.traj.sample(d.time - self.traj_t0 + offsets)
-            for i in range(STEPS_PER_SAMPLE):
+            for _ in range(STEPS_PER_SAMPLE):
                 if refs is not None:
-                    self.ref, self._ref_v, self._ref_a = refs[i], vs[i], accs[i]
+                    self.ref, self._ref_v, self._ref_a = refs[k], vs[k], accs[k]
                 d.ctrl[:] = self.ref
                 if before_step is not None:
                     before_step(d)
                 mujoco.mj_step(m, d)
+                k += 1
             if warn.number > 0:
                 raise DivergedError(f"physics diverged at t = {d.time:.3f} s (mjWARN_BADQACC)")
             if recorder is not None:
