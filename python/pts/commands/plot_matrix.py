@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from ._common import (
@@ -21,7 +22,9 @@ def run(args: argparse.Namespace) -> int:
     encs = encode_all(recs, specs, args.files, args)
     m = similarity_matrix(encs)
     ref = choose_reference(encs).index if len(encs) > 0 else None
-    plot_similarity_matrix(m, args.files, reference=ref, path=args.output)
+    names = [Path(f).name for f in args.files]
+    labels = names if len(set(names)) == len(names) else list(args.files)  # short, if unambiguous
+    plot_similarity_matrix(m, labels, reference=ref, path=args.output)
     print(args.output)
     return EXIT_OK
 
