@@ -43,6 +43,8 @@ def rsst(
     e_sigma: float | None = None,
     spread: str = "std",
     normalize: str = "global",
+    method: str = "exact",
+    fast_rank: int | None = None,
 ) -> NDArray[np.float64]: ...
 def find_transitions(y: NDArray[np.float64], *, w: int, threshold: float = 0.1) -> NDArray[np.int64]: ...
 def encode(
@@ -88,6 +90,8 @@ class RsstStream:
         e_sigma: float | None = None,
         spread: str = "std",
         normalize: str = "local",
+        method: str = "exact",
+        fast_rank: int | None = None,
     ) -> RsstStream: ...
     def push(self, samples: NDArray[np.float64]) -> NDArray[np.float64]: ...
     def finish(self) -> NDArray[np.float64]: ...

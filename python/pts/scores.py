@@ -15,6 +15,7 @@ WEIGHTS = ("eig", "sv", "uniform")
 NOISE_FILTERS = ("signal", "score", "none")
 SPREADS = ("std", "var")
 NORMALIZATIONS = ("global", "local", "none")
+METHODS = ("exact", "fast")
 
 
 def _opt_int(v: Any, name: str) -> int | None:
@@ -51,6 +52,8 @@ def rsst(
     e_sigma: float | None = None,
     spread: str = "std",
     normalize: str = "global",
+    method: str = "exact",
+    fast_rank: int | None = None,
 ) -> FloatArray:
     """Robust singular spectrum transformation: a change score for every sample of ``x``.
 
@@ -72,6 +75,11 @@ def rsst(
         spread: ``"std"`` or ``"var"`` (ddof 0).
         normalize: ``"global"`` (÷ max, output in [0, 1]), ``"local"`` (÷ running max over
             ±(n_r + n_c) samples) or ``"none"``.
+        method: ``"exact"`` (an eigendecomposition per block, the definition) or ``"fast"``
+            (approximate: the previous block's leading subspace refined by one warm-started
+            subspace-iteration step; the l rule runs on the top ``fast_rank`` values plus a flat
+            tail carrying the rest of the trace). ``fast`` pays off for large windows.
+        fast_rank: basis size of ``method="fast"`` (default 8, at most min(n_r, n_c)).
 
     Returns:
         float64 array of shape ``(N,)``; 0 outside the scored range
@@ -98,6 +106,8 @@ def rsst(
         e_sigma=_opt_float(e_sigma, "e_sigma"),
         spread=_opt_str(spread, "spread", SPREADS),
         normalize=_opt_str(normalize, "normalize", NORMALIZATIONS),
+        method=_opt_str(method, "method", METHODS),
+        fast_rank=_opt_int(fast_rank, "fast_rank"),
     )
 
 

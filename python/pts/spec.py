@@ -22,7 +22,7 @@ class SensorSpec:
             spec's position in the list.
         name: a human label ("left arm force x").
         g, l_rule, l_fixed, l_max, score, weights, noise_filter, e_mu, e_sigma, spread,
-            normalize: RSST options, see :func:`pts.rsst`.
+            normalize, method, fast_rank: RSST options, see :func:`pts.rsst`.
         threshold: minimum peak height relative to the channel's maximum score, in [0, 1].
         peak_window: peak neighbourhood half width in samples; ``None`` means ``n_r``.
     """
@@ -43,6 +43,8 @@ class SensorSpec:
     e_sigma: float | None = None
     spread: str = "std"
     normalize: str = "global"
+    method: str = "exact"
+    fast_rank: int | None = None
     threshold: float = 0.1
     peak_window: int | None = None
 

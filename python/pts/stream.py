@@ -48,6 +48,8 @@ class RsstStream:
         e_sigma: float | None = None,
         spread: str = "std",
         normalize: str = "local",
+        method: str = "exact",
+        fast_rank: int | None = None,
     ) -> None:
         self._s = _core.RsstStream(
             check_int(n_r, "n_r"),
@@ -63,6 +65,8 @@ class RsstStream:
             e_sigma=_opt_float(e_sigma, "e_sigma"),
             spread=_opt_str(spread, "spread", ()),
             normalize=_opt_str(normalize, "normalize", ()),
+            method=_opt_str(method, "method", ()),
+            fast_rank=_opt_int(fast_rank, "fast_rank"),
         )
 
     @property

@@ -15,7 +15,8 @@ use crate::lcs;
 use crate::peaks::{self, PeakParams};
 use crate::pts_stream;
 use crate::rsst::{
-    self, default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
+    self, default_exponents, LRule, Method, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread,
+    Weights,
 };
 use crate::similarity;
 
@@ -49,6 +50,8 @@ fn rsst_params(
     e_sigma: Option<f64>,
     spread: &str,
     normalize: &str,
+    method: &str,
+    fast_rank: Option<i64>,
 ) -> PyResult<RsstParams> {
     let n_r = usize::try_from(n_r)
         .map_err(|_| PyValueError::new_err(format!("n_r must be >= 2, got {n_r}")))?;
@@ -67,6 +70,7 @@ fn rsst_params(
     p.e_sigma = e_sigma.unwrap_or(ds);
     p.spread = Spread::parse(spread)?;
     p.normalize = Normalize::parse(normalize)?;
+    p.method = Method::parse(method, opt_count(fast_rank, "fast_rank")?)?;
     p.validate()?;
     Ok(p)
 }
@@ -76,7 +80,7 @@ fn rsst_params(
 #[pyo3(name = "rsst")]
 #[pyo3(signature = (x, n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=None,
     score="cos", weights="eig", noise_filter="signal", e_mu=None, e_sigma=None,
-    spread="std", normalize="global"))]
+    spread="std", normalize="global", method="exact", fast_rank=None))]
 #[allow(clippy::too_many_arguments)]
 fn py_rsst<'py>(
     py: Python<'py>,
@@ -94,6 +98,8 @@ fn py_rsst<'py>(
     e_sigma: Option<f64>,
     spread: &str,
     normalize: &str,
+    method: &str,
+    fast_rank: Option<i64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = rsst_params(
         n_r,
@@ -109,6 +115,8 @@ fn py_rsst<'py>(
         e_sigma,
         spread,
         normalize,
+        method,
+        fast_rank,
     )?;
     let x = x.as_array();
     let y = py.detach(|| match x.as_slice() {
@@ -166,6 +174,10 @@ struct SpecArgs {
     #[pyo3(item)]
     normalize: String,
     #[pyo3(item)]
+    method: String,
+    #[pyo3(item)]
+    fast_rank: Option<i64>,
+    #[pyo3(item)]
     threshold: f64,
     #[pyo3(item)]
     peak_window: Option<i64>,
@@ -187,6 +199,8 @@ impl SpecArgs {
             self.e_sigma,
             &self.spread,
             &self.normalize,
+            &self.method,
+            self.fast_rank,
         )?;
         let window = match self.peak_window {
             Some(w) => count(w, "peak_window")?,
@@ -532,7 +546,7 @@ impl PyRsstStream {
     #[new]
     #[pyo3(signature = (n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=None,
         score="cos", weights="eig", noise_filter="signal", e_mu=None, e_sigma=None,
-        spread="std", normalize="local"))]
+        spread="std", normalize="local", method="exact", fast_rank=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         n_r: i64,
@@ -548,6 +562,8 @@ impl PyRsstStream {
         e_sigma: Option<f64>,
         spread: &str,
         normalize: &str,
+        method: &str,
+        fast_rank: Option<i64>,
     ) -> PyResult<Self> {
         let p = rsst_params(
             n_r,
@@ -563,6 +579,8 @@ impl PyRsstStream {
             e_sigma,
             spread,
             normalize,
+            method,
+            fast_rank,
         )?;
         Ok(PyRsstStream {
             inner: rsst::RsstStream::new(p)?,

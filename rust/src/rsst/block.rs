@@ -14,11 +14,17 @@ use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigen
 use faer::{Mat, Par};
 
 use super::eigen::SmallEigen;
-use super::params::{LRule, RsstParams};
+use super::fast::FastSubspace;
+use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
 /// Largest n_r decomposed by [`SmallEigen`]; beyond it faer's blocked algorithms win.
 pub(crate) const SMALL_LIMIT: usize = 64;
+
+/// Most subspace-iteration steps per block in fast mode.
+const FAST_MAX_STEPS: usize = 8;
+/// Fast mode stops refining when the leading Ritz values move less than this (relative to λ₀).
+const FAST_TOL: f64 = 1e-6;
 
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
@@ -49,6 +55,7 @@ pub(crate) struct BlockSolver {
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
+    fast: Option<FastSubspace>,
 }
 
 impl BlockSolver {
@@ -78,6 +85,7 @@ impl BlockSolver {
             small,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
+            fast: None,
         }
     }
 
@@ -107,6 +115,9 @@ impl BlockSolver {
         out: &mut BlockFeatures,
     ) -> Result<()> {
         self.update_gram(x, k, id);
+        if let Method::Fast { rank } = params.method {
+            return self.decompose_fast(rank, scale, params, out);
+        }
         if self.small.is_some() {
             return self.decompose_small(scale, params, out);
         }
@@ -149,6 +160,68 @@ impl BlockSolver {
 }
 
 impl BlockSolver {
+    /// Fast mode: refine the previous block's basis (the first block is solved exactly).
+    fn decompose_fast(
+        &mut self,
+        rank: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        let (n_r, r) = (self.n_r, self.sigma_all.len());
+        let fast = self
+            .fast
+            .get_or_insert_with(|| FastSubspace::new(n_r, rank.min(r)));
+        let q = fast.rank();
+        if !fast.started() {
+            let eig = self.small.get_or_insert_with(|| SmallEigen::new(n_r));
+            eig.a.copy_from_slice(&self.hankel_gram);
+            if !eig.solve() {
+                return Err(Error::Numerical(
+                    "tridiagonal QL did not converge on a Hankel block".into(),
+                ));
+            }
+            let mut seed = vec![0.0; n_r * q];
+            for i in 0..q {
+                let (done, rest) = seed.split_at_mut(i * n_r);
+                eig.vector(i, done, &mut rest[..n_r]);
+            }
+            fast.seed(&seed);
+        }
+        if !fast.refine(&self.hankel_gram) {
+            return Err(Error::Numerical(
+                "Rayleigh-Ritz step did not converge".into(),
+            ));
+        }
+        let trace: f64 = (0..n_r).map(|i| self.hankel_gram[i * n_r + i]).sum();
+        // σ estimate over the whole rank: the top q from the Ritz values, a flat tail that
+        // carries the rest of the trace (module docs of fast.rs).
+        let top: f64 = fast.theta.iter().map(|l| l.max(0.0)).sum();
+        let tail = if r > q {
+            ((trace - top).max(0.0) / (r - q) as f64).sqrt()
+        } else {
+            0.0
+        };
+        for (i, s) in self.sigma_all.iter_mut().enumerate() {
+            *s = if i < q {
+                fast.theta[i].max(0.0).sqrt()
+            } else {
+                tail
+            };
+        }
+        let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(q);
+        out.degenerate = self.sigma_all[0] * scale < DEGENERATE_SIGMA;
+        out.l = l;
+        out.sigma.clear();
+        out.sigma
+            .extend(self.sigma_all[..l].iter().map(|s| s * scale));
+        out.u.clear();
+        for i in 0..l {
+            out.u.extend_from_slice(fast.vector(i));
+        }
+        Ok(())
+    }
+
     /// Brings `self.hankel_gram` to block `k` of `x`: when k follows the previous block,
     /// the Hankel structure gives G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new
     /// (n_r dots instead of n_r²/2); the entries are the same dot products either way.

@@ -8,6 +8,7 @@
 
 mod block;
 mod eigen;
+mod fast;
 mod filter;
 mod params;
 mod stream;
@@ -15,7 +16,8 @@ mod stream;
 pub use stream::RsstStream;
 
 pub use params::{
-    default_exponents, LRule, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread, Weights,
+    default_exponents, LRule, Method, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread,
+    Weights,
 };
 
 use crate::error::{ensure_finite, Error, Result};

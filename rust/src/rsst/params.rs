@@ -68,6 +68,38 @@ pub enum Normalize {
     None,
 }
 
+/// How each block's leading subspace is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// A full eigendecomposition per block (default; the definition of rsst.md).
+    Exact,
+    /// Warm-started subspace iteration keeping `rank` vectors (approximate, see `fast.rs`).
+    Fast {
+        /// Basis size q (clamped to the block rank).
+        rank: usize,
+    },
+}
+
+impl Method {
+    /// Parses `exact | fast`; `fast_rank` (default 8) only with `fast`.
+    pub fn parse(s: &str, fast_rank: Option<usize>) -> Result<Self> {
+        match (s, fast_rank) {
+            ("exact", None) => Ok(Method::Exact),
+            ("exact", Some(_)) => Err(Error::invalid("fast_rank is only used with method='fast'")),
+            ("fast", r) => {
+                let rank = r.unwrap_or(8);
+                if rank < 1 {
+                    return Err(Error::invalid(format!(
+                        "fast_rank must be >= 1, got {rank}"
+                    )));
+                }
+                Ok(Method::Fast { rank })
+            }
+            _ => Err(unknown("method", s, &["exact", "fast"])),
+        }
+    }
+}
+
 /// All RSST parameters. Build with [`RsstParams::new`] and the `with_*`/field setters, then
 /// [`RsstParams::validate`]; every public entry point validates before computing.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,6 +128,8 @@ pub struct RsstParams {
     pub spread: Spread,
     /// Normalisation.
     pub normalize: Normalize,
+    /// Exact or fast (approximate) block decomposition.
+    pub method: Method,
 }
 
 impl RsstParams {
@@ -114,6 +148,7 @@ impl RsstParams {
             e_sigma: 1.0,
             spread: Spread::Std,
             normalize: Normalize::Global,
+            method: Method::Exact,
         }
     }
 
