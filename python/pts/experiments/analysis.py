@@ -91,9 +91,11 @@ def table_iv(demo: DemoPhase, ss_lengths: Sequence[int]) -> dict[str, Any]:
         return {"n": int(a.size), "mean": float(a.mean()), "var": float(a.var(ddof=1)) if a.size > 1 else 0.0,
                 "std": float(a.std(ddof=1)) if a.size > 1 else 0.0}
 
-    ts = [len(e) for e in demo.encodings]
-    return {"TS": stats(ts) | {"paper_mean": paper.TABLE_IV["TS"][0], "paper_variance": paper.TABLE_IV["TS"][1]},
-            "SS": stats(list(ss_lengths)) | {"paper_mean": paper.TABLE_IV["SS"][0], "paper_variance": paper.TABLE_IV["SS"][1]}}
+    def with_paper(kind: str, x: Sequence[int]) -> dict[str, Any]:
+        mean, var = paper.TABLE_IV[kind]
+        return stats(x) | {"paper_mean": mean, "paper_variance": var}
+
+    return {"TS": with_paper("TS", [len(e) for e in demo.encodings]), "SS": with_paper("SS", list(ss_lengths))}
 
 
 def mean_convergence(runs: list[dict[str, Any]]) -> float | None:

@@ -93,7 +93,8 @@ class DemoPhase:
             "c_e": self.c_e,
             "c_t": self.c_t,
             "calibration": {k: [float(v) for v in vs] for k, vs in self.calibration.items()},
-            "specs": [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c} for s in self.specs],
+            "specs": [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c}
+                      for s in self.specs],
             "seconds": self.seconds,
         }
 

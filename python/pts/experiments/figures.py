@@ -17,6 +17,9 @@ from .analysis import mean_convergence, smooth
 from .demonstration import DemoPhase
 
 
+AXIS_LABELS = {"ED": "Euclidean, eq. (9)", "TW": "time warping, eq. (10)", "PTS": "PTS, eq. (11)"}
+
+
 def available() -> bool:
     """Whether matplotlib can be imported."""
     return importlib.util.find_spec("matplotlib") is not None
@@ -59,12 +62,13 @@ def fig12a(rob: dict[str, Any], path: Path) -> None:
     for ax, m in zip(axes, ("ED", "TW", "PTS")):
         d = rob["measures"][m]
         ax.scatter(d["ts"], 1 + 0.15 * rng.standard_normal(len(d["ts"])), s=14, label="with support (TS)")
-        ax.scatter(d["ss"], 0 + 0.15 * rng.standard_normal(len(d["ss"])), s=14, marker="x", label="without support (SS)")
+        ax.scatter(d["ss"], 0 + 0.15 * rng.standard_normal(len(d["ss"])), s=14, marker="x",
+                   label="without support (SS)")
         ax.axvline(d["boundary"], color="green", ls=":", lw=1.5)
         ax.set_yticks([0, 1], ["SS", "TS"])
         ax.set_ylim(-0.8, 1.8)
         ax.set_xlim(0, 1.02)
-        ax.set_xlabel({"ED": "Euclidean, eq. (9)", "TW": "time warping, eq. (10)", "PTS": "PTS, eq. (11)"}[m], fontsize=9)
+        ax.set_xlabel(AXIS_LABELS[m], fontsize=9)
     axes[0].legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -95,7 +95,8 @@ def learn(
         keep: ``keep(episode_index, episode)`` selects episodes whose recordings are kept.
         online: reward and update after every step instead of at the end of the episode.
     """
-    if not isinstance(env.observation_space, gym.spaces.Discrete) or not isinstance(env.action_space, gym.spaces.Discrete):
+    discrete = gym.spaces.Discrete
+    if not isinstance(env.observation_space, discrete) or not isinstance(env.action_space, discrete):
         raise TypeError("learn() needs Discrete observation and action spaces (tabular Q-learning)")
     rc = run_config or RunConfig()
     ss = np.random.SeedSequence(seed)
@@ -126,4 +127,5 @@ def learn(
         if streak >= rc.n_consecutive:
             speed = i + 1
             break
-    return RunResult(speed is not None, speed, returns, successes, actions, states, rewards, agent.q.copy(), seconds, kept)
+    return RunResult(speed is not None, speed, returns, successes, actions, states, rewards, agent.q.copy(),
+                     seconds, kept)
