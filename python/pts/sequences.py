@@ -11,14 +11,12 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import IntArray, as_symbol_list, as_symbols
+from ._validate import IntArray, as_symbol_list, as_symbols, check_int
 
 
-def lcs_len(a: Any, b: Any) -> int:
-    """|LCS(a, b)|, bit-parallel (O(⌈|a|/64⌉·|b|))."""
-    if type(a) is str and type(b) is str:  # the common one-comparison case, no array round trip
-        return _core.lcs_len_str(a, b)
-    return int(_core.lcs_len(as_symbols(a, "a"), as_symbols(b, "b")))
+# |LCS(a, b)|: the native function itself (a Python wrapper would double the cost of the
+# common single comparison of two strs); non-str input goes through _validate.as_symbols.
+lcs_len = _core.lcs_len_any
 
 
 def lcs(a: Any, b: Any) -> IntArray | str:
@@ -35,12 +33,14 @@ def lcs_many(a: Any, seqs: Any) -> IntArray:
     return _core.lcs_many(as_symbols(a, "a"), as_symbol_list(seqs, "seqs"))
 
 
-def lcs_matrix(seqs_a: Any, seqs_b: Any = None) -> IntArray:
+def lcs_matrix(seqs_a: Any, seqs_b: Any = None, *, threads: int | None = None) -> IntArray:
     """LCS lengths of every pair: int64 ``(len(seqs_a), len(seqs_b))``; ``seqs_b=None`` pairs
-    ``seqs_a`` with itself."""
+    ``seqs_a`` with itself. Rows are split over ``threads`` threads (``None``: all cores;
+    matrices under 10,000 pairs run on one)."""
     a = as_symbol_list(seqs_a, "seqs_a")
     b = a if seqs_b is None else as_symbol_list(seqs_b, "seqs_b")
-    return _core.lcs_matrix(a, b)
+    t = None if threads is None else check_int(threads, "threads", 1)
+    return _core.lcs_matrix(a, b, threads=t)
 
 
 def similarity_pts(reference: Any, current: Any) -> float:

@@ -197,18 +197,225 @@ pub fn lcs(a: &[u32], b: &[u32]) -> Result<Vec<u32>> {
     Ok(out)
 }
 
-/// |LCS(a, b_k)| for every `b_k` in `seqs`.
-pub fn lcs_many(a: &[u32], seqs: &[&[u32]]) -> Vec<usize> {
-    let masks = Masks::new(a);
-    seqs.iter().map(|b| masks.lcs_len(b)).collect()
+/// Match masks of a sequence of at most 64 symbols, all below [`DENSE_LIMIT`], as one dense
+/// table: the common PTS case, where one LCS is a handful of word operations per symbol.
+struct WordTable {
+    len: usize,
+    table: Vec<u64>,
 }
 
-/// The |A| × |B| matrix of LCS lengths, row-major.
-pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]]) -> Vec<usize> {
-    let mut out = Vec::with_capacity(seqs_a.len() * seqs_b.len());
-    for a in seqs_a {
-        out.extend(lcs_many(a, seqs_b));
+impl WordTable {
+    fn new(a: &[u32]) -> Option<Self> {
+        if a.len() > 64 || a.iter().any(|&s| s >= DENSE_LIMIT) {
+            return None;
+        }
+        let top = a.iter().copied().max().map_or(0, |m| m as usize + 1);
+        let mut table = vec![0u64; top];
+        for (i, &s) in a.iter().enumerate() {
+            table[s as usize] |= 1u64 << i;
+        }
+        Some(WordTable {
+            len: a.len(),
+            table,
+        })
     }
+
+    #[inline]
+    fn mask(&self, c: u32) -> u64 {
+        self.table.get(c as usize).copied().unwrap_or(0)
+    }
+
+    fn finish(&self, v: u64) -> usize {
+        let valid = if self.len == 64 {
+            !0
+        } else {
+            (1u64 << self.len) - 1
+        };
+        (!v & valid).count_ones() as usize
+    }
+
+    /// |LCS| against four sequences at once: four independent dependency chains in flight.
+    fn lcs4(&self, b: [&[u32]; 4]) -> [usize; 4] {
+        let common = b.iter().map(|s| s.len()).min().unwrap_or(0);
+        let mut v = [!0u64; 4];
+        for i in 0..common {
+            for l in 0..4 {
+                let m = self.mask(b[l][i]);
+                v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
+            }
+        }
+        let mut out = [0; 4];
+        for l in 0..4 {
+            for &c in &b[l][common..] {
+                let m = self.mask(c);
+                v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
+            }
+            out[l] = self.finish(v[l]);
+        }
+        out
+    }
+
+    fn lcs(&self, b: &[u32]) -> usize {
+        let mut v = !0u64;
+        for &c in b {
+            let m = self.mask(c);
+            v = v.wrapping_add(v & m) | (v & !m);
+        }
+        self.finish(v)
+    }
+}
+
+/// |LCS(a, b_k)| for every `b_k` in `seqs`.
+pub fn lcs_many(a: &[u32], seqs: &[&[u32]]) -> Vec<usize> {
+    let mut out = vec![0; seqs.len()];
+    lcs_many_into(a, seqs, &mut out);
+    out
+}
+
+/// [`WordTable`] over byte symbols: a fixed 256-entry table, no bounds checks in the loop.
+struct ByteTable {
+    len: usize,
+    table: [u64; 256],
+}
+
+impl ByteTable {
+    fn new(a: &[u8]) -> Self {
+        let mut table = [0u64; 256];
+        for (i, &s) in a.iter().enumerate() {
+            table[s as usize] |= 1u64 << i;
+        }
+        ByteTable {
+            len: a.len(),
+            table,
+        }
+    }
+
+    fn finish(&self, v: u64) -> usize {
+        let valid = if self.len == 64 {
+            !0
+        } else {
+            (1u64 << self.len) - 1
+        };
+        (!v & valid).count_ones() as usize
+    }
+
+    fn lcs4(&self, b: [&[u8]; 4]) -> [usize; 4] {
+        let common = b.iter().map(|s| s.len()).min().unwrap_or(0);
+        let mut v = [!0u64; 4];
+        for i in 0..common {
+            for l in 0..4 {
+                let m = self.table[b[l][i] as usize];
+                v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
+            }
+        }
+        let mut out = [0; 4];
+        for l in 0..4 {
+            for &c in &b[l][common..] {
+                let m = self.table[c as usize];
+                v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
+            }
+            out[l] = self.finish(v[l]);
+        }
+        out
+    }
+
+    fn lcs(&self, b: &[u8]) -> usize {
+        let mut v = !0u64;
+        for &c in b {
+            let m = self.table[c as usize];
+            v = v.wrapping_add(v & m) | (v & !m);
+        }
+        self.finish(v)
+    }
+}
+
+/// Byte copies of the sequences if every symbol is below 256.
+fn as_bytes(seqs: &[&[u32]]) -> Option<Vec<Vec<u8>>> {
+    seqs.iter()
+        .map(|s| {
+            s.iter()
+                .map(|&c| u8::try_from(c).ok())
+                .collect::<Option<Vec<u8>>>()
+        })
+        .collect()
+}
+
+fn byte_row(a: &[u8], seqs: &[Vec<u8>], out: &mut [usize]) {
+    let t = ByteTable::new(a);
+    let mut chunks = seqs.chunks_exact(4);
+    let mut o = out.chunks_exact_mut(4);
+    for (c, oc) in (&mut chunks).zip(&mut o) {
+        oc.copy_from_slice(&t.lcs4([&c[0], &c[1], &c[2], &c[3]]));
+    }
+    for (b, ov) in chunks.remainder().iter().zip(o.into_remainder()) {
+        *ov = t.lcs(b);
+    }
+}
+
+fn lcs_many_into(a: &[u32], seqs: &[&[u32]], out: &mut [usize]) {
+    if a.is_empty() {
+        out.iter_mut().for_each(|v| *v = 0);
+        return;
+    }
+    if let Some(w) = WordTable::new(a) {
+        let mut chunks = seqs.chunks_exact(4);
+        let mut o = out.chunks_exact_mut(4);
+        for (c, oc) in (&mut chunks).zip(&mut o) {
+            oc.copy_from_slice(&w.lcs4([c[0], c[1], c[2], c[3]]));
+        }
+        for (b, ov) in chunks.remainder().iter().zip(o.into_remainder()) {
+            *ov = w.lcs(b);
+        }
+        return;
+    }
+    let masks = Masks::new(a);
+    for (b, ov) in seqs.iter().zip(out.iter_mut()) {
+        *ov = masks.lcs_len(b);
+    }
+}
+
+/// The |A| × |B| matrix of LCS lengths, row-major, computed on up to `threads` threads
+/// (`None`: every available core; small matrices run on one).
+pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) -> Vec<usize> {
+    let (na, nb) = (seqs_a.len(), seqs_b.len());
+    let mut out = vec![0usize; na * nb];
+    if nb == 0 {
+        return out;
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = threads.unwrap_or(cores).max(1);
+    // Threads only pay beyond ~10k pairs (spawning costs tens of µs).
+    let threads = if na * nb < 10_000 { 1 } else { threads.min(na) };
+    // PTS codes are small channel indices: rows of at most 64 byte symbols use ByteTable.
+    let bytes_b = as_bytes(seqs_b);
+    let row = |a: &[u32], out_row: &mut [usize]| match (&bytes_b, a.len() <= 64) {
+        (Some(bb), true) if a.iter().all(|&c| c < 256) => {
+            let aa: Vec<u8> = a.iter().map(|&c| c as u8).collect();
+            if aa.is_empty() {
+                out_row.iter_mut().for_each(|v| *v = 0);
+            } else {
+                byte_row(&aa, bb, out_row);
+            }
+        }
+        _ => lcs_many_into(a, seqs_b, out_row),
+    };
+    if threads == 1 {
+        for (a, out_row) in seqs_a.iter().zip(out.chunks_mut(nb)) {
+            row(a, out_row);
+        }
+        return out;
+    }
+    let rows_per = na.div_ceil(threads);
+    let row = &row;
+    std::thread::scope(|scope| {
+        for (rows_a, block) in seqs_a.chunks(rows_per).zip(out.chunks_mut(rows_per * nb)) {
+            scope.spawn(move || {
+                for (a, out_row) in rows_a.iter().zip(block.chunks_mut(nb)) {
+                    row(a, out_row);
+                }
+            });
+        }
+    });
     out
 }
 
@@ -293,6 +500,12 @@ mod tests {
                 assert_eq!(lcs_len(&b, &a), want);
                 let s = lcs(&a, &b).expect("small");
                 assert_eq!(s.len(), want);
+                let many = lcs_many(&a, &[&b, &a, &b, &b, &b]);
+                assert_eq!(many, vec![want, a.len(), want, want, want]);
+                let m = lcs_matrix(&[&a, &b], &[&b, &a, &b, &a, &b], Some(2));
+                assert_eq!(m[0], want);
+                assert_eq!(m[5], b.len());
+                assert_eq!(m[6], want);
             }
         }
     }

@@ -7,6 +7,7 @@ use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyString;
 
 use crate::dtw::{self, Metric};
 use crate::encode::{self, ChannelSpec};
@@ -411,6 +412,23 @@ fn lcs_len_str(a: &str, b: &str) -> usize {
     lcs::lcs_len_str(a, b)
 }
 
+/// |LCS(a, b)|, bit-parallel (O(⌈|a|/64⌉·|b|)).
+///
+/// a, b: str (one symbol per character), int array-likes (symbols >= 0) or pts.Encoding.
+/// Two strs take a direct path (no array round trip); anything else is validated by
+/// pts._validate.as_symbols.
+#[pyfunction]
+fn lcs_len_any(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>) -> PyResult<usize> {
+    if let (Ok(sa), Ok(sb)) = (a.cast::<PyString>(), b.cast::<PyString>()) {
+        return Ok(lcs::lcs_len_str(sa.to_str()?, sb.to_str()?));
+    }
+    let as_symbols = py.import("pts._validate")?.getattr("as_symbols")?;
+    let aa: PyReadonlyArray1<'_, i64> = as_symbols.call1((a, "a"))?.extract()?;
+    let bb: PyReadonlyArray1<'_, i64> = as_symbols.call1((b, "b"))?.extract()?;
+    let (a, b, _) = symbol_pair(&aa, &bb, ["a", "b"])?;
+    Ok(lcs::lcs_len(&a, &b))
+}
+
 /// One longest common subsequence of two int64 symbol arrays.
 #[pyfunction]
 #[pyo3(name = "lcs")]
@@ -440,19 +458,22 @@ fn lcs_many<'py>(
     Ok(to_i64(out).into_pyarray(py))
 }
 
-/// The len(seqs_a) × len(seqs_b) int64 matrix of LCS lengths.
+/// The len(seqs_a) × len(seqs_b) int64 matrix of LCS lengths (threads: None = all cores).
 #[pyfunction]
+#[pyo3(signature = (seqs_a, seqs_b, *, threads=None))]
 fn lcs_matrix<'py>(
     py: Python<'py>,
     seqs_a: Vec<PyReadonlyArray1<'py, i64>>,
     seqs_b: Vec<PyReadonlyArray1<'py, i64>>,
+    threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let threads = opt_count(threads, "threads")?;
     let n_a = seqs_a.len();
     let mut all = seqs_a;
     all.extend(seqs_b);
     let mut a = symbol_lists(&all, "seqs")?;
     let b = a.split_off(n_a);
-    let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b)));
+    let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b), threads));
     let m = Array2::from_shape_vec((a.len(), b.len()), to_i64(flat))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(m.into_pyarray(py))
@@ -692,6 +713,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(encode_prefixes, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len_str, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_len_any, m)?)?;
     m.add_function(wrap_pyfunction!(py_lcs, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_many, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;

@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 pub(crate) const SMALL_LIMIT: usize = 64;
 
 /// Most subspace-iteration steps per block in fast mode.
-const FAST_MAX_STEPS: usize = 8;
+const FAST_MAX_STEPS: usize = 2;
 /// Fast mode stops refining when the leading Ritz values move less than this (relative to λ₀).
 const FAST_TOL: f64 = 1e-6;
 
@@ -188,10 +188,25 @@ impl BlockSolver {
             }
             fast.seed(&seed);
         }
-        if !fast.refine(&self.hankel_gram) {
-            return Err(Error::Numerical(
-                "Rayleigh-Ritz step did not converge".into(),
-            ));
+        // Refine until the Ritz values settle: one step where the signal is stationary, a few
+        // where it changes (a warm start from the previous block is then far off).
+        let mut prev = [f64::NAN; 2];
+        for _ in 0..FAST_MAX_STEPS {
+            if !fast.refine(&self.hankel_gram) {
+                return Err(Error::Numerical(
+                    "Rayleigh-Ritz step did not converge".into(),
+                ));
+            }
+            let top = fast.theta[0].max(f64::MIN_POSITIVE);
+            let now = [fast.theta[0], fast.theta[(q - 1).min(1)]];
+            let settled = now
+                .iter()
+                .zip(&prev)
+                .all(|(a, b)| (a - b).abs() <= FAST_TOL * top);
+            prev = now;
+            if settled {
+                break;
+            }
         }
         let trace: f64 = (0..n_r).map(|i| self.hankel_gram[i * n_r + i]).sum();
         // σ estimate over the whole rank: the top q from the Ritz values, a flat tail that
