@@ -21,7 +21,7 @@ def test_write_png_roundtrip_header(tmp_path):
 @pytest.mark.slow
 def test_render_situp_strips(tmp_path):
     try:
-        paths = render.render_situp(str(tmp_path), width=96, height=72, n_frames=3)
+        paths = render.render_situp(str(tmp_path), width=96, height=72, n_frames=3, every_s=0.6)
     except Exception as exc:  # no OpenGL backend
         pytest.skip(f"offscreen rendering unavailable: {exc}")
     assert [p.rsplit("/", 1)[1] for p in paths] == ["situp_ss.png", "situp_ts.png", "situp_ts_vs_ss.png"]

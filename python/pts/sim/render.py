@@ -62,11 +62,12 @@ def strip(frames: Sequence[np.ndarray]) -> np.ndarray:
 
 
 def render_situp(
-    out_dir: str, *, seed: int = 0, width: int = 320, height: int = 240, n_frames: int = 5
+    out_dir: str, *, seed: int = 0, width: int = 320, height: int = 240, n_frames: int = 5, every_s: float = 0.05
 ) -> list[str]:
     """Write ``situp_ss.png`` ({a1, a1}, frames 0-1.2 s), ``situp_ts.png`` (one TS
     demonstration) and ``situp_ts_vs_ss.png`` (their Table I channels side by side:
-    rows = symbols 0..8, a, b; TS red, SS blue; grid every 0.5 s).
+    rows = symbols 0..8, a, b; TS red, SS blue; grid every 0.5 s). Candidate frames are
+    rendered every ``every_s`` seconds and ``n_frames`` of them, evenly spread, make a strip.
 
     Returns:
         The three paths.
@@ -82,7 +83,7 @@ def render_situp(
     frames: list[tuple[float, np.ndarray]] = []
 
     def grab(d: mujoco.MjData) -> None:
-        if round(d.time * 1000) % 50 == 0:  # every 50 ms
+        if round(d.time * 1000) % max(int(round(every_s * 1000)), 5) == 0:  # candidate frames
             frames.append((d.time, cam.frame()))
 
     task = SitUpTask(scene)
