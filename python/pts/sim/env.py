@@ -23,6 +23,7 @@ import gymnasium as gym
 import numpy as np
 
 from .scene import Scene, SitUpConfig
+from .sensors import table_i_channels
 from .situp import GOAL_STATE, SitUpTask, check_action
 
 
@@ -57,6 +58,7 @@ class SitUpEnv(gym.Env[np.int64, np.int64]):
         self._width, self._height = int(width), int(height)
         self._renderer: Any = None
         self._started = False
+        self._symbols = table_i_channels("situp")
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Start an episode; returns ``(state index, info)``. ``seed`` makes it reproducible."""
@@ -90,7 +92,7 @@ class SitUpEnv(gym.Env[np.int64, np.int64]):
             "channel_names": rec.names,
             "times": rec.times,
             "rate": 200.0,
-            "symbols": self.task.recording().symbols,
+            "symbols": dict(self._symbols),
             "state_vector": self.task.state_vector(),
             "lean_deg": self.scene.torso_lean_deg(),
             "t": float(self.scene.data.time),
