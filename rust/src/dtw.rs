@@ -93,6 +93,79 @@ pub(crate) fn dtw_unchecked(a: &[f64], b: &[f64], window: Option<usize>, metric:
     }
 }
 
+/// Lanes of [`dtw_lanes`]: channels warped side by side. Three AVX2 registers of f64: the
+/// recurrence is latency-bound along j, so independent chains in flight are what pay.
+pub(crate) const LANES: usize = 12;
+
+#[inline(always)]
+fn min_lanes(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+    let mut o = [0.0; LANES];
+    for l in 0..LANES {
+        o[l] = if a[l] < b[l] { a[l] } else { b[l] };
+    }
+    o
+}
+
+/// DTW of up to [`LANES`] channel pairs of equal shapes at once: `a[l]` against `b[l]`,
+/// every `a[l]` of length n and every `b[l]` of length m. The lanes run the same recurrence
+/// in lock step, which the compiler turns into vector instructions; values equal [`dtw`]'s.
+pub(crate) fn dtw_lanes(
+    a: &[&[f64]],
+    b: &[&[f64]],
+    window: Option<usize>,
+    metric: Metric,
+) -> Vec<f64> {
+    let k = a.len();
+    let (n, m) = (a[0].len(), b[0].len());
+    let w = window.unwrap_or(n.max(m));
+    let inf = f64::INFINITY;
+    let mut bl = vec![[0.0; LANES]; m];
+    for j in 0..m {
+        for l in 0..k {
+            bl[j][l] = b[l][j];
+        }
+    }
+    let mut prev = vec![[inf; LANES]; m + 1];
+    let mut cur = vec![[inf; LANES]; m + 1];
+    prev[0] = [0.0; LANES];
+    for i in 1..=n {
+        let mut ai = [0.0; LANES];
+        for l in 0..k {
+            ai[l] = a[l][i - 1];
+        }
+        let lo = i.saturating_sub(w).max(1);
+        let hi = (i + w).min(m);
+        cur.iter_mut().for_each(|v| *v = [inf; LANES]);
+        for j in lo..=hi {
+            let bj = bl[j - 1];
+            let mut cost = [0.0; LANES];
+            for l in 0..LANES {
+                let d = ai[l] - bj[l];
+                cost[l] = match metric {
+                    Metric::Euclidean => d * d,
+                    Metric::Abs => d.abs(),
+                };
+            }
+            let best = min_lanes(min_lanes(prev[j - 1], prev[j]), cur[j - 1]);
+            let mut c = [0.0; LANES];
+            for l in 0..LANES {
+                c[l] = cost[l] + best[l];
+            }
+            cur[j] = c;
+        }
+        std::mem::swap(&mut prev, &mut cur);
+        if i == 1 {
+            prev[0] = [inf; LANES];
+        }
+    }
+    (0..k)
+        .map(|l| match metric {
+            Metric::Euclidean => prev[m][l].sqrt(),
+            Metric::Abs => prev[m][l],
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +204,14 @@ mod tests {
             }
         }
         assert_eq!(dtw(&a, &a, Some(0), Metric::Abs).expect("valid"), 0.0);
+        let c: Vec<f64> = a.iter().map(|v| v * 2.0 - 0.3).collect();
+        for metric in [Metric::Euclidean, Metric::Abs] {
+            for w in [None, Some(9)] {
+                let lanes = dtw_lanes(&[&a, &c, &a], &[&b, &b, &b], w, metric);
+                assert_eq!(lanes[0], dtw_unchecked(&a, &b, w, metric));
+                assert_eq!(lanes[1], dtw_unchecked(&c, &b, w, metric));
+            }
+        }
         assert!(dtw(&a, &b, Some(7), Metric::Abs).is_err());
         assert!(dtw(&[], &b, None, Metric::Abs).is_err());
     }

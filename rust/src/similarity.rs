@@ -49,11 +49,21 @@ pub fn dtw_sum(
     for (i, (r, c)) in reference.iter().zip(current).enumerate() {
         dtw::check(c, r, window).map_err(|e| Error::invalid(format!("channel {i}: {e}")))?;
     }
-    Ok(reference
-        .iter()
-        .zip(current)
-        .map(|(r, c)| dtw::dtw_unchecked(c, r, window, metric))
-        .sum())
+    // Channels of one recording share their lengths: warp them LANES at a time.
+    let same = current.iter().all(|c| c.len() == current[0].len())
+        && reference.iter().all(|r| r.len() == reference[0].len());
+    if !same {
+        return Ok(reference
+            .iter()
+            .zip(current)
+            .map(|(r, c)| dtw::dtw_unchecked(c, r, window, metric))
+            .sum());
+    }
+    let mut total = 0.0;
+    for (cs, rs) in current.chunks(dtw::LANES).zip(reference.chunks(dtw::LANES)) {
+        total += dtw::dtw_lanes(cs, rs, window, metric).iter().sum::<f64>();
+    }
+    Ok(total)
 }
 
 /// `1 / (1 + c·distance)`: eqs. (9) and (10) from a summed distance; `c` must be ≥ 0.
