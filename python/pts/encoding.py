@@ -89,8 +89,16 @@ def _resolve(
     return np.ascontiguousarray(x[:, cols]), specs
 
 
+def _threads(threads: Any) -> int | None:
+    return None if threads is None else check_int(threads, "threads", 1)
+
+
 def encode(
-    recording: Any, specs: Sequence[SensorSpec], *, channel_names: Sequence[str] | None = None
+    recording: Any,
+    specs: Sequence[SensorSpec],
+    *,
+    channel_names: Sequence[str] | None = None,
+    threads: int | None = 1,
 ) -> Encoding:
     """The phase transfer sequence of a recording.
 
@@ -99,6 +107,8 @@ def encode(
             equal-length 1-D arrays), sampled at one rate; finite.
         specs: one :class:`SensorSpec` per channel to use (its ``channel`` picks the column).
         channel_names: names of the recording's columns, for specs that name their channel.
+        threads: channels are encoded on up to this many threads (``None``: every core);
+            recordings under 2,000 samples in all stay on one thread.
 
     Returns:
         an :class:`Encoding`. A channel too short for its windows simply has no transitions
@@ -109,7 +119,9 @@ def encode(
             or a channel that does not exist.
     """
     x, specs = _resolve(recording, specs, channel_names)
-    codes, event_times, times, scores = _core.encode(x, [s.core_options() for s in specs])
+    codes, event_times, times, scores = _core.encode(
+        x, [s.core_options() for s in specs], threads=_threads(threads)
+    )
     return Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in specs))
 
 
@@ -119,6 +131,7 @@ def encode_prefixes(
     ends: Sequence[int] | IntArray,
     *,
     channel_names: Sequence[str] | None = None,
+    threads: int | None = 1,
 ) -> list[IntArray]:
     """PTS codes of the prefixes ``recording[:end]``, for each ``end`` (paper eq. 11's o_c(t)).
 
@@ -127,10 +140,11 @@ def encode_prefixes(
 
     Args:
         ends: sample counts in ``[0, N]``.
+        threads: as for :func:`encode`.
     """
     x, specs = _resolve(recording, specs, channel_names)
     ends_arr = np.asarray(ends)
     if ends_arr.ndim != 1:
         raise ValueError(f"ends must be a 1-D sequence of prefix lengths, got shape {ends_arr.shape}")
     ends_list = [check_int(e, "end", 0) for e in ends_arr.tolist()]
-    return _core.encode_prefixes(x, [s.core_options() for s in specs], ends_list)
+    return _core.encode_prefixes(x, [s.core_options() for s in specs], ends_list, threads=_threads(threads))

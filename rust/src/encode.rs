@@ -85,16 +85,66 @@ fn channel_transitions(x: &[f64], spec: &ChannelSpec) -> Result<(Vec<f64>, Vec<u
     Ok((y, t))
 }
 
+/// Runs `f` on every channel, on up to `threads` threads (`None`: every core) when the
+/// recording is large enough for threads to pay (≥ [`PARALLEL_MIN_SAMPLES`] samples in all).
+pub fn map_channels<T: Send>(
+    channels: &[&[f64]],
+    specs: &[ChannelSpec],
+    threads: Option<usize>,
+    f: impl Fn(&[f64], &ChannelSpec) -> Result<T> + Sync,
+) -> Result<Vec<T>> {
+    let total: usize = channels.iter().map(|c| c.len()).sum();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = threads.unwrap_or(cores).clamp(1, channels.len().max(1));
+    if threads == 1 || total < PARALLEL_MIN_SAMPLES {
+        return channels.iter().zip(specs).map(|(x, s)| f(x, s)).collect();
+    }
+    // Channels are dealt round-robin: neighbouring channels often have similar sizes.
+    let f = &f;
+    let mut slots: Vec<Option<Result<T>>> = (0..channels.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|w| {
+                scope.spawn(move || {
+                    (w..channels.len())
+                        .step_by(threads)
+                        .map(|i| (i, f(channels[i], &specs[i])))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            // A panicking worker leaves its slots empty; they are reported as errors below.
+            if let Ok(done) = h.join() {
+                for (i, r) in done {
+                    slots[i] = Some(r);
+                }
+            }
+        }
+    });
+    slots
+        .into_iter()
+        .map(|s| s.unwrap_or_else(|| Err(Error::Numerical("a worker thread failed".into()))))
+        .collect()
+}
+
+/// Below this many samples (all channels together) encoding stays on one thread.
+pub const PARALLEL_MIN_SAMPLES: usize = 2_000;
+
 /// Encodes a recording given as one slice per channel (equal lengths) with one spec each.
 pub fn encode(channels: &[&[f64]], specs: &[ChannelSpec]) -> Result<Encoding> {
+    encode_with_threads(channels, specs, Some(1))
+}
+
+/// [`encode`] with channels spread over up to `threads` threads (`None`: every core).
+pub fn encode_with_threads(
+    channels: &[&[f64]],
+    specs: &[ChannelSpec],
+    threads: Option<usize>,
+) -> Result<Encoding> {
     check_inputs(channels, specs)?;
-    let mut times = Vec::with_capacity(specs.len());
-    let mut scores = Vec::with_capacity(specs.len());
-    for (x, spec) in channels.iter().zip(specs) {
-        let (y, t) = channel_transitions(x, spec)?;
-        scores.push(y);
-        times.push(t);
-    }
+    let per = map_channels(channels, specs, threads, channel_transitions)?;
+    let (scores, times): (Vec<_>, Vec<_>) = per.into_iter().unzip();
     let (codes, event_times) = merge_events(&times);
     Ok(Encoding {
         times,
@@ -112,22 +162,28 @@ pub fn encode_prefixes(
     specs: &[ChannelSpec],
     ends: &[usize],
 ) -> Result<Vec<Vec<u32>>> {
+    encode_prefixes_with_threads(channels, specs, ends, Some(1))
+}
+
+/// [`encode_prefixes`] with the RSST scans spread over up to `threads` threads.
+pub fn encode_prefixes_with_threads(
+    channels: &[&[f64]],
+    specs: &[ChannelSpec],
+    ends: &[usize],
+    threads: Option<usize>,
+) -> Result<Vec<Vec<u32>>> {
     let n = check_inputs(channels, specs)?;
     if let Some(&bad) = ends.iter().find(|&&e| e > n) {
         return Err(Error::invalid(format!(
             "prefix end {bad} is beyond the recording's {n} samples"
         )));
     }
-    let full: Vec<Option<Vec<f64>>> = channels
-        .iter()
-        .zip(specs)
-        .map(|(x, s)| {
-            s.rsst
-                .scored_range(n)
-                .map(|_| rsst::preliminary(x, &s.rsst))
-                .transpose()
-        })
-        .collect::<Result<_>>()?;
+    let full: Vec<Option<Vec<f64>>> = map_channels(channels, specs, threads, |x, s| {
+        s.rsst
+            .scored_range(n)
+            .map(|_| rsst::preliminary(x, &s.rsst))
+            .transpose()
+    })?;
     let mut out = Vec::with_capacity(ends.len());
     let mut times = vec![Vec::new(); specs.len()];
     for &end in ends {
@@ -193,7 +249,20 @@ mod tests {
             let pre: Vec<&[f64]> = vec![&a[..*e], &b[..*e]];
             assert_eq!(got, encode(&pre, &specs).expect("valid").codes, "end {e}");
         }
-        assert!(!encode(&chans, &specs).expect("valid").codes.is_empty());
+        let one = encode(&chans, &specs).expect("valid");
+        assert!(!one.codes.is_empty());
+        // Threads change nothing but the wall time.
+        let long_a = signal(3000, 900, 0.0);
+        let long_b = signal(3000, 1700, 1.0);
+        let long: Vec<&[f64]> = vec![&long_a, &long_b];
+        let seq = encode_with_threads(&long, &specs, Some(1)).expect("valid");
+        let par = encode_with_threads(&long, &specs, Some(2)).expect("valid");
+        assert_eq!(seq, par);
+        let e = [500, 3000];
+        assert_eq!(
+            encode_prefixes_with_threads(&long, &specs, &e, Some(2)).expect("valid"),
+            encode_prefixes(&long, &specs, &e).expect("valid")
+        );
     }
 
     #[test]

@@ -248,20 +248,23 @@ type EncodeOut<'py> = (
     Bound<'py, PyArray2<f64>>,
 );
 
-/// Encodes a samples × channels recording: (codes, event_times, times per channel, scores N×C).
+/// Encodes a samples × channels recording: (codes, event_times, times per channel, scores N×C);
+/// channels run on up to `threads` threads (None: every core).
 #[pyfunction]
-#[pyo3(name = "encode")]
+#[pyo3(name = "encode", signature = (x, specs, *, threads=1))]
 fn py_encode<'py>(
     py: Python<'py>,
     x: PyReadonlyArray2<'py, f64>,
     specs: Vec<SpecArgs>,
+    threads: Option<i64>,
 ) -> PyResult<EncodeOut<'py>> {
     let specs = specs_of(&specs)?;
+    let threads = opt_count(threads, "threads")?;
     let cols = columns(x.as_array());
     let n = x.as_array().nrows();
     let enc = py.detach(|| {
         let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
-        encode::encode(&refs, &specs)
+        encode::encode_with_threads(&refs, &specs, threads)
     })?;
     let c = enc.scores.len();
     let mut scores = Array2::<f64>::zeros((n, c));
@@ -286,13 +289,16 @@ fn py_encode<'py>(
 
 /// PTS codes of the prefixes `x[:end]` for each end, with one RSST scan per channel.
 #[pyfunction]
+#[pyo3(signature = (x, specs, ends, *, threads=1))]
 fn encode_prefixes<'py>(
     py: Python<'py>,
     x: PyReadonlyArray2<'py, f64>,
     specs: Vec<SpecArgs>,
     ends: Vec<i64>,
+    threads: Option<i64>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<i64>>>> {
     let specs = specs_of(&specs)?;
+    let threads = opt_count(threads, "threads")?;
     let ends: Vec<usize> = ends
         .into_iter()
         .map(|e| count(e, "end"))
@@ -300,7 +306,7 @@ fn encode_prefixes<'py>(
     let cols = columns(x.as_array());
     let out = py.detach(|| {
         let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
-        encode::encode_prefixes(&refs, &specs, &ends)
+        encode::encode_prefixes_with_threads(&refs, &specs, &ends, threads)
     })?;
     Ok(out
         .into_iter()
