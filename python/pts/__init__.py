@@ -28,6 +28,19 @@ from .specs_toml import load_specs, save_specs
 from .comparison import compare_recordings
 from . import io, presets
 
+def _register_sim_envs() -> None:
+    """Registers pts/SitUp-v0 with Gymnasium without importing MuJoCo (the entry point is a
+    string, resolved by gymnasium.make)."""
+    try:
+        import gymnasium
+    except ImportError:  # gymnasium is a dependency; tolerate a broken environment
+        return
+    if "pts/SitUp-v0" not in gymnasium.registry:
+        gymnasium.register(id="pts/SitUp-v0", entry_point="pts.sim.env:SitUpEnv")
+
+
+_register_sim_envs()
+
 __all__ = [
     "Encoding",
     "PtsStream",
