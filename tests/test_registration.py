@@ -1,5 +1,5 @@
 """`import pts` registers the simulator's environments (gymnasium.make works without
-importing pts.sim first)."""
+importing pts.sim first) and stays light: MuJoCo loads only when the simulator is used."""
 
 from __future__ import annotations
 
@@ -9,7 +9,8 @@ import sys
 
 def test_make_after_import_pts_only() -> None:
     code = (
-        "import gymnasium as gym, pts\n"
+        "import sys, gymnasium as gym, pts\n"
+        "assert 'mujoco' not in sys.modules, 'import pts must not load MuJoCo'\n"
         "env = gym.make('pts/SitUp-v0')\n"
         "obs, info = env.reset(seed=0)\n"
         "print(env.action_space, obs)\n"

@@ -28,25 +28,7 @@ __all__ = [
 
 __version__: str
 
-def rsst(
-    x: NDArray[np.float64],
-    n_r: int,
-    n_c: int,
-    *,
-    g: int = 0,
-    l_rule: str = "tangent",
-    l_fixed: int | None = None,
-    l_max: int | None = None,
-    score: str = "cos",
-    weights: str = "eig",
-    noise_filter: str = "signal",
-    e_mu: float | None = None,
-    e_sigma: float | None = None,
-    spread: str = "std",
-    normalize: str = "global",
-    method: str = "exact",
-    fast_rank: int | None = None,
-) -> NDArray[np.float64]: ...
+def rsst(x: NDArray[np.float64], n_r: int, n_c: int, options: dict[str, object]) -> NDArray[np.float64]: ...
 def find_transitions(y: NDArray[np.float64], *, w: int, threshold: float = 0.1) -> NDArray[np.int64]: ...
 def encode(
     x: NDArray[np.float64], specs: list[dict[str, object]], *, threads: int | None = 1
@@ -78,25 +60,7 @@ def dtw_sum(
 
 @final
 class RsstStream:
-    def __new__(
-        cls,
-        n_r: int,
-        n_c: int,
-        *,
-        g: int = 0,
-        l_rule: str = "tangent",
-        l_fixed: int | None = None,
-        l_max: int | None = None,
-        score: str = "cos",
-        weights: str = "eig",
-        noise_filter: str = "signal",
-        e_mu: float | None = None,
-        e_sigma: float | None = None,
-        spread: str = "std",
-        normalize: str = "local",
-        method: str = "exact",
-        fast_rank: int | None = None,
-    ) -> RsstStream: ...
+    def __new__(cls, n_r: int, n_c: int, options: dict[str, object]) -> RsstStream: ...
     def push(self, samples: NDArray[np.float64]) -> NDArray[np.float64]: ...
     def finish(self) -> NDArray[np.float64]: ...
     @property

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypedDict, Unpack
 
 import numpy as np
 
@@ -36,10 +36,25 @@ def _opt_str(v: Any, name: str, allowed: tuple[str, ...]) -> str:
     return v
 
 
-def rsst(
-    x: Any,
-    n_r: int,
-    n_c: int,
+class RsstOptions(TypedDict, total=False):
+    """The keyword options of :func:`rsst` (and :class:`pts.RsstStream`, :class:`pts.SensorSpec`)."""
+
+    g: int
+    l_rule: str
+    l_fixed: int | None
+    l_max: int | None
+    score: str
+    weights: str
+    noise_filter: str
+    e_mu: float | None
+    e_sigma: float | None
+    spread: str
+    normalize: str
+    method: str
+    fast_rank: int | None
+
+
+def rsst_options(
     *,
     g: int = 0,
     l_rule: str = "tangent",
@@ -54,7 +69,29 @@ def rsst(
     normalize: str = "global",
     method: str = "exact",
     fast_rank: int | None = None,
-) -> FloatArray:
+) -> dict[str, Any]:
+    """The RSST options (see :func:`rsst`) type-checked, as the mapping the Rust core reads.
+
+    Ranges and option names are checked by the core, which names what is allowed.
+    """
+    return {
+        "g": check_int(g, "g"),
+        "l_rule": _opt_str(l_rule, "l_rule", L_RULES),
+        "l_fixed": _opt_int(l_fixed, "l_fixed"),
+        "l_max": _opt_int(l_max, "l_max"),
+        "score": _opt_str(score, "score", SCORES),
+        "weights": _opt_str(weights, "weights", WEIGHTS),
+        "noise_filter": _opt_str(noise_filter, "noise_filter", NOISE_FILTERS),
+        "e_mu": _opt_float(e_mu, "e_mu"),
+        "e_sigma": _opt_float(e_sigma, "e_sigma"),
+        "spread": _opt_str(spread, "spread", SPREADS),
+        "normalize": _opt_str(normalize, "normalize", NORMALIZATIONS),
+        "method": _opt_str(method, "method", METHODS),
+        "fast_rank": _opt_int(fast_rank, "fast_rank"),
+    }
+
+
+def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArray:
     """Robust singular spectrum transformation: a change score for every sample of ``x``.
 
     Implements ``shared/docs/rsst.md`` exactly (the paper's Algorithm 2 made precise).
@@ -91,24 +128,7 @@ def rsst(
         TypeError: a non-numeric ``x`` or a parameter of the wrong type.
     """
     xs = as_series(x, "x")
-    return _core.rsst(
-        xs,
-        check_int(n_r, "n_r"),
-        check_int(n_c, "n_c"),
-        g=check_int(g, "g"),
-        l_rule=_opt_str(l_rule, "l_rule", L_RULES),
-        l_fixed=_opt_int(l_fixed, "l_fixed"),
-        l_max=_opt_int(l_max, "l_max"),
-        score=_opt_str(score, "score", SCORES),
-        weights=_opt_str(weights, "weights", WEIGHTS),
-        noise_filter=_opt_str(noise_filter, "noise_filter", NOISE_FILTERS),
-        e_mu=_opt_float(e_mu, "e_mu"),
-        e_sigma=_opt_float(e_sigma, "e_sigma"),
-        spread=_opt_str(spread, "spread", SPREADS),
-        normalize=_opt_str(normalize, "normalize", NORMALIZATIONS),
-        method=_opt_str(method, "method", METHODS),
-        fast_rank=_opt_int(fast_rank, "fast_rank"),
-    )
+    return _core.rsst(xs, check_int(n_r, "n_r"), check_int(n_c, "n_c"), rsst_options(**options))
 
 
 def find_transitions(y: Any, *, w: int, threshold: float = 0.1) -> IntArray:

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ._validate import check_int
+from .scores import RsstOptions, rsst_options
 
 
 @dataclass(frozen=True)
@@ -62,12 +63,16 @@ class SensorSpec:
             raise TypeError("channel must be an int, a str or None, got bool")
 
     def core_options(self) -> dict[str, Any]:
-        """The mapping the Rust core reads (every RSST and peak option, no labels)."""
+        """The mapping the Rust core reads (windows, RSST options, peak options; no labels)."""
         d = asdict(self)
-        for k in ("symbol", "channel", "name"):
-            d.pop(k)
-        d["threshold"] = float(d["threshold"])
-        return d
+        rsst = {k: d[k] for k in RsstOptions.__annotations__}
+        return {
+            "n_r": self.n_r,
+            "n_c": self.n_c,
+            "rsst": rsst_options(**rsst),
+            "threshold": float(self.threshold),
+            "peak_window": self.peak_window,
+        }
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> SensorSpec:

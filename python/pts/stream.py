@@ -7,14 +7,14 @@ are dropped. Their outputs equal the offline ones exactly (see the tests).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Unpack
 
 import numpy as np
 
 from . import _core
 from ._validate import FloatArray, IntArray, as_recording, as_series, check_int
 from .encoding import render
-from .scores import _opt_float, _opt_int, _opt_str
+from .scores import RsstOptions, rsst_options
 from .spec import SensorSpec
 
 
@@ -32,42 +32,10 @@ class RsstStream:
             a global maximum is not known before the end.
     """
 
-    def __init__(
-        self,
-        n_r: int,
-        n_c: int,
-        *,
-        g: int = 0,
-        l_rule: str = "tangent",
-        l_fixed: int | None = None,
-        l_max: int | None = None,
-        score: str = "cos",
-        weights: str = "eig",
-        noise_filter: str = "signal",
-        e_mu: float | None = None,
-        e_sigma: float | None = None,
-        spread: str = "std",
-        normalize: str = "local",
-        method: str = "exact",
-        fast_rank: int | None = None,
-    ) -> None:
-        self._s = _core.RsstStream(
-            check_int(n_r, "n_r"),
-            check_int(n_c, "n_c"),
-            g=check_int(g, "g"),
-            l_rule=_opt_str(l_rule, "l_rule", ()),
-            l_fixed=_opt_int(l_fixed, "l_fixed"),
-            l_max=_opt_int(l_max, "l_max"),
-            score=_opt_str(score, "score", ()),
-            weights=_opt_str(weights, "weights", ()),
-            noise_filter=_opt_str(noise_filter, "noise_filter", ()),
-            e_mu=_opt_float(e_mu, "e_mu"),
-            e_sigma=_opt_float(e_sigma, "e_sigma"),
-            spread=_opt_str(spread, "spread", ()),
-            normalize=_opt_str(normalize, "normalize", ()),
-            method=_opt_str(method, "method", ()),
-            fast_rank=_opt_int(fast_rank, "fast_rank"),
-        )
+    def __init__(self, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> None:
+        merged: RsstOptions = {"normalize": "local", **options}
+        opts = rsst_options(**merged)
+        self._s = _core.RsstStream(check_int(n_r, "n_r"), check_int(n_c, "n_c"), opts)
 
     @property
     def latency(self) -> int:

@@ -122,11 +122,29 @@ impl Masks {
 /// |LCS(a, b)|.
 pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
     // Masks over the shorter sequence: fewer words per step.
-    if a.len() <= b.len() {
-        Masks::new(a).lcs_len(b)
-    } else {
-        Masks::new(b).lcs_len(a)
+    let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    if a.is_empty() {
+        return 0;
     }
+    if a.len() <= 64 && a.iter().all(|&c| c < 256) {
+        // The PTS case: one word, a stack table, no allocation.
+        let mut table = [0u64; 256];
+        for (i, &c) in a.iter().enumerate() {
+            table[c as usize] |= 1u64 << i;
+        }
+        let mut v = !0u64;
+        for &c in b {
+            let m = if c < 256 { table[c as usize] } else { 0 };
+            v = v.wrapping_add(v & m) | (v & !m);
+        }
+        let valid = if a.len() == 64 {
+            !0
+        } else {
+            (1u64 << a.len()) - 1
+        };
+        return (!v & valid).count_ones() as usize;
+    }
+    Masks::new(a).lcs_len(b)
 }
 
 /// |LCS(a, b)| of two strings, one symbol per `char`. ASCII strings of up to 64 bytes take an

@@ -35,90 +35,75 @@ fn opt_count(v: Option<i64>, name: &str) -> PyResult<Option<usize>> {
     v.map(|v| count(v, name)).transpose()
 }
 
-/// Builds and validates RSST parameters from the Python keyword options.
-#[allow(clippy::too_many_arguments)]
-fn rsst_params(
-    n_r: i64,
-    n_c: i64,
+/// The RSST options of `pts.rsst` as a mapping with every key present (built and
+/// type-checked by `pts.scores.rsst_options`); range checks happen here and in the core.
+#[derive(FromPyObject)]
+struct RsstArgs {
+    #[pyo3(item)]
     g: i64,
-    l_rule: &str,
+    #[pyo3(item)]
+    l_rule: String,
+    #[pyo3(item)]
     l_fixed: Option<i64>,
+    #[pyo3(item)]
     l_max: Option<i64>,
-    score: &str,
-    weights: &str,
-    noise_filter: &str,
+    #[pyo3(item)]
+    score: String,
+    #[pyo3(item)]
+    weights: String,
+    #[pyo3(item)]
+    noise_filter: String,
+    #[pyo3(item)]
     e_mu: Option<f64>,
+    #[pyo3(item)]
     e_sigma: Option<f64>,
-    spread: &str,
-    normalize: &str,
-    method: &str,
+    #[pyo3(item)]
+    spread: String,
+    #[pyo3(item)]
+    normalize: String,
+    #[pyo3(item)]
+    method: String,
+    #[pyo3(item)]
     fast_rank: Option<i64>,
-) -> PyResult<RsstParams> {
-    let n_r = usize::try_from(n_r)
-        .map_err(|_| PyValueError::new_err(format!("n_r must be >= 2, got {n_r}")))?;
-    let n_c = usize::try_from(n_c)
-        .map_err(|_| PyValueError::new_err(format!("n_c must be >= 1, got {n_c}")))?;
-    let mut p = RsstParams::new(n_r, n_c);
-    p.g =
-        isize::try_from(g).map_err(|_| PyValueError::new_err(format!("g is out of range: {g}")))?;
-    p.l_rule = LRule::parse(l_rule, opt_count(l_fixed, "l_fixed")?)?;
-    p.l_max = opt_count(l_max, "l_max")?;
-    p.score = ScoreKind::parse(score)?;
-    p.weights = Weights::parse(weights)?;
-    p.noise_filter = NoiseFilter::parse(noise_filter)?;
-    let (dm, ds) = default_exponents(p.noise_filter);
-    p.e_mu = e_mu.unwrap_or(dm);
-    p.e_sigma = e_sigma.unwrap_or(ds);
-    p.spread = Spread::parse(spread)?;
-    p.normalize = Normalize::parse(normalize)?;
-    p.method = Method::parse(method, opt_count(fast_rank, "fast_rank")?)?;
-    p.validate()?;
-    Ok(p)
 }
 
-/// RSST change score of a 1-D float64 series; see `pts.rsst` for the parameters.
+impl RsstArgs {
+    /// Validated core parameters for windows n_r × n_c.
+    fn params(&self, n_r: i64, n_c: i64) -> PyResult<RsstParams> {
+        let n_r = usize::try_from(n_r)
+            .map_err(|_| PyValueError::new_err(format!("n_r must be >= 2, got {n_r}")))?;
+        let n_c = usize::try_from(n_c)
+            .map_err(|_| PyValueError::new_err(format!("n_c must be >= 1, got {n_c}")))?;
+        let mut p = RsstParams::new(n_r, n_c);
+        p.g = isize::try_from(self.g)
+            .map_err(|_| PyValueError::new_err(format!("g is out of range: {}", self.g)))?;
+        p.l_rule = LRule::parse(&self.l_rule, opt_count(self.l_fixed, "l_fixed")?)?;
+        p.l_max = opt_count(self.l_max, "l_max")?;
+        p.score = ScoreKind::parse(&self.score)?;
+        p.weights = Weights::parse(&self.weights)?;
+        p.noise_filter = NoiseFilter::parse(&self.noise_filter)?;
+        let (dm, ds) = default_exponents(p.noise_filter);
+        p.e_mu = self.e_mu.unwrap_or(dm);
+        p.e_sigma = self.e_sigma.unwrap_or(ds);
+        p.spread = Spread::parse(&self.spread)?;
+        p.normalize = Normalize::parse(&self.normalize)?;
+        p.method = Method::parse(&self.method, opt_count(self.fast_rank, "fast_rank")?)?;
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+/// RSST change score of a 1-D float64 series; `options` as built by `pts.scores.rsst_options`.
 #[pyfunction]
 #[pyo3(name = "rsst")]
-#[pyo3(signature = (x, n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=None,
-    score="cos", weights="eig", noise_filter="signal", e_mu=None, e_sigma=None,
-    spread="std", normalize="global", method="exact", fast_rank=None))]
-#[allow(clippy::too_many_arguments)]
 fn py_rsst<'py>(
     py: Python<'py>,
     x: PyReadonlyArray1<'py, f64>,
     n_r: i64,
     n_c: i64,
-    g: i64,
-    l_rule: &str,
-    l_fixed: Option<i64>,
-    l_max: Option<i64>,
-    score: &str,
-    weights: &str,
-    noise_filter: &str,
-    e_mu: Option<f64>,
-    e_sigma: Option<f64>,
-    spread: &str,
-    normalize: &str,
-    method: &str,
-    fast_rank: Option<i64>,
+    options: RsstArgs,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let p = rsst_params(
-        n_r,
-        n_c,
-        g,
-        l_rule,
-        l_fixed,
-        l_max,
-        score,
-        weights,
-        noise_filter,
-        e_mu,
-        e_sigma,
-        spread,
-        normalize,
-        method,
-        fast_rank,
-    )?;
+    let p = options.params(n_r, n_c)?;
     let x = x.as_array();
     let y = py.detach(|| match x.as_slice() {
         Some(s) => rsst::rsst(s, &p),
@@ -153,31 +138,7 @@ struct SpecArgs {
     #[pyo3(item)]
     n_c: i64,
     #[pyo3(item)]
-    g: i64,
-    #[pyo3(item)]
-    l_rule: String,
-    #[pyo3(item)]
-    l_fixed: Option<i64>,
-    #[pyo3(item)]
-    l_max: Option<i64>,
-    #[pyo3(item)]
-    score: String,
-    #[pyo3(item)]
-    weights: String,
-    #[pyo3(item)]
-    noise_filter: String,
-    #[pyo3(item)]
-    e_mu: Option<f64>,
-    #[pyo3(item)]
-    e_sigma: Option<f64>,
-    #[pyo3(item)]
-    spread: String,
-    #[pyo3(item)]
-    normalize: String,
-    #[pyo3(item)]
-    method: String,
-    #[pyo3(item)]
-    fast_rank: Option<i64>,
+    rsst: RsstArgs,
     #[pyo3(item)]
     threshold: f64,
     #[pyo3(item)]
@@ -186,23 +147,7 @@ struct SpecArgs {
 
 impl SpecArgs {
     fn to_spec(&self) -> PyResult<ChannelSpec> {
-        let rsst = rsst_params(
-            self.n_r,
-            self.n_c,
-            self.g,
-            &self.l_rule,
-            self.l_fixed,
-            self.l_max,
-            &self.score,
-            &self.weights,
-            &self.noise_filter,
-            self.e_mu,
-            self.e_sigma,
-            &self.spread,
-            &self.normalize,
-            &self.method,
-            self.fast_rank,
-        )?;
+        let rsst = self.rsst.params(self.n_r, self.n_c)?;
         let window = match self.peak_window {
             Some(w) => count(w, "peak_window")?,
             None => rsst.n_r,
@@ -571,46 +516,9 @@ struct PyRsstStream {
 #[pymethods]
 impl PyRsstStream {
     #[new]
-    #[pyo3(signature = (n_r, n_c, *, g=0, l_rule="tangent", l_fixed=None, l_max=None,
-        score="cos", weights="eig", noise_filter="signal", e_mu=None, e_sigma=None,
-        spread="std", normalize="local", method="exact", fast_rank=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        n_r: i64,
-        n_c: i64,
-        g: i64,
-        l_rule: &str,
-        l_fixed: Option<i64>,
-        l_max: Option<i64>,
-        score: &str,
-        weights: &str,
-        noise_filter: &str,
-        e_mu: Option<f64>,
-        e_sigma: Option<f64>,
-        spread: &str,
-        normalize: &str,
-        method: &str,
-        fast_rank: Option<i64>,
-    ) -> PyResult<Self> {
-        let p = rsst_params(
-            n_r,
-            n_c,
-            g,
-            l_rule,
-            l_fixed,
-            l_max,
-            score,
-            weights,
-            noise_filter,
-            e_mu,
-            e_sigma,
-            spread,
-            normalize,
-            method,
-            fast_rank,
-        )?;
+    fn new(n_r: i64, n_c: i64, options: RsstArgs) -> PyResult<Self> {
         Ok(PyRsstStream {
-            inner: rsst::RsstStream::new(p)?,
+            inner: rsst::RsstStream::new(options.params(n_r, n_c)?)?,
         })
     }
 

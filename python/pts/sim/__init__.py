@@ -19,12 +19,40 @@ import os as _os
 if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
     _os.environ["MUJOCO_GL"] = "egl"
 
-from .api import demonstrate, episode, replay_demonstration  # noqa: E402
-from .recording import Recording  # noqa: E402
 from .registration import SITUP_ENTRY_POINT, SITUP_ID, register_envs  # noqa: E402
-from .scene import DivergedError, Scene, SitUpConfig  # noqa: E402
-from .sensors import RATE_HZ, channel_names, table_i_channels  # noqa: E402
-from .situp import ACTIONS, STATE_CHANNELS, SitUpTask  # noqa: E402
+
+# Everything else loads MuJoCo: import it on first use (PEP 562), so that `import pts` — which
+# reads the Table I presets from this package's data — stays light for users of robot logs.
+_LAZY = {
+    "demonstrate": ".api",
+    "episode": ".api",
+    "replay_demonstration": ".api",
+    "Recording": ".recording",
+    "DivergedError": ".scene",
+    "Scene": ".scene",
+    "SitUpConfig": ".scene",
+    "RATE_HZ": ".sensors",
+    "channel_names": ".sensors",
+    "table_i_channels": ".sensors",
+    "ACTIONS": ".situp",
+    "STATE_CHANNELS": ".situp",
+    "SitUpTask": ".situp",
+}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'pts.sim' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 register_envs()
 
