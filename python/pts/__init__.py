@@ -23,6 +23,7 @@ from .scores import find_transitions, rsst
 from .sequences import lcs, lcs_len, lcs_many, lcs_matrix, select_reference, similarity_pts
 from .spec import SensorSpec
 from .stream import PtsStream, RsstStream
+from .subgoals import Mlcs, SubGoals, mlcs, subgoals
 from .recording import Recording, combine
 from .specs_toml import load_specs, save_specs
 from .comparison import compare_recordings
@@ -43,6 +44,10 @@ _register_sim_envs()
 
 __all__ = [
     "Encoding",
+    "Mlcs",
+    "SubGoals",
+    "mlcs",
+    "subgoals",
     "PtsStream",
     "Recording",
     "RsstStream",

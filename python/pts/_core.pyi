@@ -18,6 +18,7 @@ __all__ = [
     "lcs_matrix",
     "similarity_pts",
     "select_reference",
+    "mlcs",
     "dtw",
     "euclidean_sum",
     "dtw_sum",
@@ -45,6 +46,9 @@ def lcs_matrix(
     seqs_a: list[NDArray[np.int64]], seqs_b: list[NDArray[np.int64]], *, threads: int | None = None
 ) -> NDArray[np.int64]: ...
 def similarity_pts(reference: NDArray[np.int64], current: NDArray[np.int64]) -> float: ...
+def mlcs(
+    seqs: list[NDArray[np.int64]], *, max_front: int = 20000
+) -> tuple[NDArray[np.int64], NDArray[np.int64], bool]: ...
 def select_reference(seqs: list[NDArray[np.int64]]) -> tuple[int, NDArray[np.int64]]: ...
 def dtw(
     a: NDArray[np.float64], b: NDArray[np.float64], *, window: int | None = None, metric: str = "euclidean"

@@ -8,6 +8,7 @@ pub mod dtw;
 pub mod encode;
 pub mod error;
 pub mod lcs;
+pub mod mlcs;
 pub mod peaks;
 pub mod pts_stream;
 pub mod rsst;

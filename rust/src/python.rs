@@ -440,6 +440,35 @@ fn similarity_pts(
     Ok(lcs::similarity_pts(&r, &c)?)
 }
 
+/// (symbols, positions, exact) of an MLCS.
+type MlcsOut<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray2<i64>>, bool);
+
+/// MLCS of k int64 symbol arrays: (symbols, positions (len × k), exact).
+#[pyfunction]
+#[pyo3(signature = (seqs, *, max_front=20_000))]
+fn mlcs<'py>(
+    py: Python<'py>,
+    seqs: Vec<PyReadonlyArray1<'py, i64>>,
+    max_front: i64,
+) -> PyResult<MlcsOut<'py>> {
+    let refs: Vec<&PyReadonlyArray1<'_, i64>> = seqs.iter().collect();
+    let (v, inverse) = symbol_sets(&refs, &|i| format!("seqs[{i}]"))?;
+    let max_front = count(max_front, "max_front")?;
+    let k = v.len();
+    let m = py.detach(|| crate::mlcs::mlcs(&as_refs(&v), max_front))?;
+    let symbols: Vec<i64> = match inverse {
+        Some(inv) => m.symbols.iter().map(|&c| inv[c as usize]).collect(),
+        None => m.symbols.iter().map(|&c| i64::from(c)).collect(),
+    };
+    let mut pos = Array2::<i64>::zeros((m.positions.len(), k));
+    for (j, row) in m.positions.iter().enumerate() {
+        for (i, &p) in row.iter().enumerate() {
+            pos[(j, i)] = p as i64;
+        }
+    }
+    Ok((symbols.into_pyarray(py), pos.into_pyarray(py), m.exact))
+}
+
 /// Paper eq. (1): (index of the reference, Σ_{j≠i} |LCS(o_i, o_j)| per sequence).
 #[pyfunction]
 fn select_reference<'py>(
@@ -633,6 +662,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(similarity_pts, m)?)?;
     m.add_function(wrap_pyfunction!(select_reference, m)?)?;
+    m.add_function(wrap_pyfunction!(mlcs, m)?)?;
     m.add_function(wrap_pyfunction!(py_dtw, m)?)?;
     m.add_function(wrap_pyfunction!(euclidean_sum, m)?)?;
     m.add_function(wrap_pyfunction!(dtw_sum, m)?)?;
