@@ -208,20 +208,26 @@ impl BlockSolver {
                 break;
             }
         }
-        let trace: f64 = (0..n_r).map(|i| self.hankel_gram[i * n_r + i]).sum();
-        // σ estimate over the whole rank: the top q from the Ritz values, a flat tail that
-        // carries the rest of the trace (module docs of fast.rs).
-        let top: f64 = fast.theta.iter().map(|l| l.max(0.0)).sum();
-        let tail = if r > q {
-            ((trace - top).max(0.0) / (r - q) as f64).sqrt()
-        } else {
-            0.0
-        };
+        // σ over the whole rank: the top q from the Ritz values; the tail as a geometric
+        // sequence matching the two moments the Gram matrix gives for free, Σλ (trace) and
+        // Σλ² (squared Frobenius norm), minus the top q (fast.rs).
+        let g = &self.hankel_gram;
+        let trace: f64 = (0..n_r).map(|i| g[i * n_r + i]).sum();
+        let frob2: f64 = g.iter().map(|v| v * v).sum();
+        let top1: f64 = fast.theta.iter().map(|l| l.max(0.0)).sum();
+        let top2: f64 = fast.theta.iter().map(|l| l.max(0.0).powi(2)).sum();
+        let cap = fast.theta[q - 1].max(0.0);
+        let tail = super::fast::geometric_tail(
+            (trace - top1).max(0.0),
+            (frob2 - top2).max(0.0),
+            r - q,
+            cap,
+        );
         for (i, s) in self.sigma_all.iter_mut().enumerate() {
             *s = if i < q {
                 fast.theta[i].max(0.0).sqrt()
             } else {
-                tail
+                tail[i - q]
             };
         }
         let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(q);

@@ -6,9 +6,13 @@
 //! `Q ← orth(G_k Q)`, `H = Qᵀ G_k Q = S Θ Sᵀ`, `Q ← Q S`: ≈ 2·n²·q flop instead of ≈ 9·n³.
 //!
 //! Only the top q eigenvalues are known, but the number of vectors to keep (rsst.md's tangent
-//! rule, l = #{σ_k ≥ mean σ}) needs Σσ over all r: the trace gives the tail's Σλ exactly, and
-//! the tail is taken as flat, σ_tail = sqrt(Σλ_tail / (r − q)) (exact for a flat noise floor;
-//! its Σσ is an upper bound otherwise). Every l rule then runs on that spectrum; l ≤ q. Scores are approximate; the benches and tests measure how
+//! rule, l = #{σ_k ≥ mean σ}) needs Σσ over all r: the trace and the squared Frobenius norm
+//! give the tail's Σλ and Σλ² exactly, and the tail is modelled as the geometric sequence with
+//! those two moments (exact for flat and for geometric spectra; see [`geometric_tail`]).
+//! Every l rule then runs on that spectrum; l ≤ q.
+//!
+//! Measured (closing notes): with a fixed l the scores match the exact mode to < 1e-3; with
+//! the tangent rule the l estimate is the weak point at large windows unless q is large. Scores are approximate; the benches and tests measure how
 //! far they are from the exact mode.
 
 use super::eigen::SmallEigen;
@@ -120,6 +124,42 @@ impl FastSubspace {
     }
 }
 
+/// Singular values of a tail of `m` eigenvalues known only by their sum `s1` and sum of
+/// squares `s2`: the geometric sequence λ_i = a·ρ^i (ρ ∈ (0, 1]) with those two moments,
+/// capped at `cap` (the tail lies below the last Ritz value). Descending, length m.
+pub(crate) fn geometric_tail(s1: f64, s2: f64, m: usize, cap: f64) -> Vec<f64> {
+    if m == 0 {
+        return Vec::new();
+    }
+    if s1 <= 0.0 {
+        return vec![0.0; m];
+    }
+    // s2 / s1² ranges from 1/m (flat, ρ = 1) to 1 (one value, ρ → 0); it decreases in ρ.
+    let target = (s2 / (s1 * s1)).clamp(1.0 / m as f64, 1.0);
+    let ratio = |rho: f64| {
+        let (mut a, mut b, mut p) = (0.0, 0.0, 1.0);
+        for _ in 0..m {
+            a += p;
+            b += p * p;
+            p *= rho;
+        }
+        b / (a * a)
+    };
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if ratio(mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let rho = 0.5 * (lo + hi);
+    let norm: f64 = (0..m).map(|i| rho.powi(i as i32)).sum();
+    let a = (s1 / norm).min(cap);
+    (0..m).map(|i| (a * rho.powi(i as i32)).sqrt()).collect()
+}
+
 /// out[:, i] = G · basis[:, i] for i < q (G row-major n × n, vectors column-major).
 fn multiply(g: &[f64], basis: &[f64], out: &mut [f64], n: usize, q: usize) {
     for i in 0..q {
@@ -149,6 +189,19 @@ fn orthonormalize_against(v: &mut [f64], done: &[f64], n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn geometric_tail_recovers_a_geometric_spectrum_and_a_flat_one() {
+        let lam: Vec<f64> = (0..6).map(|i| 8.0 * 0.5f64.powi(i)).collect();
+        let s1: f64 = lam.iter().sum();
+        let s2: f64 = lam.iter().map(|v| v * v).sum();
+        let t = geometric_tail(s1, s2, 6, 100.0);
+        for (a, b) in t.iter().zip(&lam) {
+            assert!((a - b.sqrt()).abs() < 1e-6, "{t:?}");
+        }
+        let flat = geometric_tail(4.0, 4.0, 4, 100.0);
+        assert!(flat.iter().all(|v| (v - 1.0).abs() < 1e-6));
+    }
 
     #[test]
     fn refine_converges_to_the_top_eigenvectors() {
