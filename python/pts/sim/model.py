@@ -89,6 +89,14 @@ def build_spec(
         contype=ENV_CONTYPE, conaffinity=ENV_CONAFFINITY, friction=[scene["bed_friction"], 0.005, 0.0001],
         rgba=[0.75, 0.7, 0.6, 1],
     )
+    step = scene.get("step")
+    if step is not None:  # roll-and-rise only (situp.toml [rar.scene]): a box under the upper body
+        sx, sy, sz = step["size"]
+        wb.add_geom(
+            name="step", type=mujoco.mjtGeom.mjGEOM_BOX, size=[sx, sy, sz],
+            pos=[step["x"], 0.0, 2.0 * bz + sz], contype=ENV_CONTYPE, conaffinity=ENV_CONAFFINITY,
+            friction=[scene["bed_friction"], 0.005, 0.0001], rgba=[0.6, 0.55, 0.5, 1],
+        )
     wb.add_light(name="sun", pos=[0, -1, 3], dir=[0, 0.3, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, castshadow=False)
     wb.add_camera(name="side", pos=[0.1, -1.5, 0.75], xyaxes=[1, 0, 0, 0, 0.25, 1])
 

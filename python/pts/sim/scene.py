@@ -110,7 +110,10 @@ class Scene:
         mujoco.mju_mat2Quat(quat, rot.flatten())
         bed_top = 2.0 * self.config.scene["bed_size"][2]
         # root_link origin 0.2 m towards the head from the bed centre, 0.12 m above the bed
-        return np.array([0.2, 0.0, bed_top + 0.12]), quat
+        # (+ the roll-and-rise step's height, if the scene has one)
+        step = self.config.scene.get("step")
+        lift = 2.0 * step["size"][2] if step is not None else 0.0
+        return np.array([0.2, 0.0, bed_top + 0.12 + lift]), quat
 
     def _settle(self) -> None:
         m, d = self.model, self.data
@@ -152,6 +155,8 @@ class Scene:
         for _ in range(150):  # let the perturbed posture come to rest on the bed
             mujoco.mj_step(m, d)
         for side, link in model_mod.TIE_LINKS.items():
+            if not sc.get("tie_feet", True):  # roll-and-rise: the legs swing, the feet stay free
+                break
             b = self.robot.body[link]
             d.mocap_pos[self.robot.mocap_tie[side]] = d.xpos[b]
             d.mocap_quat[self.robot.mocap_tie[side]] = d.xquat[b]

@@ -1,0 +1,170 @@
+"""Roll-and-rise (RAR, paper Sec. IV-3): the seven Table II postures, switched at given times.
+
+The scene is the sit-up bed with a step under the upper back and pelvis
+(``situp.toml [rar.scene]``), the feet untied. The robot starts lying in a0 and is
+commanded a1 ... a6 at the switch times (``[rar.task]``; the paper's experimenter chose
+them by hand), each a minimum-jerk move at Table II's 60 deg/s peak joint velocity,
+started from wherever the previous one had got to. A trial succeeds when the physics did
+not diverge and the robot ends sitting (the sit-up's signed upright test). Times in s,
+angles in deg.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import presets, sensors
+from .recording import Recording
+from .scene import DivergedError, Scene, SitUpConfig
+
+#: The RAR actions of Table II, by index.
+RAR_ACTIONS: tuple[str, ...] = ("a0", "a1", "a2", "a3", "a4", "a5", "a6")
+
+
+@dataclass(frozen=True)
+class RarSchedule:
+    """When each posture is commanded.
+
+    Attributes:
+        actions: posture names after a0, e.g. ``("a1", ..., "a6")``.
+        switch_times: nominal command time of each (s, increasing, >= 0), same length.
+        jitter_s: std of the seeded per-switch shift (s), the experimenter's hand.
+        end_s: end of the trial (s), after the last switch.
+    """
+
+    actions: tuple[str, ...]
+    switch_times: tuple[float, ...]
+    jitter_s: float
+    end_s: float
+
+    def __post_init__(self) -> None:
+        if len(self.actions) != len(self.switch_times) or not self.actions:
+            raise ValueError(f"one switch time per action: {len(self.actions)} actions, "
+                             f"{len(self.switch_times)} times")
+        for a in self.actions:
+            if a not in RAR_ACTIONS:
+                raise ValueError(f"unknown RAR action {a!r}; known: {RAR_ACTIONS}")
+        t = np.asarray(self.switch_times, dtype=float)
+        if t[0] < 0 or np.any(np.diff(t) <= 0) or self.end_s <= t[-1]:
+            raise ValueError(f"switch times must be >= 0, increasing and before end_s = {self.end_s}, "
+                             f"got {list(self.switch_times)}")
+        if self.jitter_s < 0:
+            raise ValueError(f"jitter_s must be >= 0, got {self.jitter_s}")
+
+    @classmethod
+    def default(cls, **overrides: Any) -> RarSchedule:
+        """``situp.toml [rar.task]``, with keyword overrides (``switch_times=...``, ...)."""
+        t = presets.load("situp.toml")["rar"]["task"]
+        kw: dict[str, Any] = {"actions": tuple(t["actions"]), "switch_times": tuple(float(x) for x in t["switch_times"]),
+                              "jitter_s": float(t["switch_jitter_s"]), "end_s": float(t["end_s"])}
+        kw.update(overrides)
+        kw["actions"], kw["switch_times"] = tuple(kw["actions"]), tuple(float(x) for x in kw["switch_times"])
+        return cls(**kw)
+
+    def drawn(self, rng: np.random.Generator | None) -> np.ndarray:
+        """The switch times of one trial (s, (n_actions,)), on the 5 ms grid, kept in order."""
+        t = np.asarray(self.switch_times, dtype=float)
+        if rng is not None and self.jitter_s > 0:
+            t = t + self.jitter_s * rng.standard_normal(t.size)
+        t = np.round(np.clip(t, 0.0, self.end_s - 0.05) * sensors.RATE_HZ) / sensors.RATE_HZ
+        for k in range(1, t.size):  # a shift never swaps two switches
+            t[k] = max(t[k], t[k - 1] + 1.0 / sensors.RATE_HZ)
+        return t
+
+
+def rar_config(overrides: dict[str, Any] | None = None) -> SitUpConfig:
+    """The sit-up configuration with the RAR postures, step scene and trajectory speed.
+
+    ``overrides`` are applied on top, as in :meth:`SitUpConfig.from_toml`.
+    """
+    rar = presets.load("situp.toml")["rar"]
+    base = presets.load("situp.toml")
+    scene = base["scene"] | rar["scene"]
+    ov: dict[str, Any] = {"postures": rar["postures"], "scene": scene, "trajectory": rar["trajectory"]}
+    for key, value in (overrides or {}).items():
+        ov[key] = (ov[key] | value) if isinstance(value, dict) and key in ov else value
+    return SitUpConfig.from_toml(ov)
+
+
+def rar_scene(*, visual: bool = False, config: SitUpConfig | None = None) -> Scene:
+    """A scene for RAR trials (compiled and settled once; reset per trial)."""
+    return Scene(config or rar_config(), visual=visual)
+
+
+def run_trial(
+    scene: Scene,
+    seed: int | np.random.SeedSequence | np.random.Generator | None,
+    *,
+    schedule: RarSchedule | None = None,
+    noise: bool = True,
+) -> Recording:
+    """One RAR trial from ``seed`` (None: the nominal, noise-free start and switch times).
+
+    Randomness (all from ``seed``): initial posture and bed friction (:meth:`Scene.reset`),
+    the switch times (``schedule.jitter_s``), sensor noise.
+
+    Returns:
+        A Recording (kind "rar", 200 Hz, all channels) from t = 0 to ``end_s``; ``meta`` has
+        ``switch_times``, ``actions``, ``lean_deg`` (final signed lean), ``diverged``.
+    """
+    sch = schedule or RarSchedule.default()
+    if "step" not in scene.config.scene:
+        raise ValueError("the scene has no step: build it with rar_scene() / rar_config()")
+    rng = None if seed is None else np.random.default_rng(seed)
+    scene.reset(rng)
+    times = sch.drawn(rng)
+    rec = sensors.Recorder(scene.robot, rng if rng is not None else np.random.default_rng(0),
+                           capacity=int(sch.end_s * sensors.RATE_HZ) + 8, noise=noise and rng is not None)
+    rec.sample(scene.data)  # t = 0
+    edges = [*times, sch.end_s]
+    diverged = False
+    try:
+        scene.run(float(times[0]), rec)  # a0: lying still until the first switch
+        for k, name in enumerate(sch.actions):
+            scene.command(scene.postures[name])
+            scene.run(round(float(edges[k + 1] - edges[k]) * sensors.RATE_HZ) / sensors.RATE_HZ, rec)
+    except DivergedError:
+        diverged = True
+    lean = scene.torso_lean_deg()
+    return Recording(
+        values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
+        symbols=sensors.table_i_channels("situp"), kind="rar",
+        success=bool(not diverged and scene.is_sitting()),
+        meta={"switch_times": times.tolist(), "actions": list(sch.actions), "lean_deg": lean, "diverged": diverged},
+    )
+
+
+def roll_and_rise(
+    n: int = 6,
+    seed: int = 0,
+    *,
+    noise: bool = True,
+    schedule: RarSchedule | None = None,
+    scene: Scene | None = None,
+) -> list[Recording]:
+    """``n`` scripted RAR trials (paper: six), reproducible from ``seed``.
+
+    Trial i uses child i of ``SeedSequence(seed)``, so the first k of ``n`` trials equal
+    ``roll_and_rise(k, seed)``. Each Recording is (samples × 50 channels) at 200 Hz, the
+    sit-up's channels and Table I symbols; ``success`` says whether it ended sitting.
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n must be an int >= 1, got {n!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+    scene = scene or rar_scene()
+    out = []
+    for i, child in enumerate(np.random.SeedSequence(int(seed)).spawn(int(n))):
+        rec = run_trial(scene, child, schedule=schedule, noise=noise)
+        rec.meta["seed"] = (int(seed), i)
+        out.append(rec)
+    return out
+
+
+def success_rate(recordings: Sequence[Recording]) -> float:
+    """Fraction of successful trials."""
+    return float(np.mean([r.success for r in recordings])) if recordings else float("nan")
