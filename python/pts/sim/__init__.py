@@ -6,6 +6,7 @@ Knows nothing of learning or PTS. Main entry points::
     env = gymnasium.make("pts/SitUp-v0")           # registered on import
     demos = pts.sim.demonstrate("situp", n=10, seed=0)   # teacher-supported recordings
     rec = pts.sim.episode((1, 1), seed=0)           # a self-sustained episode
+    rar = pts.sim.roll_and_rise(n=6, seed=0)        # scripted roll-and-rise trials
     rec.values, rec.channel_names, rec.symbols      # (samples x channels) at 200 Hz
 
 See ``docs/sim.md``.
@@ -37,6 +38,11 @@ _LAZY = {
     "ACTIONS": ".situp",
     "STATE_CHANNELS": ".situp",
     "SitUpTask": ".situp",
+    "RAR_ACTIONS": ".rar",
+    "RarSchedule": ".rar",
+    "rar_config": ".rar",
+    "rar_scene": ".rar",
+    "roll_and_rise": ".rar",
 }
 
 
@@ -59,6 +65,8 @@ register_envs()
 __all__ = [
     "ACTIONS",
     "DivergedError",
+    "RAR_ACTIONS",
+    "RarSchedule",
     "RATE_HZ",
     "Recording",
     "SITUP_ENTRY_POINT",
@@ -70,7 +78,10 @@ __all__ = [
     "channel_names",
     "demonstrate",
     "episode",
+    "rar_config",
+    "rar_scene",
     "register_envs",
     "replay_demonstration",
+    "roll_and_rise",
     "table_i_channels",
 ]
