@@ -107,7 +107,7 @@ def section(results: dict[str, Any], figures: list[str]) -> str:
         "## Roll-and-rise (paper Sec. IV-3, Fig. 12c, Table IV)", "",
         f"{rar['n']} scripted RAR trials (seed {results['params']['seed']}), {rar['successful']} ended sitting "
         f"(final lean {_rng(rar['lean_deg'])} deg; sitting is −20 … +30). Compared with the TS sit-up reference "
-        f"(|o_r| = {f['reference_length']} symbols) together with {len(f['groups']['TS'])} TS demonstrations and "
+        f"(|o_r| = {f['reference_length']} symbols) together with {len(f['groups']['TS']['PTS'])} TS demonstrations and "
         f"{len(f['groups'].get('SS', {}).get('PTS', []))} SS {{a1, a1}} sit-ups.", "",
         "### Fig. 12(c): similarity to the TS sit-up reference", "", fig12c_markdown(f),
         "### Table IV: PTS lengths", "", table_iv_markdown(t4),
