@@ -3,7 +3,7 @@
 Knows nothing of learning or PTS. Main entry points::
 
     import gymnasium, pts.sim
-    env = gymnasium.make("pts/SitUp-v0")           # registered on import
+    env = gymnasium.make("pts/SitUp-v0")           # registered on import (and pts/RollAndRise-v0)
     demos = pts.sim.demonstrate("situp", n=10, seed=0)   # teacher-supported recordings
     rec = pts.sim.episode((1, 1), seed=0)           # a self-sustained episode
     rar = pts.sim.roll_and_rise(n=6, seed=0)        # scripted roll-and-rise trials
@@ -20,7 +20,7 @@ import os as _os
 if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
     _os.environ["MUJOCO_GL"] = "egl"
 
-from .registration import SITUP_ENTRY_POINT, SITUP_ID, register_envs  # noqa: E402
+from .registration import RAR_ENTRY_POINT, RAR_ID, SITUP_ENTRY_POINT, SITUP_ID, register_envs  # noqa: E402
 
 # Everything else loads MuJoCo: import it on first use (PEP 562), so that `import pts` — which
 # reads the Table I presets from this package's data — stays light for users of robot logs.
@@ -43,6 +43,7 @@ _LAZY = {
     "rar_config": ".rar",
     "rar_scene": ".rar",
     "roll_and_rise": ".rar",
+    "RollAndRiseEnv": ".env_rar",
 }
 
 
@@ -66,9 +67,12 @@ __all__ = [
     "ACTIONS",
     "DivergedError",
     "RAR_ACTIONS",
+    "RAR_ENTRY_POINT",
+    "RAR_ID",
     "RarSchedule",
     "RATE_HZ",
     "Recording",
+    "RollAndRiseEnv",
     "SITUP_ENTRY_POINT",
     "SITUP_ID",
     "STATE_CHANNELS",

@@ -95,6 +95,75 @@ def rar_scene(*, visual: bool = False, config: SitUpConfig | None = None) -> Sce
     return Scene(config or rar_config(), visual=visual)
 
 
+class RarRun:
+    """One RAR trial on ``scene``, one switch at a time (the scripted trials and the Gymnasium env).
+
+    :meth:`begin` resets the scene and runs a0 until the first switch; each :meth:`act` commands
+    a posture at the current switch time and runs to the next switch (the last to ``end_s``).
+    """
+
+    def __init__(self, scene: Scene, schedule: RarSchedule | None = None, *, noise: bool = True):
+        if "step" not in scene.config.scene:
+            raise ValueError("the scene has no step: build it with rar_scene() / rar_config()")
+        self.scene, self.schedule, self.noise = scene, schedule or RarSchedule.default(), noise
+        self.recorder: sensors.Recorder | None = None
+        self.times = np.asarray(self.schedule.switch_times)
+        self.k = 0  # switches made
+        self.diverged = False
+        self.actions: list[str] = []
+
+    @property
+    def done(self) -> bool:
+        """All switches made (or the physics diverged)."""
+        return self.diverged or self.k >= len(self.times)
+
+    def begin(self, seed: int | np.random.SeedSequence | np.random.Generator | None) -> None:
+        """Reset (perturbation, friction, switch-time jitter and noise from ``seed``; None: nominal)."""
+        rng = None if seed is None else np.random.default_rng(seed)
+        self.scene.reset(rng)
+        self.times = self.schedule.drawn(rng)
+        self.recorder = sensors.Recorder(
+            self.scene.robot, rng if rng is not None else np.random.default_rng(0),
+            capacity=int(self.schedule.end_s * sensors.RATE_HZ) + 8, noise=self.noise and rng is not None)
+        self.recorder.sample(self.scene.data)  # t = 0
+        self.k, self.diverged, self.actions = 0, False, []
+        self._run(float(self.times[0]))  # a0: lying still until the first switch
+
+    def act(self, name: str) -> None:
+        """Command posture ``name`` (one of :data:`RAR_ACTIONS`) now and run to the next switch."""
+        if self.recorder is None or self.done:
+            raise RuntimeError("the trial is over or has not begun: call begin()")
+        if name not in RAR_ACTIONS:
+            raise ValueError(f"unknown RAR action {name!r}; known: {RAR_ACTIONS}")
+        edges = [*self.times, self.schedule.end_s]
+        self.scene.command(self.scene.postures[name])
+        self.actions.append(name)
+        self._run(round(float(edges[self.k + 1] - edges[self.k]) * sensors.RATE_HZ) / sensors.RATE_HZ)
+        self.k += 1
+
+    def _run(self, duration: float) -> None:
+        if self.diverged:
+            return
+        try:
+            self.scene.run(duration, self.recorder)
+        except DivergedError:
+            self.diverged = True
+
+    def success(self) -> bool:
+        """All switches made, not diverged, and sitting (the signed upright test)."""
+        return bool(self.done and not self.diverged and self.scene.is_sitting())
+
+    def recording(self) -> Recording:
+        """The trial so far (kind "rar"); ``meta``: switch_times, actions, lean_deg, diverged."""
+        assert self.recorder is not None
+        return Recording(
+            values=self.recorder.values, channel_names=self.recorder.names, times=self.recorder.times,
+            rate=sensors.RATE_HZ, symbols=sensors.table_i_channels("situp"), kind="rar", success=self.success(),
+            meta={"switch_times": self.times.tolist(), "actions": list(self.actions),
+                  "lean_deg": self.scene.torso_lean_deg(), "diverged": self.diverged},
+        )
+
+
 def run_trial(
     scene: Scene,
     seed: int | np.random.SeedSequence | np.random.Generator | None,
@@ -102,7 +171,7 @@ def run_trial(
     schedule: RarSchedule | None = None,
     noise: bool = True,
 ) -> Recording:
-    """One RAR trial from ``seed`` (None: the nominal, noise-free start and switch times).
+    """One scripted RAR trial from ``seed`` (None: the nominal, noise-free start and switch times).
 
     Randomness (all from ``seed``): initial posture and bed friction (:meth:`Scene.reset`),
     the switch times (``schedule.jitter_s``), sensor noise.
@@ -111,31 +180,13 @@ def run_trial(
         A Recording (kind "rar", 200 Hz, all channels) from t = 0 to ``end_s``; ``meta`` has
         ``switch_times``, ``actions``, ``lean_deg`` (final signed lean), ``diverged``.
     """
-    sch = schedule or RarSchedule.default()
-    if "step" not in scene.config.scene:
-        raise ValueError("the scene has no step: build it with rar_scene() / rar_config()")
-    rng = None if seed is None else np.random.default_rng(seed)
-    scene.reset(rng)
-    times = sch.drawn(rng)
-    rec = sensors.Recorder(scene.robot, rng if rng is not None else np.random.default_rng(0),
-                           capacity=int(sch.end_s * sensors.RATE_HZ) + 8, noise=noise and rng is not None)
-    rec.sample(scene.data)  # t = 0
-    edges = [*times, sch.end_s]
-    diverged = False
-    try:
-        scene.run(float(times[0]), rec)  # a0: lying still until the first switch
-        for k, name in enumerate(sch.actions):
-            scene.command(scene.postures[name])
-            scene.run(round(float(edges[k + 1] - edges[k]) * sensors.RATE_HZ) / sensors.RATE_HZ, rec)
-    except DivergedError:
-        diverged = True
-    lean = scene.torso_lean_deg()
-    return Recording(
-        values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
-        symbols=sensors.table_i_channels("situp"), kind="rar",
-        success=bool(not diverged and scene.is_sitting()),
-        meta={"switch_times": times.tolist(), "actions": list(sch.actions), "lean_deg": lean, "diverged": diverged},
-    )
+    run = RarRun(scene, schedule, noise=noise)
+    run.begin(seed)
+    for name in run.schedule.actions:
+        if run.diverged:
+            break
+        run.act(name)
+    return run.recording()
 
 
 def roll_and_rise(
