@@ -106,3 +106,11 @@ def test_length_matched_and_report_files(demo, tmp_path) -> None:
     assert "| RAR |" in (tmp_path / "rar_table_iv.md").read_text()
     assert len((tmp_path / "rar_random.csv").read_text().splitlines()) == 4
     assert json.loads((tmp_path / "rar_results.json").read_text())["trials"]["n"] == 1
+
+
+def test_length_only_model_grows_with_length() -> None:
+    m = ra.length_only_model(10, [5, 10, 40], n_symbols=4, n_refs=4, per_length=10, seed=0)
+    assert m["n_ref"] == 10 and m["lengths"] == [5, 10, 40]
+    assert m["mean"][0] < m["mean"][1] < m["mean"][2] <= 1.0
+    with pytest.raises(ValueError, match="n_ref"):
+        ra.length_only_model(0, [3], n_symbols=4)

@@ -104,6 +104,9 @@ def run_rar(
     }
     matched = rar_analysis.length_matched(f, ref, mixes, n_symbols=n_sym, per_length=p.random_per_length,
                                           seed=p.seed)
+    # The paper's lengths under a length-only model: TS reference 35, SS 29, RAR 46 symbols
+    paper_model = rar_analysis.length_only_model(35, (29, 35, 46, 60, 80, 100, 120, 150), n_symbols=n_sym,
+                                                 seed=p.seed)
     t_an = time.perf_counter() - t0 - t_sim
     figs: list[str] = []
     if figures.available():
@@ -122,6 +125,7 @@ def run_rar(
                    "pts": [encode(m, demo.specs, channel_names=demo.channels).string for m in rar]},
         "reference": {"index": demo.reference, "pts": demo.encodings[demo.reference].string},
         "fig12c": f, "table_iv": t4, "random": random, "length_matched": matched,
+        "paper_length_model": paper_model,
         "symbol_mix": {k: v.tolist() for k, v in mixes.items()},
         "timing": {"simulate_s": t_sim, "analysis_s": t_an, "wall_s": time.perf_counter() - t0},
     }

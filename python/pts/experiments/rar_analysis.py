@@ -164,3 +164,32 @@ def length_matched(
             rows.append({"group": name, "index": i, "length": int(L), "pts": float(s),
                          "random_uniform": uni["mean"][0], "random_mix": mix["mean"][0]})
     return rows
+
+
+def length_only_model(
+    n_ref: int,
+    lengths: Sequence[int],
+    *,
+    n_symbols: int,
+    n_refs: int = 30,
+    per_length: int = 40,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Expected g^P when both the reference and the motion are random strings (uniform symbols).
+
+    What the paper's explanation predicts from the PTS lengths alone: e.g. a 46-symbol motion
+    against a 35-symbol reference (Table IV's RAR and TS means). ``n_refs`` random references
+    of length ``n_ref``, ``per_length`` random motions per length each.
+
+    Returns:
+        ``{"n_ref": int, "lengths": [...], "mean": [...]}``.
+    """
+    if n_ref < 1:
+        raise ValueError(f"n_ref must be >= 1, got {n_ref}")
+    rng = np.random.default_rng(seed)
+    means = []
+    for k in range(n_refs):
+        ref = rng.integers(0, n_symbols, int(n_ref)).astype(np.int64)
+        means.append(random_sequence_similarity(ref, lengths, n_symbols=n_symbols, per_length=per_length,
+                                                seed=seed + 1 + k)["mean"])
+    return {"n_ref": int(n_ref), "lengths": [int(x) for x in lengths], "mean": np.mean(means, axis=0).tolist()}

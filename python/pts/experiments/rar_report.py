@@ -117,6 +117,13 @@ def section(results: dict[str, Any], figures: list[str]) -> str:
         "trials' symbol frequencies).", "", random_markdown(rnd),
         "Each motion next to random strings of its own length:", "", length_matched_markdown(results["length_matched"]),
     ]
+    pm = results.get("paper_length_model")
+    if pm:
+        lines += ["The paper's lengths under a length-only model (random reference of "
+                  f"{pm['n_ref']} symbols ≈ Table IV's TS mean, random motions; mean g^P):", "",
+                  "| motion length | " + " | ".join(str(x) for x in pm["lengths"]) + " |",
+                  "|---|" + "---|" * len(pm["lengths"]),
+                  "| g^P | " + " | ".join(f"{v:.3f}" for v in pm["mean"]) + " |", ""]
     lines += results.get("notes", [])
     if figures:
         lines += [""] + [f"![{x}]({x})" for x in figures]

@@ -11,10 +11,11 @@ angles in deg.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import mujoco
 import numpy as np
 
 from . import presets, sensors
@@ -111,6 +112,8 @@ class RarRun:
         self.k = 0  # switches made
         self.diverged = False
         self.actions: list[str] = []
+        #: called with MjData after every 5 ms sample (e.g. to render frames)
+        self.on_sample: Callable[[mujoco.MjData], None] | None = None
 
     @property
     def done(self) -> bool:
@@ -145,7 +148,7 @@ class RarRun:
         if self.diverged:
             return
         try:
-            self.scene.run(duration, self.recorder)
+            self.scene.run(duration, self.recorder, on_sample=self.on_sample)
         except DivergedError:
             self.diverged = True
 
