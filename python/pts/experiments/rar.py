@@ -72,7 +72,7 @@ def run_rar(
     out: Path | str, params: RarParams | None = None, *, progress: Callable[[str], None] = _print
 ) -> dict[str, Any]:
     """Run the RAR analysis into ``out``; returns the dict written to rar_results.json."""
-    from .. import sim
+    from ..sim.rar import roll_and_rise
 
     p = params or RarParams()
     out = Path(out)
@@ -82,7 +82,7 @@ def run_rar(
     demo = demonstration_phase(p.n_demos, p.seed)
     progress(f"{p.n_ss} SS sit-ups, {p.n_trials} roll-and-rise trials ...")
     ss = ss_situps(p.n_ss, p.seed, demo.channels)
-    recs = sim.roll_and_rise(p.n_trials, p.seed)
+    recs = roll_and_rise(p.n_trials, p.seed)
     rar = [r.select(list(demo.channels)) for r in recs]
     t_sim = time.perf_counter() - t0
     f = rar_analysis.fig12c(demo, {"SS": ss, "RAR": rar})
@@ -115,9 +115,9 @@ def run_rar(
         figs = ["rar_fig12c.png", "rar_similarity_vs_length.png"]
     else:
         progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
-    params = asdict(p) | {"random_lengths": list(p.random_lengths)}
+    par = asdict(p) | {"random_lengths": list(p.random_lengths)}
     results: dict[str, Any] = {
-        "version": __version__, "params": params,
+        "version": __version__, "params": par,
         "trials": {"n": len(recs), "successful": sum(r.success for r in recs),
                    "lean_deg": [float(r.meta["lean_deg"]) for r in recs],
                    "switch_times": [r.meta["switch_times"] for r in recs],
@@ -159,9 +159,9 @@ def notes(results: dict[str, Any]) -> list[str]:
         out.append(f"- Random strings: mean similarity {rnd['mean'][0]:.2f} at length {rnd['lengths'][0]} to "
                    f"{rnd['mean'][-1]:.2f} at {rnd['lengths'][-1]} ({'increasing' if inc else 'not monotone'}): "
                    "a longer PTS scores higher by length alone, as the paper argues.")
-    m = [r for r in results["length_matched"] if r["group"] == "RAR"]
-    if m:
-        excess = float(np.mean([r["pts"] - r["random_uniform"] for r in m]))
+    rows = [r for r in results["length_matched"] if r["group"] == "RAR"]
+    if rows:
+        excess = float(np.mean([r["pts"] - r["random_uniform"] for r in rows]))
         out.append(f"- RAR similarity minus that of uniform random strings of the same length: {excess:+.3f} on "
                    "average.")
     return out

@@ -13,7 +13,7 @@ symbol strings of growing length.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -34,7 +34,7 @@ PAPER_FIG_12C: dict[str, dict[str, Any]] = {
 MEASURES: tuple[str, ...] = ("ED", "TW", "PTS")
 
 
-def fig12c(demo: DemoPhase, groups: dict[str, Sequence[np.ndarray]]) -> dict[str, Any]:
+def fig12c(demo: DemoPhase, groups: Mapping[str, Sequence[np.ndarray]]) -> dict[str, Any]:
     """Similarity of every motion to the reference, per group, and each group's share inside.
 
     Args:
@@ -70,7 +70,7 @@ def length_stats(lengths: Sequence[int]) -> dict[str, float | int | None]:
     return {"n": int(a.size), "mean": float(a.mean()), "var": var, "std": float(np.sqrt(var))}
 
 
-def table_iv(lengths: dict[str, Sequence[int]]) -> dict[str, dict[str, Any]]:
+def table_iv(lengths: Mapping[str, Sequence[int]]) -> dict[str, dict[str, Any]]:
     """Table IV's TS / SS / RAR columns: our length statistics next to the paper's."""
     out = {}
     for name, x in lengths.items():
