@@ -15,6 +15,10 @@ use std::collections::HashMap;
 
 use crate::error::{Error, Result};
 
+/// Largest successor table (entries) and candidate set per level the search will build.
+const MAX_TABLE: usize = 50_000_000;
+const MAX_CANDIDATES: usize = 20_000_000;
+
 /// One MLCS and where its symbols lie.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Mlcs {
@@ -114,6 +118,19 @@ pub fn mlcs(seqs: &[&[u32]], max_front: usize) -> Result<Mlcs> {
         })
         .collect();
     let sigma = inverse.len().max(1);
+    let table: usize = dense
+        .iter()
+        .map(|s| (s.len() + 1).saturating_mul(sigma))
+        .sum();
+    if table > MAX_TABLE || max_front.saturating_mul(sigma) > MAX_CANDIDATES {
+        return Err(Error::invalid(format!(
+            "mlcs of {} sequences over {sigma} symbols is too large for this search (successor \
+             table {table} entries, up to {} candidates per level); lower max_front or shorten the \
+             sequences",
+            seqs.len(),
+            max_front.saturating_mul(sigma)
+        )));
+    }
     let succ = Successors::new(&dense, sigma);
     let k = seqs.len();
 

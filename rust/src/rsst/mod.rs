@@ -69,7 +69,6 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     // Past block of t is t - span, future block t + g: `dist` blocks apart.
     let dist = (span as isize + p.g) as usize;
     let ring_len = dist + 1;
-    let mut ring: Vec<BlockFeatures> = vec![BlockFeatures::default(); ring_len];
     let mut solver = BlockSolver::new(p.n_r, p.n_c);
     // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
     // subnormals) without breaking the shift structure that block.rs exploits. A power of two:
@@ -83,10 +82,28 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     let xs: Vec<f64> = x.iter().map(|v| v / scale).collect();
     let x = xs.as_slice();
 
+    // The ring keeps every block between a t's past and future: dist + 1 of them. For a huge
+    // gap that would not fit in memory, so two solvers walk the pasts and the futures
+    // separately instead (each block is then decomposed twice; the values are the same).
+    let ring_bytes = ring_len
+        .saturating_mul(p.n_r)
+        .saturating_mul(p.n_r.min(p.n_c))
+        .saturating_mul(8);
+    if ring_bytes > RING_BYTES_LIMIT {
+        let mut past_solver = BlockSolver::new(p.n_r, p.n_c);
+        let (mut past, mut fut) = (BlockFeatures::default(), BlockFeatures::default());
+        for t in t_min..=t_max {
+            let kf = (t as isize + p.g) as usize;
+            past_solver.decompose(x, t - span, scale, p, &mut past)?;
+            solver.decompose(x, kf, scale, p, &mut fut)?;
+            out[t] = score_pair(&past, &fut, p);
+        }
+        return Ok(out);
+    }
+    let mut ring: Vec<BlockFeatures> = vec![BlockFeatures::default(); ring_len];
     // Blocks needed: pasts k = t - span for t in range, futures k = t + g.
-    let k_first = t_min - span; // = 0
     let k_last = (t_max as isize + p.g) as usize;
-    let mut decomposed_upto = k_first; // next block index to decompose
+    let mut decomposed_upto = 0; // next block index to decompose
     for t in t_min..=t_max {
         let kf = (t as isize + p.g) as usize;
         while decomposed_upto <= kf.min(k_last) {
@@ -99,6 +116,9 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     }
     Ok(out)
 }
+
+/// Largest ring of decomposed blocks (bytes of vectors) before the scan switches to two solvers.
+pub(crate) const RING_BYTES_LIMIT: usize = 256 << 20;
 
 /// The largest power of two ≤ `v` for normal `v` (1 for subnormal `v`).
 fn pow2_at_or_below(v: f64) -> f64 {
@@ -207,6 +227,28 @@ mod tests {
         let mut x = vec![1.0; 50];
         x[7] = f64::NAN;
         assert!(rsst(&x, &p).unwrap_err().to_string().contains("finite"));
+    }
+
+    #[test]
+    fn a_huge_gap_gives_the_same_scores_without_the_ring() {
+        let x = step_signal();
+        let mut p = RsstParams::new(6, 5);
+        p.g = 40;
+        let ring = preliminary(&x, &p).expect("valid");
+        // Same computation, forced through the two-solver path.
+        let span = p.block_span();
+        let (t_min, t_max) = p.scored_range(x.len()).expect("long enough");
+        let mut a = BlockSolver::new(6, 5);
+        let mut b = BlockSolver::new(6, 5);
+        let (mut fp, mut ff) = (BlockFeatures::default(), BlockFeatures::default());
+        let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let scale = pow2_at_or_below(max);
+        let xs: Vec<f64> = x.iter().map(|v| v / scale).collect();
+        for t in t_min..=t_max {
+            a.decompose(&xs, t - span, scale, &p, &mut fp).expect("ok");
+            b.decompose(&xs, t + 40, scale, &p, &mut ff).expect("ok");
+            assert_eq!(score_pair(&fp, &ff, &p), ring[t]);
+        }
     }
 
     #[test]

@@ -76,6 +76,17 @@ impl RsstStream {
             ));
         }
         let dist = (p.block_span() as isize + p.g) as usize;
+        let ring_bytes = (dist + 1)
+            .saturating_mul(p.n_r)
+            .saturating_mul(p.n_r.min(p.n_c))
+            .saturating_mul(8);
+        if ring_bytes > super::RING_BYTES_LIMIT {
+            return Err(Error::invalid(format!(
+                "g = {} makes the stream keep {dist} blocks ({} MiB); use a smaller gap",
+                p.g,
+                ring_bytes >> 20
+            )));
+        }
         Ok(RsstStream {
             ring: vec![BlockFeatures::default(); dist + 1],
             solver: BlockSolver::new(p.n_r, p.n_c),
