@@ -137,6 +137,13 @@ def disagreements(rows: list[dict[str, Any]], rob: dict[str, Any], t4: dict[str,
     return notes
 
 
+def subgoals_markdown(res: dict[str, Any]) -> str:
+    """The sub-goal (MLCS) section; see :mod:`pts.experiments.subgoal_section`."""
+    from .subgoal_section import subgoals_markdown as md
+
+    return md(res)
+
+
 def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None:
     """``results.json`` and ``report.md`` (tables, figures, disagreements with the paper)."""
     write_json(out / "results.json", results)
@@ -163,6 +170,8 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
     lines += [f"- {n}" for n in notes] or ["- Nowhere measured here."]
     lines += ["", "## Where the sub-goal rewards entered", "", shaping_markdown(results["shaping_usage"]),
               shaping_note(results["shaping_usage"]), ""]
+    if "subgoals" in results:
+        lines += ["", subgoals_markdown(results["subgoals"])]
     lines += ["", "## Time", "", "| part | s |", "|---|---|"]
     lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
     lines += ["", "## Reference PTS", "", f"`{d['pts'][d['reference']]}` ({d['pts_lengths'][d['reference']]} symbols); "

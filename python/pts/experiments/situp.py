@@ -25,6 +25,7 @@ from . import analysis, figures, paper, report
 from .demonstration import DemoPhase, demonstration_phase
 from .runs import Job, execute, run_seed
 from .store import RunStore, params_key
+from .subgoal_section import subgoal_results
 
 
 #: Bumped when a run file's content changes, so that old run files are not resumed.
@@ -137,6 +138,7 @@ def _finish(
     rob = analysis.robustness(demo, ss)
     t4 = analysis.table_iv(demo, rob["ss_lengths"])
     usage = analysis.shaping_usage(runs)
+    goals = subgoal_results(demo.demos, ss, demo.specs, demo.channels)
     t_analysis = time.perf_counter() - t0
     sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
     figs: list[str] = []
@@ -153,7 +155,7 @@ def _finish(
         "version": __version__, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
         "demonstrations": demo.summary(),
-        "table_iii": rows, "fig12a": rob, "table_iv": t4, "shaping_usage": usage,
+        "table_iii": rows, "fig12a": rob, "table_iv": t4, "shaping_usage": usage, "subgoals": goals,
         "runs": {r: rs for r, rs in runs.items()},
         "timing": {
             "wall_s": time.perf_counter() - t_start,

@@ -22,6 +22,17 @@ if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
 
 from .registration import RAR_ENTRY_POINT, RAR_ID, SITUP_ENTRY_POINT, SITUP_ID, register_envs  # noqa: E402
 
+from typing import TYPE_CHECKING  # noqa: E402
+
+if TYPE_CHECKING:  # the real names, for type checkers; at run time they load on first use
+    from .api import demonstrate, episode, replay_demonstration
+    from .env_rar import RollAndRiseEnv
+    from .rar import RAR_ACTIONS, RarSchedule, rar_config, rar_scene, roll_and_rise
+    from .recording import Recording
+    from .scene import DivergedError, Scene, SitUpConfig
+    from .sensors import RATE_HZ, channel_names, table_i_channels
+    from .situp import ACTIONS, STATE_CHANNELS, SitUpTask
+
 # Everything else loads MuJoCo: import it on first use (PEP 562), so that `import pts` — which
 # reads the Table I presets from this package's data — stays light for users of robot logs.
 _LAZY = {
