@@ -10,8 +10,8 @@ from pts.experiments.subgoal_section import subgoal_results, subgoals_markdown
 def test_subgoal_section_on_simulated_situps() -> None:
     specs = pts.presets.table_i("situp", "sim")
     chans = tuple(s.channel for s in specs)
-    demos = [d.select(chans) for d in pts.sim.demonstrate("situp", n=2, seed=0)]
-    ss = [pts.sim.episode((1, 1), seed=s).select(chans) for s in range(2)]
+    demos = [d.columns(chans) for d in pts.sim.demonstrate("situp", n=2, seed=0)]
+    ss = [pts.sim.episode((1, 1), seed=s).columns(chans) for s in range(2)]
     res = subgoal_results(demos, ss, specs, chans)
     both = res["ts_and_ss"]
     assert both["n_motions"] == 4 and both["exact"]

@@ -92,7 +92,11 @@ def test_recording_roundtrip(task, tmp_path):
 
 
 def test_recording_validates_shapes():
-    with pytest.raises(ValueError, match="values must be"):
-        Recording(np.zeros((3, 2)), ("a",), np.zeros(3), 200.0, {}, "ss", False)
-    with pytest.raises(ValueError, match="times must be"):
-        Recording(np.zeros((3, 1)), ("a",), np.zeros(2), 200.0, {}, "ss", False)
+    # The simulator's Recording is a pts.Recording: its checks apply.
+    with pytest.raises(ValueError, match="channel names for 2 channels"):
+        Recording(data=np.zeros((3, 2)), channel_names=("a",), time=np.arange(3.0), rate_hz=200.0, kind="ss")
+    with pytest.raises(ValueError, match="time must have shape"):
+        Recording(data=np.zeros((3, 1)), channel_names=("a",), time=np.arange(2.0), rate_hz=200.0, kind="ss")
+    import pts
+
+    assert isinstance(Recording(data=np.zeros((3, 1)), rate_hz=200.0), pts.Recording)

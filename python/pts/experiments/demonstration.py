@@ -120,7 +120,7 @@ def demonstration_phase(
     failed = [i for i, r in enumerate(recs) if not r.success]
     if failed:
         raise RuntimeError(f"TS demonstrations {failed} did not sit up; the simulator is not ready")
-    demos = [r.select(list(channels)) for r in recs]
+    demos = [r.columns(list(channels)) for r in recs]
     phase = from_recordings(demos, specs, c_e=c_e, c_t=c_t)
     phase.seconds["simulate"] = t_sim
     return phase

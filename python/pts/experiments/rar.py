@@ -60,7 +60,7 @@ def ss_situps(n: int, seed: int, channels: tuple[str, ...]) -> list[np.ndarray]:
         rec = run_episode(task, (1, 1), np.random.default_rng(child))
         if not rec.success:
             raise RuntimeError("an SS {a1, a1} sit-up failed; the simulator is not ready")
-        out.append(rec.select(list(channels)))
+        out.append(rec.columns(list(channels)))
     return out
 
 
@@ -83,7 +83,7 @@ def run_rar(
     progress(f"{p.n_ss} SS sit-ups, {p.n_trials} roll-and-rise trials ...")
     ss = ss_situps(p.n_ss, p.seed, demo.channels)
     recs = roll_and_rise(p.n_trials, p.seed)
-    rar = [r.select(list(demo.channels)) for r in recs]
+    rar = [r.columns(list(demo.channels)) for r in recs]
     t_sim = time.perf_counter() - t0
     f = rar_analysis.fig12c(demo, {"SS": ss, "RAR": rar})
     lengths = {"TS": [len(e) for e in demo.encodings], "SS": [int(x) for x in f["groups"]["SS"]["length"]],

@@ -160,8 +160,8 @@ class RarRun:
         """The trial so far (kind "rar"); ``meta``: switch_times, actions, lean_deg, diverged."""
         assert self.recorder is not None
         return Recording(
-            values=self.recorder.values, channel_names=self.recorder.names, times=self.recorder.times,
-            rate=sensors.RATE_HZ, symbols=sensors.table_i_channels("situp"), kind="rar", success=self.success(),
+            data=self.recorder.values, channel_names=self.recorder.names, time=self.recorder.times,
+            rate_hz=sensors.RATE_HZ, symbols=sensors.table_i_channels("situp"), kind="rar", success=self.success(),
             meta={"switch_times": self.times.tolist(), "actions": list(self.actions),
                   "lean_deg": self.scene.torso_lean_deg(), "diverged": self.diverged},
         )

@@ -72,7 +72,7 @@ def replay(
         diverged = True
     success = (not diverged) and scene.is_sitting()
     return Recording(
-        values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
+        data=rec.values, channel_names=rec.names, time=rec.times, rate_hz=sensors.RATE_HZ,
         symbols=sensors.table_i_channels("situp"), kind="replay", success=bool(success),
         meta=dict(source_kind=source.kind, diverged=diverged, lean_deg=scene.torso_lean_deg(),
                   lean_at_1_2_s=lean_at, duration_s=float(t_src[-1])),

@@ -144,8 +144,8 @@ class SitUpTask:
         """The episode's sensor recording so far (kind "ss")."""
         assert self.recorder is not None
         return Recording(
-            values=self.recorder.values, channel_names=self.recorder.names, times=self.recorder.times,
-            rate=sensors.RATE_HZ, symbols=sensors.table_i_channels("situp"), kind="ss",
+            data=self.recorder.values, channel_names=self.recorder.names, time=self.recorder.times,
+            rate_hz=sensors.RATE_HZ, symbols=sensors.table_i_channels("situp"), kind="ss",
             success=self.success(),
             meta=dict(actions=list(self.actions), diverged=self.diverged, lean_deg=self.scene.torso_lean_deg(), **meta),
         )

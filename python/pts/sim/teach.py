@@ -53,7 +53,7 @@ def teach_situp(path: str, *, max_s: float = 20.0, seed: int = 0) -> Recording:
     for th in set(threading.enumerate()) - before:
         th.join(timeout=5.0)
     out = Recording(
-        values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
+        data=rec.values, channel_names=rec.names, time=rec.times, rate_hz=sensors.RATE_HZ,
         symbols=sensors.table_i_channels("situp"), kind="ts", success=sat_at is not None,
         meta=dict(interactive=True),
     )

@@ -176,7 +176,7 @@ def demonstrate_one(
     scene.data.qfrc_applied[:] = 0.0
     success = (not diverged) and teacher.phase == "done" and scene.is_sitting()
     return Recording(
-        values=rec.values, channel_names=rec.names, times=rec.times, rate=sensors.RATE_HZ,
+        data=rec.values, channel_names=rec.names, time=rec.times, rate_hz=sensors.RATE_HZ,
         symbols=sensors.table_i_channels("situp"), kind="ts", success=bool(success),
         meta=dict(
             seed=seed if isinstance(seed, int) else None, pulls=teacher.pulls, released_at=teacher.released_at,
