@@ -94,8 +94,10 @@ pub fn map_channels<T: Send>(
     f: impl Fn(&[f64], &ChannelSpec) -> Result<T> + Sync,
 ) -> Result<Vec<T>> {
     let total: usize = channels.iter().map(|c| c.len()).sum();
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = threads.unwrap_or(cores).clamp(1, channels.len().max(1));
+    // Asking the OS for the core count reads cgroup files: only when the caller did not say.
+    let threads = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, channels.len().max(1));
     if threads == 1 || total < PARALLEL_MIN_SAMPLES {
         return channels.iter().zip(specs).map(|(x, s)| f(x, s)).collect();
     }

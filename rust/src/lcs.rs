@@ -123,54 +123,27 @@ impl Masks {
 pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
     // Masks over the shorter sequence: fewer words per step.
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    if a.is_empty() {
-        return 0;
+    match OneWord::<256>::new(a.iter().copied()) {
+        Some(w) => w.lcs(b.iter().copied()),
+        None => Masks::new(a).lcs_len(b),
     }
-    if a.len() <= 64 && a.iter().all(|&c| c < 256) {
-        // The PTS case: one word, a stack table, no allocation.
-        let mut table = [0u64; 256];
-        for (i, &c) in a.iter().enumerate() {
-            table[c as usize] |= 1u64 << i;
-        }
-        let mut v = !0u64;
-        for &c in b {
-            let m = if c < 256 { table[c as usize] } else { 0 };
-            v = v.wrapping_add(v & m) | (v & !m);
-        }
-        let valid = if a.len() == 64 {
-            !0
-        } else {
-            (1u64 << a.len()) - 1
-        };
-        return (!v & valid).count_ones() as usize;
-    }
-    Masks::new(a).lcs_len(b)
 }
 
-/// |LCS(a, b)| of two strings, one symbol per `char`. ASCII strings of up to 64 bytes take an
-/// allocation-free path (a stack table of match masks), the case of a single PTS comparison.
+/// |LCS(a, b)| of two strings, one symbol per `char`; a short string of byte symbols (the case
+/// of a single PTS comparison) takes the allocation-free [`OneWord`] path.
 pub fn lcs_len_str(a: &str, b: &str) -> usize {
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    if a.len() <= 64 && a.is_ascii() {
-        let m = a.len();
-        if m == 0 || b.is_empty() {
-            return 0;
+    // ASCII: bytes are chars, and skipping UTF-8 decoding is a tenth of the call.
+    if a.is_ascii() {
+        if let Some(w) = OneWord::<128>::new(a.bytes().map(u32::from)) {
+            return if b.is_ascii() {
+                w.lcs(b.bytes().map(u32::from))
+            } else {
+                w.lcs(b.chars().map(u32::from))
+            };
         }
-        let mut masks = [0u64; 128];
-        for (i, c) in a.bytes().enumerate() {
-            masks[c as usize] |= 1u64 << i;
-        }
-        let mut v: u64 = !0;
-        for c in b.chars() {
-            let cu = c as usize;
-            if cu < 128 {
-                let mk = masks[cu];
-                let u = v & mk;
-                v = v.wrapping_add(u) | (v & !mk);
-            }
-        }
-        let valid = if m == 64 { !0 } else { (1u64 << m) - 1 };
-        return (!v & valid).count_ones() as usize;
+    } else if let Some(w) = OneWord::<256>::new(a.chars().map(u32::from)) {
+        return w.lcs(b.chars().map(u32::from));
     }
     let a: Vec<u32> = a.chars().map(u32::from).collect();
     let b: Vec<u32> = b.chars().map(u32::from).collect();
@@ -215,32 +188,37 @@ pub fn lcs(a: &[u32], b: &[u32]) -> Result<Vec<u32>> {
     Ok(out)
 }
 
-/// Match masks of a sequence of at most 64 symbols, all below [`DENSE_LIMIT`], as one dense
-/// table: the common PTS case, where one LCS is a handful of word operations per symbol.
-struct WordTable {
+/// Match masks of a sequence of at most 64 symbols, all below 256, in one stack table: the
+/// PTS case (channel indices), where one LCS is a handful of word operations per symbol and
+/// needs no allocation. Symbols of the other sequence beyond 255 simply never match.
+/// `N` is the symbol bound (256; 128 for ASCII text, half the table to clear per call).
+struct OneWord<const N: usize = 256> {
     len: usize,
-    table: Vec<u64>,
+    table: [u64; N],
 }
 
-impl WordTable {
-    fn new(a: &[u32]) -> Option<Self> {
-        if a.len() > 64 || a.iter().any(|&s| s >= DENSE_LIMIT) {
-            return None;
+impl<const N: usize> OneWord<N> {
+    /// The table of `a`, or `None` if `a` has more than 64 symbols or one ≥ N.
+    fn new(a: impl IntoIterator<Item = u32>) -> Option<Self> {
+        let mut table = [0u64; N];
+        let mut len = 0;
+        for c in a {
+            if len == 64 || c as usize >= N {
+                return None;
+            }
+            table[c as usize] |= 1u64 << len;
+            len += 1;
         }
-        let top = a.iter().copied().max().map_or(0, |m| m as usize + 1);
-        let mut table = vec![0u64; top];
-        for (i, &s) in a.iter().enumerate() {
-            table[s as usize] |= 1u64 << i;
-        }
-        Some(WordTable {
-            len: a.len(),
-            table,
-        })
+        Some(OneWord { len, table })
     }
 
     #[inline]
     fn mask(&self, c: u32) -> u64 {
-        self.table.get(c as usize).copied().unwrap_or(0)
+        if (c as usize) < N {
+            self.table[c as usize]
+        } else {
+            0
+        }
     }
 
     fn finish(&self, v: u64) -> usize {
@@ -252,20 +230,29 @@ impl WordTable {
         (!v & valid).count_ones() as usize
     }
 
+    fn lcs(&self, b: impl IntoIterator<Item = u32>) -> usize {
+        let mut v = !0u64;
+        for c in b {
+            let m = self.mask(c);
+            v = v.wrapping_add(v & m) | (v & !m);
+        }
+        self.finish(v)
+    }
+
     /// |LCS| against four sequences at once: four independent dependency chains in flight.
-    fn lcs4(&self, b: [&[u32]; 4]) -> [usize; 4] {
+    fn lcs4<S: Copy + Into<u32>>(&self, b: [&[S]; 4]) -> [usize; 4] {
         let common = b.iter().map(|s| s.len()).min().unwrap_or(0);
         let mut v = [!0u64; 4];
         for i in 0..common {
             for l in 0..4 {
-                let m = self.mask(b[l][i]);
+                let m = self.mask(b[l][i].into());
                 v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
             }
         }
         let mut out = [0; 4];
         for l in 0..4 {
             for &c in &b[l][common..] {
-                let m = self.mask(c);
+                let m = self.mask(c.into());
                 v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
             }
             out[l] = self.finish(v[l]);
@@ -273,13 +260,16 @@ impl WordTable {
         out
     }
 
-    fn lcs(&self, b: &[u32]) -> usize {
-        let mut v = !0u64;
-        for &c in b {
-            let m = self.mask(c);
-            v = v.wrapping_add(v & m) | (v & !m);
+    /// |LCS| against every sequence of `seqs`, four at a time.
+    fn row<S: Copy + Into<u32>>(&self, seqs: &[&[S]], out: &mut [usize]) {
+        let mut chunks = seqs.chunks_exact(4);
+        let mut o = out.chunks_exact_mut(4);
+        for (c, oc) in (&mut chunks).zip(&mut o) {
+            oc.copy_from_slice(&self.lcs4([c[0], c[1], c[2], c[3]]));
         }
-        self.finish(v)
+        for (b, ov) in chunks.remainder().iter().zip(o.into_remainder()) {
+            *ov = self.lcs(b.iter().map(|&c| c.into()));
+        }
     }
 }
 
@@ -288,63 +278,6 @@ pub fn lcs_many(a: &[u32], seqs: &[&[u32]]) -> Vec<usize> {
     let mut out = vec![0; seqs.len()];
     lcs_many_into(a, seqs, &mut out);
     out
-}
-
-/// [`WordTable`] over byte symbols: a fixed 256-entry table, no bounds checks in the loop.
-struct ByteTable {
-    len: usize,
-    table: [u64; 256],
-}
-
-impl ByteTable {
-    fn new(a: &[u8]) -> Self {
-        let mut table = [0u64; 256];
-        for (i, &s) in a.iter().enumerate() {
-            table[s as usize] |= 1u64 << i;
-        }
-        ByteTable {
-            len: a.len(),
-            table,
-        }
-    }
-
-    fn finish(&self, v: u64) -> usize {
-        let valid = if self.len == 64 {
-            !0
-        } else {
-            (1u64 << self.len) - 1
-        };
-        (!v & valid).count_ones() as usize
-    }
-
-    fn lcs4(&self, b: [&[u8]; 4]) -> [usize; 4] {
-        let common = b.iter().map(|s| s.len()).min().unwrap_or(0);
-        let mut v = [!0u64; 4];
-        for i in 0..common {
-            for l in 0..4 {
-                let m = self.table[b[l][i] as usize];
-                v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
-            }
-        }
-        let mut out = [0; 4];
-        for l in 0..4 {
-            for &c in &b[l][common..] {
-                let m = self.table[c as usize];
-                v[l] = v[l].wrapping_add(v[l] & m) | (v[l] & !m);
-            }
-            out[l] = self.finish(v[l]);
-        }
-        out
-    }
-
-    fn lcs(&self, b: &[u8]) -> usize {
-        let mut v = !0u64;
-        for &c in b {
-            let m = self.table[c as usize];
-            v = v.wrapping_add(v & m) | (v & !m);
-        }
-        self.finish(v)
-    }
 }
 
 /// Byte copies of the sequences if every symbol is below 256.
@@ -358,32 +291,13 @@ fn as_bytes(seqs: &[&[u32]]) -> Option<Vec<Vec<u8>>> {
         .collect()
 }
 
-fn byte_row(a: &[u8], seqs: &[Vec<u8>], out: &mut [usize]) {
-    let t = ByteTable::new(a);
-    let mut chunks = seqs.chunks_exact(4);
-    let mut o = out.chunks_exact_mut(4);
-    for (c, oc) in (&mut chunks).zip(&mut o) {
-        oc.copy_from_slice(&t.lcs4([&c[0], &c[1], &c[2], &c[3]]));
-    }
-    for (b, ov) in chunks.remainder().iter().zip(o.into_remainder()) {
-        *ov = t.lcs(b);
-    }
-}
-
 fn lcs_many_into(a: &[u32], seqs: &[&[u32]], out: &mut [usize]) {
     if a.is_empty() {
         out.iter_mut().for_each(|v| *v = 0);
         return;
     }
-    if let Some(w) = WordTable::new(a) {
-        let mut chunks = seqs.chunks_exact(4);
-        let mut o = out.chunks_exact_mut(4);
-        for (c, oc) in (&mut chunks).zip(&mut o) {
-            oc.copy_from_slice(&w.lcs4([c[0], c[1], c[2], c[3]]));
-        }
-        for (b, ov) in chunks.remainder().iter().zip(o.into_remainder()) {
-            *ov = w.lcs(b);
-        }
+    if let Some(w) = OneWord::<256>::new(a.iter().copied()) {
+        w.row(seqs, out);
         return;
     }
     let masks = Masks::new(a);
@@ -404,17 +318,17 @@ pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) 
     let threads = threads.unwrap_or(cores).max(1);
     // Threads only pay beyond ~10k pairs (spawning costs tens of µs).
     let threads = if na * nb < 10_000 { 1 } else { threads.min(na) };
-    // PTS codes are small channel indices: rows of at most 64 byte symbols use ByteTable.
+    // PTS codes are small channel indices: byte copies of B, made once, halve the traffic of
+    // the OneWord rows.
     let bytes_b = as_bytes(seqs_b);
-    let row = |a: &[u32], out_row: &mut [usize]| match (&bytes_b, a.len() <= 64) {
-        (Some(bb), true) if a.iter().all(|&c| c < 256) => {
-            let aa: Vec<u8> = a.iter().map(|&c| c as u8).collect();
-            if aa.is_empty() {
-                out_row.iter_mut().for_each(|v| *v = 0);
-            } else {
-                byte_row(&aa, bb, out_row);
-            }
-        }
+    let byte_refs: Option<Vec<&[u8]>> = bytes_b
+        .as_ref()
+        .map(|bb| bb.iter().map(|v| v.as_slice()).collect());
+    let row = |a: &[u32], out_row: &mut [usize]| match (
+        &byte_refs,
+        OneWord::<256>::new(a.iter().copied()),
+    ) {
+        (Some(bb), Some(w)) => w.row(bb, out_row),
         _ => lcs_many_into(a, seqs_b, out_row),
     };
     if threads == 1 {

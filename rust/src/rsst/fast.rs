@@ -25,6 +25,8 @@ pub(crate) struct FastSubspace {
     basis: Vec<f64>,
     work: Vec<f64>,
     small: SmallEigen,
+    /// Ritz vectors of the q × q projection, column-major (reused every step).
+    ritz: Vec<f64>,
     /// Ritz values, descending.
     pub(crate) theta: Vec<f64>,
     started: bool,
@@ -40,6 +42,7 @@ impl FastSubspace {
             basis: vec![0.0; n * q],
             work: vec![0.0; n * q],
             small: SmallEigen::new(q),
+            ritz: vec![0.0; q * q],
             theta: vec![0.0; q],
             started: false,
         }
@@ -103,7 +106,7 @@ impl FastSubspace {
             return false;
         }
         // Q ← Q·S, S the Ritz vectors (descending).
-        let mut s = vec![0.0; q * q];
+        let s = &mut self.ritz;
         for i in 0..q {
             let (done, rest) = s.split_at_mut(i * q);
             self.small.vector(i, done, &mut rest[..q]);

@@ -41,8 +41,10 @@ impl Tail {
             self.base += 1;
         }
     }
-    fn slice(&self, from: usize, to: usize) -> Vec<f64> {
-        (from..to).map(|i| self.get(i)).collect()
+    /// Copies samples from..to into `buf` (reused: no allocation per block or step).
+    fn copy_into(&self, from: usize, to: usize, buf: &mut Vec<f64>) {
+        buf.clear();
+        buf.extend((from..to).map(|i| self.get(i)));
     }
 }
 
@@ -64,6 +66,10 @@ pub struct RsstStream {
     dq: VecDeque<usize>,
     dq_next: usize,
     finished: bool,
+    /// Scratch buffers: the block being decomposed, the filter's past and future windows.
+    seg: Vec<f64>,
+    past: Vec<f64>,
+    future: Vec<f64>,
 }
 
 impl RsstStream {
@@ -101,6 +107,9 @@ impl RsstStream {
             dq: VecDeque::new(),
             dq_next: 0,
             finished: false,
+            seg: Vec::new(),
+            past: Vec::new(),
+            future: Vec::new(),
         })
     }
 
@@ -168,11 +177,11 @@ impl RsstStream {
         // Stage 0: decompose every block that has completed.
         while self.blocks + span <= n {
             let k = self.blocks;
-            let seg: Vec<f64> = self.x.slice(k, k + span);
+            self.x.copy_into(k, k + span, &mut self.seg);
             let ring_len = self.ring.len();
             // The block alone, as its own buffer; `k` tells the solver it follows block k − 1.
             self.solver
-                .decompose_at(&seg, 0, k, 1.0, &p, &mut self.ring[k % ring_len])?;
+                .decompose_at(&self.seg, 0, k, 1.0, &p, &mut self.ring[k % ring_len])?;
             self.blocks += 1;
         }
         // Stage 1: x̂(t) is final once its future block exists (or the data has ended).
@@ -217,9 +226,9 @@ impl RsstStream {
                     } else if t < w || self.xhat.get(t) <= 0.0 {
                         f64::NEG_INFINITY
                     } else {
-                        let past = self.x.slice(t - w, t);
-                        let fut = self.x.slice(t, t + w);
-                        log_filtered_at(self.xhat.get(t), &past, &fut, &p)
+                        self.x.copy_into(t - w, t, &mut self.past);
+                        self.x.copy_into(t, t + w, &mut self.future);
+                        log_filtered_at(self.xhat.get(t), &self.past, &self.future, &p)
                     }
                 }
                 NoiseFilter::Score => {
@@ -232,9 +241,9 @@ impl RsstStream {
                     } else if t < h || self.xhat.get(t) <= 0.0 {
                         f64::NEG_INFINITY
                     } else {
-                        let past = self.xhat.slice(t - h, t);
-                        let fut = self.xhat.slice(t + 1, t + 1 + h);
-                        log_filtered_at(self.xhat.get(t), &past, &fut, &p)
+                        self.xhat.copy_into(t - h, t, &mut self.past);
+                        self.xhat.copy_into(t + 1, t + 1 + h, &mut self.future);
+                        log_filtered_at(self.xhat.get(t), &self.past, &self.future, &p)
                     }
                 }
             };
