@@ -1,4 +1,4 @@
-"""Learning runs of the SS sit-up, one process per core (paper Sec. III-A1).
+"""Learning runs of an SS task (sit-up, walk), one process per core (paper Sec. III-A1).
 
 Run k of every reward uses the same seed (common random numbers: the reward is the only
 difference at the start); each run's result depends only on its seed, so the number of
@@ -40,19 +40,19 @@ def run_seed(seed: int, run: int) -> int:
 _WORKER: dict[str, Any] = {}
 
 
-def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False) -> None:
+def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False, env_id: str = ENV_ID) -> None:
     import gymnasium as gym
 
     from .. import sim
 
     sim.register_envs()
-    _WORKER.update(env=gym.make(ENV_ID).unwrapped, demo=demo, q=q, rc=rc, online=online)
+    _WORKER.update(env=gym.make(env_id).unwrapped, demo=demo, q=q, rc=rc, online=online)
 
 
-def _init_worker(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool) -> None:
+def _init_worker(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool, env_id: str) -> None:
     # Ctrl-C is the parent's to handle: it stops submitting, saves what finished, and exits.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _init(demo, q, rc, online)
+    _init(demo, q, rc, online, env_id)
 
 
 def _keep_successes(i: int, ep: Episode) -> bool:
@@ -78,19 +78,21 @@ def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
 
 def execute(
     jobs: list[Job], demo: DemoPhase, q: QConfig, rc: RunConfig, workers: int, online: bool = False,
+    env_id: str = ENV_ID,
 ) -> Iterator[tuple[Job, dict[str, Any], list[np.ndarray]]]:
     """Run ``jobs``; yields each (job, summary, SS recordings) as it finishes (any order).
 
     ``workers`` = 1 runs in this process; more use spawned processes (MuJoCo and EGL are
-    not fork-safe). Interrupting the generator cancels the runs not yet started.
+    not fork-safe). ``env_id`` is the Gymnasium id of the task (sit-up by default).
+    Interrupting the generator cancels the runs not yet started.
     """
     if workers <= 1 or len(jobs) <= 1:
-        _init(demo, q, rc, online)
+        _init(demo, q, rc, online, env_id)
         for job in jobs:
             yield _run(job)
         return
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
-                               initializer=_init_worker, initargs=(demo, q, rc, online))
+                               initializer=_init_worker, initargs=(demo, q, rc, online, env_id))
     try:
         pending = {pool.submit(_run, j) for j in jobs}
         while pending:
