@@ -1,0 +1,66 @@
+"""``pts experiment walk``: the paper's walk experiment (Sec. III-A2, III-B2, Fig. 8b, Fig. 12b, Table IV).
+
+Registered as one more sub-command of ``pts experiment`` (:mod:`pts.commands.experiment` owns
+that command; this module only adds to its sub-parsers).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from typing import Any
+
+from .experiment_rar import _experiment_subparsers
+
+
+def _walk(args: argparse.Namespace) -> int:
+    from ..experiments.walk import WalkParams, run_walk
+    from ..learn import RunConfig
+
+    for name in ("runs", "max_episodes", "workers"):
+        v = getattr(args, name)
+        if v is not None and v < 1:
+            raise SystemExit(f"pts experiment walk: --{name.replace('_', '-')} must be >= 1, got {v}")
+    p = WalkParams.quick(args.seed) if args.quick else WalkParams(seed=args.seed)
+    kw: dict[str, Any] = {"online": args.online}
+    if args.runs is not None:
+        kw["runs"] = args.runs
+    if args.max_episodes is not None:
+        if args.max_episodes < p.run.n_consecutive:
+            raise SystemExit(f"pts experiment walk: --max-episodes must be >= {p.run.n_consecutive}")
+        kw["run"] = RunConfig(max_episodes=args.max_episodes, n_consecutive=p.run.n_consecutive)
+    if args.rewards is not None:
+        rewards = tuple(r.strip() for r in args.rewards.split(",") if r.strip())
+        bad = [r for r in rewards if r not in ("none", "PTS", "ED", "TW")]
+        if bad or not rewards:
+            raise SystemExit(f"pts experiment walk: --rewards takes a comma list of none, PTS, ED, TW; got {args.rewards!r}")
+        kw["rewards"] = rewards
+    p = dataclasses.replace(p, **kw)
+    try:
+        run_walk(args.out, p, workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: finished runs are kept in {args.out}/runs; run the same command again to resume")
+        return 130
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``walk`` to the ``experiment`` command among ``subparsers`` (the ``pts`` sub-parsers)."""
+    s = _experiment_subparsers(subparsers).add_parser(
+        "walk", help="Table III(b), Fig. 8b, Fig. 12b, Table IV (walk): learning the SS walk with PTS sub-goals",
+        description="Demonstration phase (10 TS walks with good support, 3 with bad support), then Q-learning "
+        "runs of the SS walk on the 24-cell grid for each sub-goal reward (none, PTS; ED, TW as an extension), "
+        "then noisy SS walks of the learned sequence (Fig. 12b). Finished runs are saved as they finish; "
+        "re-running with the same --out and parameters resumes.",
+    )
+    s.add_argument("--out", default="walk-results", help="output folder (default ./walk-results)")
+    s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 1 with --quick)")
+    s.add_argument("--max-episodes", type=int, default=None,
+                   help="episodes after which a run has failed (default 1000; 60 with --quick)")
+    s.add_argument("--rewards", default=None, help="comma list of sub-goal rewards (default none,PTS,ED,TW)")
+    s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
+    s.add_argument("--workers", type=int, default=None, help="worker processes (default: both cores)")
+    s.add_argument("--quick", action="store_true", help="smoke version: 1 run per reward, 3 + 1 demonstrations")
+    s.add_argument("--online", action="store_true",
+                   help="reward and update after every step (the paper: offline, at the end of each episode)")
+    s.set_defaults(func=_walk)

@@ -1,0 +1,197 @@
+"""The walk experiment of the paper, end to end (Sec. III-A2, III-B2).
+
+Demonstration phase (N_dm TS walks with good support, a few with bad support, reference by
+eq. 1), then ``runs`` learning runs of the SS walk (``pts/Walk-v0``) for each reward (none and
+PTS as in the paper; ED and TW as an extension), then noisy SS walks of the learned sequence for
+Fig. 12(b), then Table III(b), Fig. 8(b), Fig. 12(b) and Table IV (walk columns), written to
+``out``. Each finished run is saved at once; running again with the same folder and parameters
+skips the finished runs (same store and resume key rules as :mod:`pts.experiments.situp`).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from .. import __version__
+from ..encoding import encode
+from ..learn import QConfig, RunConfig
+from . import walk_analysis, walk_report
+from .figures import available as figures_available
+from .runs import Job, execute, run_seed
+from .situp import default_workers, unique
+from .store import RunStore, params_key
+from .walk_demonstration import WalkDemos, walk_demonstration_phase
+from .walk_noise import noisy_walks
+
+ENV_ID = "pts/Walk-v0"
+#: Bumped when a run file's content changes, so that old run files are not resumed.
+RESULTS_FORMAT = 1
+
+
+@dataclass(frozen=True)
+class WalkParams:
+    """The walk experiment's parameters (all of them go into results.json and the resume key)."""
+
+    runs: int = 10
+    seed: int = 0
+    n_demos: int = 10
+    n_bad: int = 3
+    rewards: tuple[str, ...] = ("none", "PTS", "ED", "TW")
+    q: QConfig = QConfig()
+    run: RunConfig = RunConfig(max_episodes=1000)
+    online: bool = False
+    noise_sigma_deg: float = 10.0
+    noise_successes: int = 10
+    noise_failures: int = 10
+    noise_max_tries: int = 400
+
+    def __post_init__(self) -> None:
+        if self.runs < 1 or self.n_demos < 2 or self.n_bad < 0:
+            raise ValueError(f"need runs >= 1, n_demos >= 2, n_bad >= 0; got {self.runs}, {self.n_demos}, {self.n_bad}")
+        bad = [r for r in self.rewards if r not in ("none", "PTS", "ED", "TW")]
+        if bad or not self.rewards:
+            raise ValueError(f"rewards must be a non-empty subset of none, PTS, ED, TW; got {list(self.rewards)}")
+
+    @classmethod
+    def quick(cls, seed: int = 0) -> WalkParams:
+        """The smoke version: 1 run per reward of at most 60 episodes, 3 + 1 demonstrations, 3 + 3 noisy walks."""
+        return cls(runs=1, seed=seed, n_demos=3, n_bad=1, run=RunConfig(max_episodes=60),
+                   noise_successes=3, noise_failures=3, noise_max_tries=60)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready parameters."""
+        d = asdict(self)
+        d["rewards"] = list(self.rewards)
+        return d
+
+
+def _print(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def run_walk(
+    out: Path | str,
+    params: WalkParams | None = None,
+    *,
+    workers: int | None = None,
+    backend: Any = None,
+    progress: Callable[[str], None] = _print,
+) -> dict[str, Any]:
+    """Run (or resume) the walk experiment into ``out``; returns the results dict of results.json.
+
+    Args:
+        workers: worker processes of the local backend (default: both cores).
+        backend: a :mod:`pts.execution` backend (e.g. Ray); None = local processes.
+    """
+    p = params or WalkParams()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    t_start = time.perf_counter()
+    progress(f"demonstration phase: {p.n_demos} TS walks with good support, {p.n_bad} with bad support ...")
+    demos = walk_demonstration_phase(p.n_demos, p.n_bad, p.seed)
+    ph = demos.phase
+    progress(f"  reference i^r = {ph.reference}, PTS lengths {[len(e) for e in ph.encodings]}, "
+             f"c^E = {ph.c_e:.3g}, c^T = {ph.c_t:.3g}, bad support completed: {list(demos.bad_success)}")
+    key = params_key({"format": RESULTS_FORMAT, "task": "walk", "params": p.to_dict(), "version": __version__,
+                      "demo": ph.summary() | {"seconds": None}})
+    store = RunStore(out)
+    done: dict[tuple[str, int], dict[str, Any]] = {}
+    jobs = []
+    for k in range(p.runs):
+        for reward in p.rewards:
+            prev = store.load(reward, k, key)
+            if prev is not None:
+                done[(reward, k)] = prev
+            else:
+                jobs.append(Job(reward, k, run_seed(p.seed, k)))
+    total = len(done) + len(jobs)
+    if done:
+        progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
+    t_runs = time.perf_counter()
+    kw: dict[str, Any] = {"env_id": ENV_ID}
+    if backend is not None:
+        kw["backend"] = backend
+    for job, summary, recs in execute(jobs, ph, p.q, p.run, workers or default_workers(), p.online, **kw):
+        summary["key"] = key
+        store.save(job.reward, job.run, summary, recs)
+        done[(job.reward, job.run)] = summary
+        n = len(done)
+        el = time.perf_counter() - t_runs
+        fresh = n - (total - len(jobs))
+        eta = el / fresh * (total - n) if fresh else 0.0
+        state = f"converged in {summary['speed']}" if summary["converged"] else f"failed after {summary['episodes']}"
+        progress(f"[{n:>3}/{total}] {job.reward:>4} run {job.run}: {state} episodes  "
+                 f"({summary['wall_s']:.1f} s; elapsed {el:.0f} s, ~{eta:.0f} s left)")
+    t_runs = time.perf_counter() - t_runs
+    return _finish(out, p, demos, done, store, key, t_start, t_runs, progress)
+
+
+def _finish(
+    out: Path, p: WalkParams, demos: WalkDemos, done: dict[tuple[str, int], dict[str, Any]], store: RunStore,
+    key: str, t_start: float, t_runs: float, progress: Callable[[str], None],
+) -> dict[str, Any]:
+    ph = demos.phase
+    runs = {r: [done[(r, k)] for k in range(p.runs)] for r in p.rewards}
+    rows = walk_analysis.table_iii_walk(runs, p.run.max_episodes)
+    seq = walk_analysis.learned_sequence(runs, p.run.n_consecutive)
+    t0 = time.perf_counter()
+    if seq is None:
+        progress("no run converged: the noisy SS walks of Fig. 12(b) use the nominal sequence (1, 2, 1)")
+        seq = (1, 2, 1)
+    progress(f"noisy SS walks of {list(seq)} (N(0, {p.noise_sigma_deg}°)) for Fig. 12(b) ...")
+    nw = noisy_walks(seq, ph.channels, p.seed, n_success=p.noise_successes, n_failure=p.noise_failures,
+                     sigma_deg=p.noise_sigma_deg, max_tries=p.noise_max_tries, progress=progress)
+    t_noise = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    rob = walk_analysis.robustness_walk(demos, {"bad": demos.bad, "ss": nw.successes, "failure": nw.failures})
+    streaks = unique([rec for r in p.rewards for k in range(p.runs) for rec in store.recordings(r, k)])
+    ss_lengths = [int(encode(m, ph.specs, channel_names=ph.channels).codes.size) for m in streaks]
+    t4 = walk_analysis.table_iv_walk(demos, ss_lengths)
+    t_analysis = time.perf_counter() - t0
+    figs: list[str] = []
+    t0 = time.perf_counter()
+    if figures_available():
+        from . import figures, walk_figures
+
+        walk_figures.fig8b(runs, out / "fig8b.png")
+        walk_figures.fig12b(rob, out / "fig12b.png")
+        figures.fig3(ph, out / "fig3_walk.png")
+        figs = ["fig8b.png", "fig12b.png", "fig3_walk.png"]
+    else:
+        progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
+    t_fig = time.perf_counter() - t0
+    sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
+    episodes = sum(r["episodes"] for rs in runs.values() for r in rs)
+    results = {
+        "version": __version__, "task": "walk", "params": p.to_dict(), "key": key,
+        "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
+        "demonstrations": demos.summary(),
+        "table_iii_walk": rows, "fig12b": rob, "table_iv_walk": t4,
+        "noisy_walks": {"actions": list(seq), "tries": nw.tries, "n_success": len(nw.successes),
+                        "n_failure": len(nw.failures), "seeds": [list(s) for s in nw.seeds]},
+        "runs": runs,
+        "timing": {
+            "wall_s": time.perf_counter() - t_start,
+            "demonstrations_s": sum(ph.seconds.values()),
+            "runs_wall_s": t_runs,
+            "episodes (all runs)": float(episodes),
+            "physics_s (summed over runs)": sec["env"],
+            "physics_s per episode": sec["env"] / episodes if episodes else 0.0,
+            "subgoal_rewards_s (summed over runs)": sec["subgoal"],
+            "q_updates_s (summed over runs)": sec["learn"],
+            "noisy_walks_s": t_noise,
+            "analysis_s": t_analysis,
+            "figures_s": t_fig,
+        },
+    }
+    walk_report.write_tables(out, rows, t4, rob)
+    walk_report.write_report(out, results, figs)
+    progress("\n" + walk_report.table_iii_walk_markdown(rows))
+    progress(walk_report.fig12b_markdown(rob))
+    progress(f"report: {out / 'report.md'}")
+    return results
