@@ -17,6 +17,24 @@ from .demonstration import DemoPhase
 FAST_EPISODES = 14
 
 
+def speed_summary(rs: list[dict[str, Any]], base: list[int], max_episodes: int, fast_episodes: int) -> dict[str, Any]:
+    """Learning speed of one reward's runs: average, converged-only average, successes, fast runs.
+
+    A failed run counts as ``max_episodes`` (what it used) in ``avg_speed``; ``fast`` counts the runs
+    converged within ``fast_episodes``; ``vs_none`` compares run k with run k of ``base`` (the same
+    seed without sub-goals), None when ``base`` is empty or of another length.
+    """
+    used = [r["speed"] if r["converged"] else max_episodes for r in rs]
+    conv = [r["speed"] for r in rs if r["converged"]]
+    return {
+        "runs": len(rs), "avg_speed": float(np.mean(used)),
+        "avg_speed_converged": float(np.mean(conv)) if conv else None,
+        "median_speed": float(np.median(used)),
+        "successful": len(conv), "fast": sum(s <= fast_episodes for s in conv),
+        "vs_none": _paired(used, base) if base and len(base) == len(used) else None,
+    }
+
+
 def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int) -> list[dict[str, Any]]:
     """One row per reward: average speed, successful runs, runs within 14 episodes.
 
@@ -29,16 +47,11 @@ def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int) -> list[
         rs = runs.get(reward, [])
         if not rs:
             continue
-        used = [r["speed"] if r["converged"] else max_episodes for r in rs]
-        conv = [r["speed"] for r in rs if r["converged"]]
+        row = speed_summary(rs, base if reward != "none" else [], max_episodes, FAST_EPISODES)
         p = paper.TABLE_III[reward]
-        rows.append({
-            "reward": reward, "label": paper.LABELS[reward], "runs": len(rs),
-            "avg_speed": float(np.mean(used)), "avg_speed_converged": float(np.mean(conv)) if conv else None,
-            "successful": len(conv), "under_14": sum(s <= FAST_EPISODES for s in conv),
-            # Run k of every reward shares its seed: a paired comparison with the same run without sub-goals.
-            "vs_none": _paired(used, base) if reward != "none" and len(base) == len(used) else None,
-            "paper_avg_speed": p[0], "paper_successful": p[1], "paper_under_14": p[2],
+        fast = row.pop("fast")
+        rows.append({"reward": reward, "label": paper.LABELS[reward]} | row | {
+            "under_14": fast, "paper_avg_speed": p[0], "paper_successful": p[1], "paper_under_14": p[2],
         })
     return rows
 

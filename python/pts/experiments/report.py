@@ -86,6 +86,15 @@ def shaping_note(usage: dict[str, Any]) -> str:
     return "Sub-goal terms also entered intermediate or failed transitions."
 
 
+def write_table_iv_csv(path: Path, t4: dict[str, Any]) -> None:
+    """Table IV (one row per motion kind: n, mean, var, std and the paper's numbers) as CSV."""
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["motion", "n", "mean", "var", "std", "paper_mean", "paper_variance"])
+        for k, v in t4.items():
+            w.writerow([k, v["n"], v["mean"], v["var"], v["std"], v["paper_mean"], v["paper_variance"]])
+
+
 def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
     """table_iii.csv/.md, table_iv.csv/.md, fig12a.csv/.md in ``out``."""
     flat = [{k: v for k, v in r.items() if k != "vs_none"}
@@ -95,11 +104,7 @@ def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob:
         w.writeheader()
         w.writerows(flat)
     (out / "table_iii.md").write_text(table_iii_markdown(rows))
-    with (out / "table_iv.csv").open("w", newline="") as fh:
-        w2 = csv.writer(fh)
-        w2.writerow(["motion", "n", "mean", "var", "std", "paper_mean", "paper_variance"])
-        for k, v in t4.items():
-            w2.writerow([k, v["n"], v["mean"], v["var"], v["std"], v["paper_mean"], v["paper_variance"]])
+    write_table_iv_csv(out / "table_iv.csv", t4)
     (out / "table_iv.md").write_text(table_iv_markdown(t4))
     with (out / "fig12a.csv").open("w", newline="") as fh:
         w3 = csv.writer(fh)

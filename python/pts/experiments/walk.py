@@ -22,7 +22,8 @@ from ..encoding import encode
 from ..learn import QConfig, RunConfig
 from . import walk_analysis, walk_report
 from .figures import available as figures_available
-from .runs import Job, execute, run_seed
+from .learning_phase import learning_phase
+from .runs import run_seed
 from .situp import default_workers, unique
 from .store import RunStore, params_key
 from .walk_demonstration import WalkDemos, walk_demonstration_phase
@@ -100,34 +101,9 @@ def run_walk(
     key = params_key({"format": RESULTS_FORMAT, "task": "walk", "params": p.to_dict(), "version": __version__,
                       "demo": ph.summary() | {"seconds": None}})
     store = RunStore(out)
-    done: dict[tuple[str, int], dict[str, Any]] = {}
-    jobs = []
-    for k in range(p.runs):
-        for reward in p.rewards:
-            prev = store.load(reward, k, key)
-            if prev is not None:
-                done[(reward, k)] = prev
-            else:
-                jobs.append(Job(reward, k, run_seed(p.seed, k)))
-    total = len(done) + len(jobs)
-    if done:
-        progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
-    t_runs = time.perf_counter()
-    kw: dict[str, Any] = {"env_id": ENV_ID}
-    if backend is not None:
-        kw["backend"] = backend
-    for job, summary, recs in execute(jobs, ph, p.q, p.run, workers or default_workers(), p.online, **kw):
-        summary["key"] = key
-        store.save(job.reward, job.run, summary, recs)
-        done[(job.reward, job.run)] = summary
-        n = len(done)
-        el = time.perf_counter() - t_runs
-        fresh = n - (total - len(jobs))
-        eta = el / fresh * (total - n) if fresh else 0.0
-        state = f"converged in {summary['speed']}" if summary["converged"] else f"failed after {summary['episodes']}"
-        progress(f"[{n:>3}/{total}] {job.reward:>4} run {job.run}: {state} episodes  "
-                 f"({summary['wall_s']:.1f} s; elapsed {el:.0f} s, ~{eta:.0f} s left)")
-    t_runs = time.perf_counter() - t_runs
+    done, t_runs = learning_phase(store, key, p.rewards, p.runs, p.seed, ph, p.q, p.run, online=p.online,
+                                  workers=workers or default_workers(), env_id=ENV_ID, progress=progress,
+                                  backend=backend)
     return _finish(out, p, demos, done, store, key, t_start, t_runs, progress)
 
 

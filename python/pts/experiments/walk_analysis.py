@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from . import walk_paper
-from .analysis import similarities
+from .analysis import similarities, speed_summary
 from .walk_demonstration import WalkDemos
 
 REWARD_LABELS = {"none": "None", "PTS": "PTS", "ED": "Euclidean", "TW": "TW"}
@@ -27,21 +27,12 @@ def table_iii_walk(runs: Mapping[str, list[dict[str, Any]]], max_episodes: int) 
         rs = runs.get(reward, [])
         if not rs:
             continue
-        used = [r["speed"] if r["converged"] else max_episodes for r in rs]
-        conv = [r["speed"] for r in rs if r["converged"]]
+        row = speed_summary(rs, base if reward != "none" else [], max_episodes, walk_paper.FAST_EPISODES)
         p = walk_paper.TABLE_III_WALK[reward]
-        paired = None
-        if reward != "none" and len(base) == len(used):
-            paired = {"faster": sum(u < b for u, b in zip(used, base)), "same": sum(u == b for u, b in zip(used, base)),
-                      "slower": sum(u > b for u, b in zip(used, base))}
-        rows.append({
-            "reward": reward, "label": REWARD_LABELS[reward], "runs": len(rs),
-            "avg_speed": float(np.mean(used)), "avg_speed_converged": float(np.mean(conv)) if conv else None,
-            "median_speed": float(np.median(used)),
-            "successful": len(conv), "within_200": sum(s <= walk_paper.FAST_EPISODES for s in conv),
-            "vs_none": paired,
-            "paper_avg_speed": None if p is None else p[0], "paper_successful": None if p is None else p[1],
-            "paper_within_200": None if p is None else p[2],
+        fast = row.pop("fast")
+        rows.append({"reward": reward, "label": REWARD_LABELS[reward]} | row | {
+            "within_200": fast, "paper_avg_speed": None if p is None else p[0],
+            "paper_successful": None if p is None else p[1], "paper_within_200": None if p is None else p[2],
         })
     return rows
 

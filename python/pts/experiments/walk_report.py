@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from . import walk_paper
+from .report import write_table_iv_csv
 from .store import write_json
 
 
@@ -98,11 +99,7 @@ def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob:
         w.writeheader()
         w.writerows(flat)
     (out / "table_iii_walk.md").write_text(table_iii_walk_markdown(rows))
-    with (out / "table_iv_walk.csv").open("w", newline="") as fh:
-        w2 = csv.writer(fh)
-        w2.writerow(["motion", "n", "mean", "var", "std", "paper_mean", "paper_variance"])
-        for k, v in t4.items():
-            w2.writerow([k, v["n"], v["mean"], v["var"], v["std"], v["paper_mean"], v["paper_variance"]])
+    write_table_iv_csv(out / "table_iv_walk.csv", t4)
     (out / "table_iv_walk.md").write_text(table_iv_walk_markdown(t4))
     with (out / "fig12b.csv").open("w", newline="") as fh:
         w3 = csv.writer(fh)
