@@ -38,6 +38,8 @@ def _register_sim_envs() -> None:
         return
     if "pts/SitUp-v0" not in gymnasium.registry:
         gymnasium.register(id="pts/SitUp-v0", entry_point="pts.sim.env:SitUpEnv")
+    if "pts/Walk-v0" not in gymnasium.registry:
+        gymnasium.register(id="pts/Walk-v0", entry_point="pts.sim.env_walk:WalkEnv")
 
 
 _register_sim_envs()

@@ -8,6 +8,9 @@ Knows nothing of learning or PTS. Main entry points::
     rec = pts.sim.episode((1, 1), seed=0)           # a self-sustained episode
     rar = pts.sim.roll_and_rise(n=6, seed=0)        # scripted roll-and-rise trials
     rec.values, rec.channel_names, rec.symbols      # (samples x channels) at 200 Hz
+    env = gymnasium.make("pts/Walk-v0")             # the self-sustained walk (grid cell of the head)
+    walks = pts.sim.demonstrate("walk", n=10, seed=0, support="good")   # teacher-supported walks
+    ss = pts.sim.walk_episode((0, 1, 2), seed=0)    # a self-sustained walk
 
 See ``docs/sim.md``.
 """
@@ -20,7 +23,16 @@ import os as _os
 if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
     _os.environ["MUJOCO_GL"] = "egl"
 
-from .registration import RAR_ENTRY_POINT, RAR_ID, SITUP_ENTRY_POINT, SITUP_ID, register_envs  # noqa: E402
+from .registration import (  # noqa: E402
+    RAR_ENTRY_POINT,
+    RAR_ID,
+    SITUP_ENTRY_POINT,
+    SITUP_ID,
+    WALK_ENTRY_POINT,
+    WALK_ID,
+    register_envs,
+)
+from .walk_grid import GOAL_STATE, START_STATE, WALK_GRID, cell_coords, cell_index  # noqa: E402  (no MuJoCo)
 
 from typing import TYPE_CHECKING  # noqa: E402
 
@@ -32,6 +44,10 @@ if TYPE_CHECKING:  # the real names, for type checkers; at run time they load on
     from .scene import DivergedError, Scene, SitUpConfig
     from .sensors import RATE_HZ, channel_names, table_i_channels
     from .situp import ACTIONS, STATE_CHANNELS, SitUpTask
+    from .api import walk_episode
+    from .env_walk import WalkEnv
+    from .walk import WALK_ACTIONS, WalkTask
+    from .walk_scene import WalkConfig, WalkScene
 
 # Everything else loads MuJoCo: import it on first use (PEP 562), so that `import pts` — which
 # reads the Table I presets from this package's data — stays light for users of robot logs.
@@ -55,6 +71,12 @@ _LAZY = {
     "rar_scene": ".rar",
     "roll_and_rise": ".rar",
     "RollAndRiseEnv": ".env_rar",
+    "walk_episode": ".api",
+    "WalkEnv": ".env_walk",
+    "WALK_ACTIONS": ".walk",
+    "WalkTask": ".walk",
+    "WalkConfig": ".walk_scene",
+    "WalkScene": ".walk_scene",
 }
 
 
@@ -99,4 +121,17 @@ __all__ = [
     "replay_demonstration",
     "roll_and_rise",
     "table_i_channels",
+    "GOAL_STATE",
+    "START_STATE",
+    "WALK_ACTIONS",
+    "WALK_ENTRY_POINT",
+    "WALK_GRID",
+    "WALK_ID",
+    "WalkConfig",
+    "WalkEnv",
+    "WalkScene",
+    "WalkTask",
+    "cell_coords",
+    "cell_index",
+    "walk_episode",
 ]

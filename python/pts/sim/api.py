@@ -16,7 +16,7 @@ from .scene import Scene, SitUpConfig
 from .situp import SitUpTask, run_episode
 from .teacher import demonstrate_one
 
-TASKS = ("situp",)
+TASKS = ("situp", "walk")
 
 
 def _check_task(task: str) -> None:
@@ -40,19 +40,29 @@ def demonstrate(
     noise: bool = True,
     scene: Scene | None = None,
     config: SitUpConfig | None = None,
+    support: str = "good",
 ) -> list[Recording]:
     """``n`` teacher-supported demonstrations (paper: N_dm = 10), reproducible from ``seed``.
 
     Demonstration i uses the i-th child of ``SeedSequence(seed)``, so the first k of
-    ``demonstrate(n=10)`` equal ``demonstrate(n=k)``.
+    ``demonstrate(n=10)`` equal ``demonstrate(n=k)``. ``task="walk"``: the TS walk
+    (:mod:`pts.sim.walk_teacher`), ``support`` "good" or "bad" (a foot sticks at the
+    third step); ``scene``/``config`` are then a ``WalkScene``/``WalkConfig``.
 
     Returns:
-        Recordings (kind "ts"), from 0.1 s before the first pull to 0.1 s after letting go.
+        Recordings (kind "ts"); sit-up: from 0.1 s before the first pull to 0.1 s after
+        letting go; walk: from 0.1 s before the first stimulus to 0.1 s after the last step.
     """
     _check_task(task)
     seed = _check_seed(seed)
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"n must be an int >= 1, got {n!r}")
+    if task == "walk":
+        from .walk_api import demonstrate_walks
+
+        return demonstrate_walks(int(n), seed, support=support, noise=noise, scene=scene, config=config)  # type: ignore[arg-type]
+    if support != "good":
+        raise ValueError(f"support applies to the walk only, got support={support!r} for {task!r}")
     scene = scene or Scene(config)
     out = []
     for i, child in enumerate(np.random.SeedSequence(seed).spawn(int(n))):
@@ -79,3 +89,23 @@ def replay_demonstration(demo: Recording, seed: int = 0, *, scene: Scene | None 
     """Replay a demonstration's joint trajectories without the teacher (see :func:`pts.sim.replay.replay`)."""
     seed = _check_seed(seed)
     return replay(scene or Scene(), demo, seed, **kw)  # type: ignore[arg-type]
+
+
+def walk_episode(
+    actions: Sequence[int],
+    seed: int = 0,
+    *,
+    action_noise_deg: float = 0.0,
+    noise: bool = True,
+    task: object = None,
+) -> Recording:
+    """One self-sustained walk with ``actions`` (one per decision at 0.0, 0.4, 0.8 s, e.g. ``(0, 1, 2)``).
+
+    ``action_noise_deg``: std (deg) of seeded Gaussian noise on every commanded joint angle
+    (paper Sec. III-B2: 10). Pass a ``pts.sim.walk.WalkTask`` as ``task`` to reuse its scene
+    (its own ``noise``/``action_noise_deg`` are then replaced by these). Equals
+    ``gymnasium.make("pts/Walk-v0", ...)`` reset with ``seed`` and stepped with ``actions``.
+    """
+    from .walk_api import walk_episode as _walk_episode
+
+    return _walk_episode(actions, _check_seed(seed), action_noise_deg=action_noise_deg, noise=noise, task=task)  # type: ignore[arg-type]

@@ -79,16 +79,20 @@ def build_spec(
 
     # Scene: floor and bed.
     wb = spec.worldbody
-    wb.add_geom(
+    floor = wb.add_geom(
         name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3, 3, 0.1],
         contype=ENV_CONTYPE, conaffinity=ENV_CONAFFINITY, rgba=[0.3, 0.35, 0.4, 1],
     )
-    bx, by, bz = scene["bed_size"]
-    wb.add_geom(
-        name="bed", type=mujoco.mjtGeom.mjGEOM_BOX, size=[bx, by, bz], pos=[0.0, 0.0, bz],
-        contype=ENV_CONTYPE, conaffinity=ENV_CONAFFINITY, friction=[scene["bed_friction"], 0.005, 0.0001],
-        rgba=[0.75, 0.7, 0.6, 1],
-    )
+    if scene.get("floor_friction") is not None:  # walking: the floor's friction decides the contact's
+        floor.friction = [scene["floor_friction"], 0.005, 0.0001]
+        floor.priority = 1
+    if scene.get("bed_size"):  # the walking scene (walk.toml: bed_size = false) has no bed
+        bx, by, bz = scene["bed_size"]
+        wb.add_geom(
+            name="bed", type=mujoco.mjtGeom.mjGEOM_BOX, size=[bx, by, bz], pos=[0.0, 0.0, bz],
+            contype=ENV_CONTYPE, conaffinity=ENV_CONAFFINITY, friction=[scene["bed_friction"], 0.005, 0.0001],
+            rgba=[0.75, 0.7, 0.6, 1],
+        )
     step = scene.get("step")
     if step is not None:  # roll-and-rise only (situp.toml [rar.scene]): a box under the upper body
         sx, sy, sz = step["size"]
