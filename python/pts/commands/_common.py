@@ -78,6 +78,52 @@ def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
 
 
+def add_backend_arguments(p: argparse.ArgumentParser, *, workers_help: str | None = None) -> None:
+    """``--backend {local,ray}``, ``--address``, ``--workers``: where the command's units run
+    (:mod:`pts.execution`); read them back with :func:`backend_from_args`."""
+    from ..execution import BACKENDS
+
+    g = p.add_argument_group("where it runs")
+    g.add_argument("--backend", choices=BACKENDS, default="local",
+                   help="local: processes on this machine (default); ray: a Ray cluster, or a Ray "
+                   "instance started here (pip install 'pts[ray]')")
+    g.add_argument("--address", metavar="ADDR", default=None,
+                   help="with --backend ray: the cluster to join ('auto', HOST:6379, ray://HOST:10001); "
+                   "default $RAY_ADDRESS, else a local Ray instance")
+    g.add_argument("--workers", type=int, default=None, metavar="N",
+                   help=workers_help or "local: worker processes (default: both cores); "
+                   "ray: at most N actors (default: one per CPU of the cluster)")
+
+
+def backend_from_args(args: argparse.Namespace, command: str, *, default_workers: int | None = None) -> Any:
+    """The :class:`pts.execution.Backend` that ``--backend/--address/--workers`` ask for.
+
+    Bad combinations are usage errors (``pts COMMAND: error: ...``, exit 2); ``--backend ray``
+    without Ray installed says how to install it (exit 1). Use the backend as a context
+    manager (``with backend_from_args(args, "sweep situp") as b:``): it stops a Ray it started.
+    """
+    from ..execution import get_backend
+
+    name, address, workers = args.backend, args.address, args.workers
+    if workers is not None and workers < 1:
+        _fail(command, f"--workers must be >= 1, got {workers}", EXIT_USAGE)
+    if address is not None and name != "ray":
+        _fail(command, "--address needs --backend ray", EXIT_USAGE)
+    if name == "local" and workers is None:
+        workers = default_workers
+    try:
+        return get_backend(name, workers=workers, address=address)
+    except ImportError as e:
+        _fail(command, str(e), EXIT_DATA)
+    except ValueError as e:
+        _fail(command, str(e), EXIT_USAGE)
+
+
+def _fail(command: str, msg: str, code: int) -> None:
+    print(f"pts {command}: error: {msg}", file=sys.stderr)
+    raise SystemExit(code)
+
+
 def data_errors(name: str) -> Callable[[Callable[[argparse.Namespace], int]], Callable[[argparse.Namespace], int]]:
     """Turn the data errors of a command into ``pts NAME: error: ...`` on stderr and exit 1."""
 

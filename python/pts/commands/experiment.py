@@ -4,20 +4,28 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import sys
 from typing import Any
+
+from ._common import add_backend_arguments, backend_from_args
 
 
 def _situp(args: argparse.Namespace) -> int:
-    from ..experiments.situp import SitUpParams, run_situp
+    from ..execution import UnitsFailed
+    from ..experiments.situp import SitUpParams, default_workers, run_situp
 
     if args.runs is not None and args.runs < 1:
         raise SystemExit(f"pts experiment situp: --runs must be >= 1, got {args.runs}")
-    if args.workers is not None and args.workers < 1:
-        raise SystemExit(f"pts experiment situp: --workers must be >= 1, got {args.workers}")
+    backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
     p = dataclasses.replace(p, online=args.online, **({} if args.runs is None else {"runs": args.runs}))
     try:
-        run_situp(args.out, p, workers=args.workers)
+        with backend:
+            run_situp(args.out, p, backend=backend)
+    except UnitsFailed as e:
+        print(f"pts experiment situp: error: {e}\nthe other runs are kept in {args.out}/runs; "
+              "run the same command again to retry the failed ones", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"\ninterrupted: finished runs are kept in {args.out}/runs; run the same command again to resume")
         return 130
@@ -41,8 +49,8 @@ def register(subparsers: Any) -> None:
     s.add_argument("--out", default="situp-results", help="output folder (default ./situp-results)")
     s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 2 with --quick)")
     s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
-    s.add_argument("--workers", type=int, default=None, help="worker processes (default: both cores)")
     s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_backend_arguments(s)
     s.set_defaults(func=_situp)

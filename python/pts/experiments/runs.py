@@ -1,22 +1,21 @@
-"""Learning runs of an SS task (sit-up, walk), one process per core (paper Sec. III-A1).
+"""Learning runs of an SS task (sit-up, walk), one unit of :mod:`pts.execution` each (paper Sec. III-A1).
 
 Run k of every reward uses the same seed (common random numbers: the reward is the only
-difference at the start); each run's result depends only on its seed, so the number of
-worker processes does not change any number.
+difference at the start); each run's result depends only on its seed, so neither the backend
+nor the number of workers changes any number.
 """
 
 from __future__ import annotations
 
-import signal
+import functools
 import time
 from collections.abc import Iterator
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
-from multiprocessing import get_context
 from typing import Any
 
 import numpy as np
 
+from ..execution import Backend, LocalBackend
 from ..learn import Episode, QConfig, RunConfig, learn
 from .demonstration import DemoPhase
 
@@ -49,12 +48,6 @@ def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False, env_
     _WORKER.update(env=gym.make(env_id).unwrapped, demo=demo, q=q, rc=rc, online=online)
 
 
-def _init_worker(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool, env_id: str) -> None:
-    # Ctrl-C is the parent's to handle: it stops submitting, saves what finished, and exits.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _init(demo, q, rc, online, env_id)
-
-
 def _keep_successes(i: int, ep: Episode) -> bool:
     return ep.success
 
@@ -78,27 +71,18 @@ def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
 
 def execute(
     jobs: list[Job], demo: DemoPhase, q: QConfig, rc: RunConfig, workers: int, online: bool = False,
-    env_id: str = ENV_ID,
+    env_id: str = ENV_ID, backend: Backend | None = None,
 ) -> Iterator[tuple[Job, dict[str, Any], list[np.ndarray]]]:
     """Run ``jobs``; yields each (job, summary, SS recordings) as it finishes (any order).
 
-    ``workers`` = 1 runs in this process; more use spawned processes (MuJoCo and EGL are
-    not fork-safe). ``env_id`` is the Gymnasium id of the task (sit-up by default).
-    Interrupting the generator cancels the runs not yet started.
+    ``backend`` runs them (:mod:`pts.execution`); None = the local backend with ``workers``
+    (1: in this process; more: spawned processes, MuJoCo and EGL are not fork-safe). Each worker
+    builds the env ``env_id`` (the Gymnasium id of the task, sit-up by default) once. A run whose
+    worker died is retried; one that cannot finish raises :class:`pts.execution.UnitsFailed`
+    after the others. Interrupting the generator cancels the runs not yet started.
     """
-    if workers <= 1 or len(jobs) <= 1:
-        _init(demo, q, rc, online, env_id)
-        for job in jobs:
-            yield _run(job)
-        return
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
-                               initializer=_init_worker, initargs=(demo, q, rc, online, env_id))
-    try:
-        pending = {pool.submit(_run, j) for j in jobs}
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for f in done:
-                yield f.result()
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-
+    if backend is None:
+        backend = LocalBackend(max(1, workers))
+    init = functools.partial(_init, demo, q, rc, online, env_id)
+    for _, result in backend.map_unordered(_run, jobs, init=init):
+        yield result

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from .. import __version__
+from ..execution import Backend
 from ..learn import QConfig, RunConfig
 from . import analysis, figures, paper, report
 from .demonstration import DemoPhase, demonstration_phase
@@ -83,9 +84,15 @@ def run_situp(
     params: SitUpParams | None = None,
     *,
     workers: int | None = None,
+    backend: Backend | None = None,
     progress: Callable[[str], None] = _print,
 ) -> dict[str, Any]:
-    """Run (or resume) the sit-up experiment into ``out``; returns the results dict of results.json."""
+    """Run (or resume) the sit-up experiment into ``out``; returns the results dict of results.json.
+
+    ``backend`` runs the learning runs (:mod:`pts.execution`; e.g. ``get_backend("ray")``);
+    None = the local backend with ``workers`` processes (default: both cores). The results do not
+    depend on either.
+    """
     p = params or SitUpParams()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -112,7 +119,7 @@ def run_situp(
         progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
     t_runs = time.perf_counter()
     w = workers or default_workers()
-    for job, summary, recs in execute(jobs, demo, p.q, p.run, w, p.online):
+    for job, summary, recs in execute(jobs, demo, p.q, p.run, w, p.online, backend=backend):
         summary["key"] = key
         store.save(job.reward, job.run, summary, recs)
         done[(job.reward, job.run)] = summary
