@@ -310,6 +310,7 @@ impl BlockSolver {
 }
 
 /// Dot product with four accumulators (a serial sum is latency-bound).
+#[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);

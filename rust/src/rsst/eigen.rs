@@ -12,6 +12,13 @@
 //!
 //! Cost ≈ (4/3)n³ + O(n²)·(iterations + k) flop, against ≈ 9n³ for a full decomposition.
 
+/// An eigenvalue counts as isolated (its vector comes from the twisted factorisation) when every
+/// other eigenvalue of its block of T is farther than this times ‖T‖: the vector's error angle
+/// is then ≲ ε/1e-4 ≈ 2e-12.
+const ISOLATED_GAP: f64 = 1e-4;
+/// A twisted vector is accepted when |γ_r| ≤ this · m · ε‖T‖ · ‖z‖ (a backward-stable residual).
+const TWISTED_RESIDUAL: f64 = 64.0;
+
 /// Reusable workspace for n × n symmetric problems.
 pub(crate) struct SmallEigen {
     n: usize,
@@ -37,6 +44,13 @@ pub(crate) struct SmallEigen {
     owner: Vec<(f64, usize, usize)>,
     scratch_d: Vec<f64>,
     scratch_e: Vec<f64>,
+    /// Householder vectors, contiguous: reflector k is `hv[k*n + k+1 .. k*n + n]` (leading 1).
+    hv: Vec<f64>,
+    /// Twisted-factorisation scratch: forward and backward multipliers and pivots.
+    lp: Vec<f64>,
+    dp: Vec<f64>,
+    um: Vec<f64>,
+    dm: Vec<f64>,
 }
 
 impl SmallEigen {
@@ -60,6 +74,11 @@ impl SmallEigen {
             owner: Vec::with_capacity(n),
             scratch_d: vec![0.0; n],
             scratch_e: vec![0.0; n],
+            hv: vec![0.0; n * n],
+            lp: vec![0.0; n],
+            dp: vec![0.0; n],
+            um: vec![0.0; n],
+            dm: vec![0.0; n],
         }
     }
 
@@ -141,6 +160,7 @@ impl SmallEigen {
                 a[(k + 1 + i) * n + k] = x;
                 v[i] = x;
             }
+            self.hv[k * n + k + 1..k * n + n].copy_from_slice(&v[..m]);
             self.tau[k] = tau;
             self.e[k] = beta;
             // w = tau·A22·v, A22 = a[k+1.., k+1..].
@@ -178,6 +198,11 @@ impl SmallEigen {
     /// The unit eigenvector of the `index`-th largest eigenvalue into `out` (len n). Call
     /// for index 0, 1, … in order after [`SmallEigen::solve`]; each vector is made orthogonal
     /// to the earlier ones, which `previous` holds (n per vector, original coordinates).
+    ///
+    /// An eigenvalue well separated from the others of its block of T gets its vector in one
+    /// shot from a twisted factorisation (Dhillon–Parlett; O(m), no iteration); a clustered
+    /// one, or one whose twisted vector fails its residual check, goes through inverse
+    /// iteration with orthogonalisation against the vectors already found (LAPACK `dstein`).
     pub(crate) fn vector(&mut self, index: usize, previous: &[f64], out: &mut [f64]) {
         let n = self.n;
         let (lambda, b0, b1) = self.owner[index];
@@ -190,58 +215,121 @@ impl SmallEigen {
                 .map(|i| self.d[i].abs() + 2.0 * self.e[i].abs())
                 .fold(0.0_f64, f64::max)
                 .max(f64::MIN_POSITIVE);
-            let tiny = norm_t * f64::EPSILON;
-            self.factor(lambda, tiny, b0, b1);
-            // Deterministic pseudo-random starts, different per vector and per restart, so no
-            // start is (nearly) inside the span of the vectors already found.
-            let fill = |y: &mut [f64], restart: u64| {
-                for (i, v) in y[b0..b1].iter_mut().enumerate() {
-                    let h = splitmix64(((index as u64) << 32) ^ (i as u64) ^ (restart << 48));
-                    *v = (h >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-                }
-            };
-            let mut restart = 0u64;
-            fill(&mut self.y, restart);
-            let mut iterations = 0;
-            while iterations < 3 {
-                self.lu_solve(b0, b1);
-                orthogonalize(&mut self.y, &self.ty, n);
-                orthogonalize(&mut self.y, &self.ty, n); // twice is enough (Kahan–Parlett)
-                let nrm = self.y.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if nrm == 0.0 || !nrm.is_finite() {
-                    restart += 1;
-                    if restart > 8 {
-                        break;
-                    }
-                    fill(&mut self.y, restart);
-                    continue;
-                }
-                self.y.iter_mut().for_each(|v| *v /= nrm);
-                iterations += 1;
+            let isolated = self
+                .owner
+                .iter()
+                .enumerate()
+                .filter(|&(j, o)| j != index && o.1 == b0)
+                .all(|(_, o)| (o.0 - lambda).abs() > ISOLATED_GAP * norm_t);
+            if !(isolated && self.twisted(lambda, b0, b1, norm_t)) {
+                self.inverse_iteration(index, lambda, b0, b1, norm_t);
             }
         }
         self.ty.extend_from_slice(&self.y);
-        // z = Q y = H_0 (H_1 (… H_{n-3} y)).
+        // z = Q y = H_0 (H_1 (… H_{n-3} y)), reflectors stored contiguously.
         out.copy_from_slice(&self.y);
         for k in (0..n.saturating_sub(2)).rev() {
             let tau = self.tau[k];
             if tau == 0.0 {
                 continue;
             }
-            let mut s = out[k + 1];
-            for i in k + 2..n {
-                s += self.a[i * n + k] * out[i];
-            }
-            s *= tau;
-            out[k + 1] -= s;
-            for i in k + 2..n {
-                out[i] -= s * self.a[i * n + k];
+            let h = &self.hv[k * n + k + 1..k * n + n];
+            let o = &mut out[k + 1..n];
+            let s = tau * super::block::dot(h, o);
+            for (oi, hi) in o.iter_mut().zip(h) {
+                *oi -= s * hi;
             }
         }
         // Q is orthogonal only to rounding; one more pass keeps ‖Uᵀχ‖ ≤ 1 honest.
         orthogonalize(out, previous, n);
         let nrm = out.iter().map(|v| v * v).sum::<f64>().sqrt();
         out.iter_mut().for_each(|v| *v /= nrm);
+    }
+
+    /// The eigenvector of the unreduced block rows b0..b1 of T for the (accurate) eigenvalue
+    /// `lambda`, by the twisted factorisation T − λI = N_r Δ N_rᵀ with the twist r where |γ_r|
+    /// is smallest: z_r = 1, z_i = −L_i z_{i+1} above, z_{i+1} = −U_i z_i below, so that
+    /// (T − λI) z = γ_r e_r. Writes the unit vector to `self.y[b0..b1]`; false (y unusable)
+    /// if the residual |γ_r|/‖z‖ is not at rounding level.
+    fn twisted(&mut self, lambda: f64, b0: usize, b1: usize, norm_t: f64) -> bool {
+        let m = b1 - b0;
+        let d = &self.d[b0..b1];
+        let e = &self.e[b0..b1];
+        let tiny = norm_t * f64::EPSILON;
+        let guard = |p: f64| if p == 0.0 { tiny } else { p };
+        let (lp, dp) = (&mut self.lp[..m], &mut self.dp[..m]);
+        dp[0] = d[0] - lambda;
+        for i in 0..m - 1 {
+            let l = e[i] / guard(dp[i]);
+            lp[i] = l;
+            dp[i + 1] = (d[i + 1] - lambda) - l * e[i];
+        }
+        let (um, dm) = (&mut self.um[..m], &mut self.dm[..m]);
+        dm[m - 1] = d[m - 1] - lambda;
+        for i in (0..m - 1).rev() {
+            let u = e[i] / guard(dm[i + 1]);
+            um[i] = u;
+            dm[i] = (d[i] - lambda) - u * e[i];
+        }
+        let mut r = 0;
+        let mut best = f64::INFINITY;
+        for i in 0..m {
+            let gamma = (dp[i] + dm[i] - (d[i] - lambda)).abs();
+            if gamma < best {
+                best = gamma;
+                r = i;
+            }
+        }
+        let y = &mut self.y[b0..b1];
+        y[r] = 1.0;
+        for i in (0..r).rev() {
+            y[i] = -lp[i] * y[i + 1];
+        }
+        for i in r..m - 1 {
+            y[i + 1] = -um[i] * y[i];
+        }
+        let nrm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !nrm.is_finite() || !(best <= TWISTED_RESIDUAL * m as f64 * tiny * nrm) {
+            return false;
+        }
+        y.iter_mut().for_each(|v| *v /= nrm);
+        true
+    }
+
+    /// Inverse iteration on the block rows b0..b1 of T for `lambda`, orthogonalised against
+    /// the vectors found so far; the unit result is left in `self.y`.
+    fn inverse_iteration(&mut self, index: usize, lambda: f64, b0: usize, b1: usize, norm_t: f64) {
+        let n = self.n;
+        self.y.iter_mut().for_each(|v| *v = 0.0);
+        let tiny = norm_t * f64::EPSILON;
+        self.factor(lambda, tiny, b0, b1);
+        // Deterministic pseudo-random starts, different per vector and per restart, so no
+        // start is (nearly) inside the span of the vectors already found.
+        let fill = |y: &mut [f64], restart: u64| {
+            for (i, v) in y[b0..b1].iter_mut().enumerate() {
+                let h = splitmix64(((index as u64) << 32) ^ (i as u64) ^ (restart << 48));
+                *v = (h >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            }
+        };
+        let mut restart = 0u64;
+        fill(&mut self.y, restart);
+        let mut iterations = 0;
+        while iterations < 3 {
+            self.lu_solve(b0, b1);
+            orthogonalize(&mut self.y, &self.ty, n);
+            orthogonalize(&mut self.y, &self.ty, n); // twice is enough (Kahan–Parlett)
+            let nrm = self.y.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if nrm == 0.0 || !nrm.is_finite() {
+                restart += 1;
+                if restart > 8 {
+                    break;
+                }
+                fill(&mut self.y, restart);
+                continue;
+            }
+            self.y.iter_mut().for_each(|v| *v /= nrm);
+            iterations += 1;
+        }
     }
 
     /// Pivoted LU of the block rows b0..b1 of T − λI (LAPACK `dgttrf`); pivots below `tiny`
