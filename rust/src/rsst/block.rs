@@ -52,6 +52,8 @@ pub(crate) struct BlockSolver {
     sigma_all: Vec<f64>,
     buf: MemBuffer,
     small: Option<SmallEigen>,
+    /// Second small solver for [`BlockSolver::decompose_two`] (allocated on first use).
+    small2: Option<SmallEigen>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
@@ -83,6 +85,7 @@ impl BlockSolver {
             sigma_all: vec![0.0; n_r.min(n_c)],
             buf: MemBuffer::new(req),
             small,
+            small2: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
             fast: None,
@@ -279,34 +282,80 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        let n_r = self.n_r;
         let Some(eig) = self.small.as_mut() else {
             return Err(Error::Numerical("small solver missing".into()));
         };
         eig.a.copy_from_slice(&self.hankel_gram);
-        if !eig.solve() {
-            return Err(Error::Numerical(
-                "tridiagonal QL did not converge on a Hankel block".into(),
-            ));
-        }
-        for (i, s) in self.sigma_all.iter_mut().enumerate() {
-            *s = eig.values[i].max(0.0).sqrt() * scale;
-        }
-        out.degenerate = self.sigma_all[0] < DEGENERATE_SIGMA;
-        let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(self.sigma_all.len());
-        out.l = l;
-        out.sigma.clear();
-        out.sigma.extend_from_slice(&self.sigma_all[..l]);
-        out.u.resize(l * n_r, 0.0);
-        if out.degenerate {
-            return Ok(()); // never read: a degenerate block scores 0
-        }
-        for i in 0..l {
-            let (done, rest) = out.u.split_at_mut(i * n_r);
-            eig.vector(i, done, &mut rest[..n_r]);
-        }
-        Ok(())
+        let ok = eig.solve();
+        small_features(eig, ok, &mut self.sigma_all, self.n_r, scale, params, out)
     }
+
+    /// Decomposes blocks `k` and `k + 1` of `x` into `a` and `b`: the same values as two
+    /// [`BlockSolver::decompose`] calls, but with the two eigenvalue problems solved together
+    /// ([`SmallEigen::solve_pair`]: their latency-bound QL runs overlap).
+    pub(crate) fn decompose_two(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        a: &mut BlockFeatures,
+        b: &mut BlockFeatures,
+    ) -> Result<()> {
+        if params.method != Method::Exact || self.small.is_none() {
+            self.decompose(x, k, scale, params, a)?;
+            return self.decompose(x, k + 1, scale, params, b);
+        }
+        let n_r = self.n_r;
+        self.update_gram(x, k, k);
+        let Some(first) = self.small.as_mut() else {
+            return Err(Error::Numerical("small solver missing".into()));
+        };
+        first.a.copy_from_slice(&self.hankel_gram);
+        self.update_gram(x, k + 1, k + 1);
+        let second = self.small2.get_or_insert_with(|| SmallEigen::new(n_r));
+        second.a.copy_from_slice(&self.hankel_gram);
+        let Some(first) = self.small.as_mut() else {
+            return Err(Error::Numerical("small solver missing".into()));
+        };
+        let (ok_a, ok_b) = SmallEigen::solve_pair(first, second);
+        small_features(first, ok_a, &mut self.sigma_all, n_r, scale, params, a)?;
+        small_features(second, ok_b, &mut self.sigma_all, n_r, scale, params, b)
+    }
+}
+
+/// The features of a block from its solved small eigenproblem (`ok`: QL converged).
+fn small_features(
+    eig: &mut SmallEigen,
+    ok: bool,
+    sigma_all: &mut [f64],
+    n_r: usize,
+    scale: f64,
+    params: &RsstParams,
+    out: &mut BlockFeatures,
+) -> Result<()> {
+    if !ok {
+        return Err(Error::Numerical(
+            "tridiagonal QL did not converge on a Hankel block".into(),
+        ));
+    }
+    for (i, s) in sigma_all.iter_mut().enumerate() {
+        *s = eig.values[i].max(0.0).sqrt() * scale;
+    }
+    out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
+    let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
+    out.l = l;
+    out.sigma.clear();
+    out.sigma.extend_from_slice(&sigma_all[..l]);
+    out.u.resize(l * n_r, 0.0);
+    if out.degenerate {
+        return Ok(()); // never read: a degenerate block scores 0
+    }
+    for i in 0..l {
+        let (done, rest) = out.u.split_at_mut(i * n_r);
+        eig.vector(i, done, &mut rest[..n_r]);
+    }
+    Ok(())
 }
 
 /// Dot product with four accumulators (a serial sum is latency-bound).

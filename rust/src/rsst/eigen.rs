@@ -84,20 +84,71 @@ impl SmallEigen {
 
     /// Eigenvalues of the symmetric matrix in `self.a` (lower triangle read), into
     /// `self.values` descending. Returns false if QL did not converge.
+    pub(crate) fn solve(&mut self) -> bool {
+        self.tridiagonalize();
+        self.eigenvalues()
+    }
+
+    /// [`SmallEigen::solve`] of two matrices of the same size at once: returns both results.
+    /// When neither tridiagonal splits (the usual case) their QL runs are interleaved
+    /// rotation by rotation, so the two latency-bound chains overlap; each matrix gets
+    /// exactly the arithmetic of a lone [`SmallEigen::solve`], so the results are identical.
+    pub(crate) fn solve_pair(a: &mut SmallEigen, b: &mut SmallEigen) -> (bool, bool) {
+        a.tridiagonalize();
+        b.tridiagonalize();
+        if a.n != b.n || a.n < 2 || !a.unreduced() || !b.unreduced() {
+            return (a.eigenvalues(), b.eigenvalues());
+        }
+        let n = a.n;
+        for s in [&mut *a, &mut *b] {
+            s.ty.clear();
+            s.owner.clear();
+            s.scratch_d.copy_from_slice(&s.d);
+            s.scratch_e.copy_from_slice(&s.e);
+        }
+        let ok = {
+            let mut lanes = [
+                Ql::new(&mut a.scratch_d, &mut a.scratch_e),
+                Ql::new(&mut b.scratch_d, &mut b.scratch_e),
+            ];
+            ql_lanes(&mut lanes);
+            [lanes[0].ok(), lanes[1].ok()]
+        };
+        for (s, ok) in [&mut *a, &mut *b].into_iter().zip(ok) {
+            if ok {
+                for i in 0..n {
+                    let v = s.scratch_d[i];
+                    s.owner.push((v, 0, n));
+                }
+                s.finish_values();
+            }
+        }
+        (ok[0], ok[1])
+    }
+
+    /// True if no off-diagonal of T is negligible (the split test of `eigenvalues`).
+    fn unreduced(&self) -> bool {
+        let n = self.n;
+        (0..n - 1).all(|i| !self.negligible(i))
+    }
+
+    fn negligible(&self, i: usize) -> bool {
+        self.e[i].abs() <= f64::EPSILON * (self.d[i].abs() + self.d[i + 1].abs())
+    }
+
+    /// Eigenvalues of the tridiagonal (d, e) into `values` and `owner`.
     ///
     /// T is first split where an off-diagonal is negligible (as LAPACK does); each unreduced
     /// block is solved alone, and its eigenvectors live on its rows only. So an already
     /// diagonal or block-diagonal matrix gets the same, axis-aligned basis as LAPACK, also for
     /// repeated eigenvalues (where the basis is otherwise arbitrary).
-    pub(crate) fn solve(&mut self) -> bool {
-        self.tridiagonalize();
+    fn eigenvalues(&mut self) -> bool {
         self.ty.clear();
         self.owner.clear();
         let n = self.n;
         let mut start = 0;
         for i in 0..n {
-            let split = i + 1 == n
-                || self.e[i].abs() <= f64::EPSILON * (self.d[i].abs() + self.d[i + 1].abs());
+            let split = i + 1 == n || self.negligible(i);
             if !split {
                 continue;
             }
@@ -116,11 +167,15 @@ impl SmallEigen {
             }
             start = end;
         }
+        self.finish_values();
+        true
+    }
+
+    fn finish_values(&mut self) {
         self.owner.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (v, o) in self.values.iter_mut().zip(&self.owner) {
             *v = o.0;
         }
-        true
     }
 
     /// Householder reduction of `a` to (d, e), reflectors stored in `a` and `tau`.
@@ -411,77 +466,250 @@ fn orthogonalize(v: &mut [f64], previous: &[f64], n: usize) {
 /// Eigenvalues of the symmetric tridiagonal (d, e[..n-1]) by implicit QL (EISPACK `tql1`,
 /// as in JAMA). Overwrites `d` with the eigenvalues (unordered) and destroys `e`.
 fn tql1(d: &mut [f64], e: &mut [f64]) -> bool {
-    let n = d.len();
-    if n <= 1 {
+    if d.len() <= 1 {
         return true;
     }
-    // Shift e so that e[i] couples d[i] and d[i+1]; e[n-1] = 0.
-    e[n - 1] = 0.0;
-    let mut f = 0.0;
-    let mut tst1 = 0.0_f64;
-    let eps = f64::EPSILON;
-    for l in 0..n {
-        tst1 = tst1.max(d[l].abs() + e[l].abs());
-        let mut m = l;
-        while m < n {
-            if e[m].abs() <= eps * tst1 {
-                break;
-            }
-            m += 1;
+    let mut lanes = [Ql::new(d, e)];
+    ql_lanes(&mut lanes);
+    lanes[0].ok()
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum QlState {
+    /// Between sweeps: the next step is control logic (deflation test, shift).
+    Idle,
+    /// Inside a QL sweep: rotations at rows i-1, i for i = m … l+1 remain.
+    Sweep,
+    Done,
+    Failed,
+}
+
+/// One implicit-QL run (EISPACK `tql1`) on its own (d, e), advanced one rotation at a time so
+/// that several independent runs can be interleaved and their latency chains overlap.
+struct Ql<'a> {
+    d: &'a mut [f64],
+    e: &'a mut [f64],
+    l: usize,
+    m: usize,
+    /// A new l starts (tst1 and m still to be found).
+    fresh: bool,
+    iter: u32,
+    f: f64,
+    tst1: f64,
+    i: usize,
+    c: f64,
+    c2: f64,
+    c3: f64,
+    s: f64,
+    s2: f64,
+    p: f64,
+    el1: f64,
+    dl1: f64,
+    state: QlState,
+}
+
+impl<'a> Ql<'a> {
+    fn new(d: &'a mut [f64], e: &'a mut [f64]) -> Self {
+        let n = d.len();
+        e[n - 1] = 0.0; // e[i] couples d[i] and d[i+1]
+        Ql {
+            d,
+            e,
+            l: 0,
+            m: 0,
+            fresh: true,
+            iter: 0,
+            f: 0.0,
+            tst1: 0.0,
+            i: 0,
+            c: 1.0,
+            c2: 1.0,
+            c3: 1.0,
+            s: 0.0,
+            s2: 0.0,
+            p: 0.0,
+            el1: 0.0,
+            dl1: 0.0,
+            state: QlState::Idle,
         }
-        if m > l {
-            let mut iter = 0;
-            loop {
-                iter += 1;
-                if iter > 60 {
-                    return false;
-                }
-                let g = d[l];
-                let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = (p * p + 1.0).sqrt();
-                if p < 0.0 {
-                    r = -r;
-                }
-                d[l] = e[l] / (p + r);
-                d[l + 1] = e[l] * (p + r);
-                let dl1 = d[l + 1];
-                let mut h = g - d[l];
-                for di in d.iter_mut().take(n).skip(l + 2) {
-                    *di -= h;
-                }
-                f += h;
-                p = d[m];
-                let mut c = 1.0;
-                let mut c2 = c;
-                let mut c3 = c;
-                let el1 = e[l + 1];
-                let mut s = 0.0;
-                let mut s2 = 0.0;
-                for i in (l..m).rev() {
-                    c3 = c2;
-                    c2 = c;
-                    s2 = s;
-                    let g = c * e[i];
-                    h = c * p;
-                    r = (p * p + e[i] * e[i]).sqrt();
-                    e[i + 1] = s * r;
-                    s = e[i] / r;
-                    c = p / r;
-                    p = c * d[i] - s * g;
-                    d[i + 1] = h + s * (c * g + s * d[i]);
-                }
-                p = -s * s2 * c3 * el1 * e[l] / dl1;
-                e[l] = s * p;
-                d[l] = c * p;
-                if e[l].abs() <= eps * tst1 {
-                    break;
-                }
-            }
-        }
-        d[l] += f;
-        e[l] = 0.0;
     }
-    true
+
+    fn ok(&self) -> bool {
+        self.state == QlState::Done
+    }
+
+    /// Rotations left in the current sweep.
+    fn remaining(&self) -> usize {
+        self.i - self.l
+    }
+
+    /// Control logic up to the start of the next sweep (or the end).
+    fn advance(&mut self) {
+        let n = self.d.len();
+        let eps = f64::EPSILON;
+        while self.state == QlState::Idle {
+            let l = self.l;
+            if l == n {
+                self.state = QlState::Done;
+                return;
+            }
+            if self.fresh {
+                self.tst1 = self.tst1.max(self.d[l].abs() + self.e[l].abs());
+                let mut m = l;
+                while m < n {
+                    if self.e[m].abs() <= eps * self.tst1 {
+                        break;
+                    }
+                    m += 1;
+                }
+                self.m = m;
+                self.iter = 0;
+                self.fresh = false;
+            }
+            let m = self.m;
+            if m == l {
+                self.next_l();
+                continue;
+            }
+            self.iter += 1;
+            if self.iter > 60 {
+                self.state = QlState::Failed;
+                return;
+            }
+            let (d, e) = (&mut *self.d, &mut *self.e);
+            let g = d[l];
+            let mut p = (d[l + 1] - g) / (2.0 * e[l]);
+            let mut r = (p * p + 1.0).sqrt();
+            if p < 0.0 {
+                r = -r;
+            }
+            d[l] = e[l] / (p + r);
+            d[l + 1] = e[l] * (p + r);
+            self.dl1 = d[l + 1];
+            let h = g - d[l];
+            for di in d[l + 2..n].iter_mut() {
+                *di -= h;
+            }
+            self.f += h;
+            p = d[m];
+            self.p = p;
+            self.c = 1.0;
+            self.c2 = 1.0;
+            self.c3 = 1.0;
+            self.el1 = e[l + 1];
+            self.s = 0.0;
+            self.s2 = 0.0;
+            self.i = m;
+            self.state = QlState::Sweep;
+        }
+    }
+
+    /// Deflates d[l] and moves to the next l.
+    fn next_l(&mut self) {
+        let l = self.l;
+        self.d[l] += self.f;
+        self.e[l] = 0.0;
+        self.l += 1;
+        self.fresh = true;
+    }
+
+    /// The end of a sweep: the new e[l], d[l] and the convergence test.
+    fn finish_sweep(&mut self) {
+        let l = self.l;
+        let p = -self.s * self.s2 * self.c3 * self.el1 * self.e[l] / self.dl1;
+        self.e[l] = self.s * p;
+        self.d[l] = self.c * p;
+        self.state = QlState::Idle;
+        if self.e[l].abs() <= f64::EPSILON * self.tst1 {
+            self.next_l();
+        }
+    }
+}
+
+/// Runs K QL runs to completion, interleaving the rotations of those inside a sweep.
+fn ql_lanes<const K: usize>(lanes: &mut [Ql<'_>; K]) {
+    loop {
+        let mut active = 0;
+        let mut k = usize::MAX;
+        for lane in lanes.iter_mut() {
+            lane.advance();
+            if lane.state == QlState::Sweep {
+                active += 1;
+                k = k.min(lane.remaining());
+            }
+        }
+        if active == 0 {
+            return;
+        }
+        if active == K {
+            sweep_lanes(lanes, k);
+        } else {
+            for lane in lanes.iter_mut().filter(|l| l.state == QlState::Sweep) {
+                sweep_lanes(std::array::from_mut(lane), k);
+            }
+        }
+        for lane in lanes.iter_mut() {
+            if lane.state == QlState::Sweep && lane.i == lane.l {
+                lane.finish_sweep();
+            }
+        }
+    }
+}
+
+/// The rotation state of one lane, copied out of [`Ql`] so that it lives in registers.
+#[derive(Clone, Copy)]
+struct Rot {
+    i: usize,
+    c: f64,
+    c2: f64,
+    c3: f64,
+    s: f64,
+    s2: f64,
+    p: f64,
+}
+
+/// `k` rotations of every lane, lane after lane within each step (the chains overlap).
+#[inline(always)]
+fn sweep_lanes<const K: usize>(lanes: &mut [Ql<'_>; K], k: usize) {
+    let mut st: [Rot; K] = std::array::from_fn(|j| {
+        let q = &lanes[j];
+        Rot {
+            i: q.i,
+            c: q.c,
+            c2: q.c2,
+            c3: q.c3,
+            s: q.s,
+            s2: q.s2,
+            p: q.p,
+        }
+    });
+    for _ in 0..k {
+        for (r, q) in st.iter_mut().zip(lanes.iter_mut()) {
+            let i = r.i - 1;
+            r.c3 = r.c2;
+            r.c2 = r.c;
+            r.s2 = r.s;
+            let (ei, di) = (q.e[i], q.d[i]);
+            let g = r.c * ei;
+            let h = r.c * r.p;
+            let rr = (r.p * r.p + ei * ei).sqrt();
+            q.e[i + 1] = r.s * rr;
+            r.s = ei / rr;
+            r.c = r.p / rr;
+            r.p = r.c * di - r.s * g;
+            q.d[i + 1] = h + r.s * (r.c * g + r.s * di);
+            r.i = i;
+        }
+    }
+    for (r, q) in st.iter().zip(lanes.iter_mut()) {
+        q.i = r.i;
+        q.c = r.c;
+        q.c2 = r.c2;
+        q.c3 = r.c3;
+        q.s = r.s;
+        q.s2 = r.s2;
+        q.p = r.p;
+    }
 }
 
 #[cfg(test)]
