@@ -26,6 +26,9 @@ const FAST_MAX_STEPS: usize = 2;
 /// Fast mode stops refining when the leading Ritz values move less than this (relative to λ₀).
 const FAST_TOL: f64 = 1e-6;
 
+/// Blocks decomposed together by [`BlockSolver::decompose_batch`].
+pub(crate) const BATCH: usize = 4;
+
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
 
@@ -52,8 +55,8 @@ pub(crate) struct BlockSolver {
     sigma_all: Vec<f64>,
     buf: MemBuffer,
     small: Option<SmallEigen>,
-    /// Second small solver for [`BlockSolver::decompose_two`] (allocated on first use).
-    small2: Option<SmallEigen>,
+    /// Solvers for [`BlockSolver::decompose_batch`] (allocated on first use).
+    batch: Option<Box<[SmallEigen; BATCH]>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
@@ -85,7 +88,7 @@ impl BlockSolver {
             sigma_all: vec![0.0; n_r.min(n_c)],
             buf: MemBuffer::new(req),
             small,
-            small2: None,
+            batch: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
             fast: None,
@@ -246,34 +249,17 @@ impl BlockSolver {
         Ok(())
     }
 
-    /// Brings `self.hankel_gram` to block `k` of `x`: when k follows the previous block,
-    /// the Hankel structure gives G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new
-    /// (n_r dots instead of n_r²/2); the entries are the same dot products either way.
+    /// Brings `self.hankel_gram` to block `k` of `x` (see [`update_gram`]).
     fn update_gram(&mut self, x: &[f64], k: usize, id: usize) {
-        let (n, n_c) = (self.n_r, self.n_c);
-        let g = &mut self.hankel_gram;
-        if self.last_k.is_some_and(|last| last + 1 == id) {
-            for i in 0..n - 1 {
-                for j in 0..n - 1 {
-                    g[i * n + j] = g[(i + 1) * n + j + 1];
-                }
-            }
-            let last = &x[k + n - 1..k + n - 1 + n_c];
-            for j in 0..n {
-                let v = dot(last, &x[k + j..k + j + n_c]);
-                g[(n - 1) * n + j] = v;
-                g[j * n + n - 1] = v;
-            }
-        } else {
-            for i in 0..n {
-                for j in 0..=i {
-                    let v = dot(&x[k + i..k + i + n_c], &x[k + j..k + j + n_c]);
-                    g[i * n + j] = v;
-                    g[j * n + i] = v;
-                }
-            }
-        }
-        self.last_k = Some(id);
+        update_gram(
+            &mut self.hankel_gram,
+            &mut self.last_k,
+            self.n_r,
+            self.n_c,
+            x,
+            k,
+            id,
+        );
     }
 
     fn decompose_small(
@@ -290,38 +276,82 @@ impl BlockSolver {
         small_features(eig, ok, &mut self.sigma_all, self.n_r, scale, params, out)
     }
 
-    /// Decomposes blocks `k` and `k + 1` of `x` into `a` and `b`: the same values as two
-    /// [`BlockSolver::decompose`] calls, but with the two eigenvalue problems solved together
-    /// ([`SmallEigen::solve_pair`]: their latency-bound QL runs overlap).
-    pub(crate) fn decompose_two(
+    /// Decomposes blocks `k … k+BATCH-1` of `x` into `outs`: the same values as BATCH
+    /// [`BlockSolver::decompose`] calls, but with the eigenvalue problems solved together
+    /// ([`SmallEigen::solve_many`]: their latency-bound QL runs overlap).
+    pub(crate) fn decompose_batch(
         &mut self,
         x: &[f64],
         k: usize,
         scale: f64,
         params: &RsstParams,
-        a: &mut BlockFeatures,
-        b: &mut BlockFeatures,
+        outs: &mut [BlockFeatures; BATCH],
     ) -> Result<()> {
         if params.method != Method::Exact || self.small.is_none() {
-            self.decompose(x, k, scale, params, a)?;
-            return self.decompose(x, k + 1, scale, params, b);
+            for (j, out) in outs.iter_mut().enumerate() {
+                self.decompose(x, k + j, scale, params, out)?;
+            }
+            return Ok(());
         }
         let n_r = self.n_r;
-        self.update_gram(x, k, k);
-        let Some(first) = self.small.as_mut() else {
-            return Err(Error::Numerical("small solver missing".into()));
-        };
-        first.a.copy_from_slice(&self.hankel_gram);
-        self.update_gram(x, k + 1, k + 1);
-        let second = self.small2.get_or_insert_with(|| SmallEigen::new(n_r));
-        second.a.copy_from_slice(&self.hankel_gram);
-        let Some(first) = self.small.as_mut() else {
-            return Err(Error::Numerical("small solver missing".into()));
-        };
-        let (ok_a, ok_b) = SmallEigen::solve_pair(first, second);
-        small_features(first, ok_a, &mut self.sigma_all, n_r, scale, params, a)?;
-        small_features(second, ok_b, &mut self.sigma_all, n_r, scale, params, b)
+        let batch = self
+            .batch
+            .get_or_insert_with(|| Box::new(std::array::from_fn(|_| SmallEigen::new(n_r))));
+        for (j, eig) in batch.iter_mut().enumerate() {
+            update_gram(
+                &mut self.hankel_gram,
+                &mut self.last_k,
+                n_r,
+                self.n_c,
+                x,
+                k + j,
+                k + j,
+            );
+            eig.a.copy_from_slice(&self.hankel_gram);
+        }
+        let ok = SmallEigen::solve_many(batch);
+        for ((eig, out), ok) in batch.iter_mut().zip(outs.iter_mut()).zip(ok) {
+            small_features(eig, ok, &mut self.sigma_all, n_r, scale, params, out)?;
+        }
+        Ok(())
     }
+}
+
+/// Brings the Gram matrix `g` (n × n, row-major) to block `k` of `x`, whose position in its
+/// series is `id`: when `id` follows the previous block (`last`), the Hankel structure gives
+/// G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new (n dots instead of n²/2); the
+/// entries are the same dot products either way.
+fn update_gram(
+    g: &mut [f64],
+    last: &mut Option<usize>,
+    n: usize,
+    n_c: usize,
+    x: &[f64],
+    k: usize,
+    id: usize,
+) {
+    if last.is_some_and(|l| l + 1 == id) {
+        for i in 0..n - 1 {
+            for j in 0..n - 1 {
+                g[i * n + j] = g[(i + 1) * n + j + 1];
+            }
+        }
+        let row = &x[k + n - 1..k + n - 1 + n_c];
+        for j in 0..n {
+            let v = dot(row, &x[k + j..k + j + n_c]);
+            g[(n - 1) * n + j] = v;
+            g[j * n + n - 1] = v;
+        }
+    } else {
+        for i in 0..n {
+            for j in 0..=i {
+                let v = dot(&x[k + i..k + i + n_c], &x[k + j..k + j + n_c]);
+                g[i * n + j] = v;
+                g[j * n + i] = v;
+            }
+        }
+    }
+    *last = Some(id);
 }
 
 /// The features of a block from its solved small eigenproblem (`ok`: QL converged).

@@ -89,32 +89,34 @@ impl SmallEigen {
         self.eigenvalues()
     }
 
-    /// [`SmallEigen::solve`] of two matrices of the same size at once: returns both results.
-    /// When neither tridiagonal splits (the usual case) their QL runs are interleaved
-    /// rotation by rotation, so the two latency-bound chains overlap; each matrix gets
-    /// exactly the arithmetic of a lone [`SmallEigen::solve`], so the results are identical.
-    pub(crate) fn solve_pair(a: &mut SmallEigen, b: &mut SmallEigen) -> (bool, bool) {
-        a.tridiagonalize();
-        b.tridiagonalize();
-        if a.n != b.n || a.n < 2 || !a.unreduced() || !b.unreduced() {
-            return (a.eigenvalues(), b.eigenvalues());
+    /// [`SmallEigen::solve`] of K matrices of the same size at once: returns each result.
+    /// When no tridiagonal splits (the usual case) their QL runs are interleaved rotation by
+    /// rotation, so the K latency-bound chains overlap; each matrix gets exactly the
+    /// arithmetic of a lone [`SmallEigen::solve`], so the results are identical.
+    pub(crate) fn solve_many<const K: usize>(eigs: &mut [SmallEigen; K]) -> [bool; K] {
+        for s in eigs.iter_mut() {
+            s.tridiagonalize();
         }
-        let n = a.n;
-        for s in [&mut *a, &mut *b] {
+        let n = eigs[0].n;
+        if n < 2 || eigs.iter().any(|s| s.n != n || !s.unreduced()) {
+            return std::array::from_fn(|j| eigs[j].eigenvalues());
+        }
+        for s in eigs.iter_mut() {
             s.ty.clear();
             s.owner.clear();
             s.scratch_d.copy_from_slice(&s.d);
             s.scratch_e.copy_from_slice(&s.e);
         }
-        let ok = {
-            let mut lanes = [
-                Ql::new(&mut a.scratch_d, &mut a.scratch_e),
-                Ql::new(&mut b.scratch_d, &mut b.scratch_e),
-            ];
+        let ok: [bool; K] = {
+            let mut it = eigs.iter_mut();
+            let mut lanes: [Ql<'_>; K] = std::array::from_fn(|_| {
+                let s = it.next().expect("K solvers");
+                Ql::new(&mut s.scratch_d, &mut s.scratch_e)
+            });
             ql_lanes(&mut lanes);
-            [lanes[0].ok(), lanes[1].ok()]
+            std::array::from_fn(|j| lanes[j].ok())
         };
-        for (s, ok) in [&mut *a, &mut *b].into_iter().zip(ok) {
+        for (s, &ok) in eigs.iter_mut().zip(&ok) {
             if ok {
                 for i in 0..n {
                     let v = s.scratch_d[i];
@@ -123,7 +125,7 @@ impl SmallEigen {
                 s.finish_values();
             }
         }
-        (ok[0], ok[1])
+        ok
     }
 
     /// True if no off-diagonal of T is negligible (the split test of `eigenvalues`).

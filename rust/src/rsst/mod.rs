@@ -68,9 +68,9 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     let span = p.block_span();
     // Past block of t is t - span, future block t + g: `dist` blocks apart.
     let dist = (span as isize + p.g) as usize;
-    // One slot more than a (past, future) pair spans: blocks are decomposed two at a time,
-    // one ahead of need.
-    let ring_len = dist + 2;
+    // BATCH - 1 slots more than a (past, future) pair spans: blocks are decomposed BATCH at a
+    // time, up to BATCH - 1 ahead of need.
+    let ring_len = dist + block::BATCH;
     let mut solver = BlockSolver::new(p.n_r, p.n_c);
     // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
     // subnormals) without breaking the shift structure that block.rs exploits. A power of two:
@@ -110,10 +110,14 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         let kf = (t as isize + p.g) as usize;
         while decomposed_upto <= kf.min(k_last) {
             let k = decomposed_upto;
-            if k < k_last {
-                let (a, b) = two_slots(&mut ring, k % ring_len, (k + 1) % ring_len);
-                solver.decompose_two(x, k, scale, p, a, b)?;
-                decomposed_upto += 2;
+            if k + block::BATCH - 1 <= k_last {
+                let mut batch: [BlockFeatures; block::BATCH] =
+                    std::array::from_fn(|j| std::mem::take(&mut ring[(k + j) % ring_len]));
+                solver.decompose_batch(x, k, scale, p, &mut batch)?;
+                for (j, f) in batch.into_iter().enumerate() {
+                    ring[(k + j) % ring_len] = f;
+                }
+                decomposed_upto += block::BATCH;
             } else {
                 solver.decompose(x, k, scale, p, &mut ring[k % ring_len])?;
                 decomposed_upto += 1;
@@ -123,17 +127,6 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         out[t] = score_pair(&ring[kp % ring_len], &ring[kf % ring_len], p);
     }
     Ok(out)
-}
-
-/// Mutable references to two different slots of the ring.
-fn two_slots<T>(ring: &mut [T], i: usize, j: usize) -> (&mut T, &mut T) {
-    if i < j {
-        let (lo, hi) = ring.split_at_mut(j);
-        (&mut lo[i], &mut hi[0])
-    } else {
-        let (lo, hi) = ring.split_at_mut(i);
-        (&mut hi[0], &mut lo[j])
-    }
 }
 
 /// Largest ring of decomposed blocks (bytes of vectors) before the scan switches to two solvers.
