@@ -346,7 +346,9 @@ impl SmallEigen {
             y[i + 1] = -um[i] * y[i];
         }
         let nrm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !nrm.is_finite() || !(best <= TWISTED_RESIDUAL * m as f64 * tiny * nrm) {
+        // Written so that a NaN residual also fails.
+        let residual_ok = best <= TWISTED_RESIDUAL * m as f64 * tiny * nrm;
+        if !nrm.is_finite() || !residual_ok {
             return false;
         }
         y.iter_mut().for_each(|v| *v /= nrm);
