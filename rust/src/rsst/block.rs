@@ -26,6 +26,9 @@ const FAST_MAX_STEPS: usize = 2;
 /// Fast mode stops refining when the leading Ritz values move less than this (relative to λ₀).
 const FAST_TOL: f64 = 1e-6;
 
+/// Blocks decomposed together by [`BlockSolver::decompose_batch`].
+pub(crate) const BATCH: usize = 4;
+
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
 
@@ -52,6 +55,8 @@ pub(crate) struct BlockSolver {
     sigma_all: Vec<f64>,
     buf: MemBuffer,
     small: Option<SmallEigen>,
+    /// Solvers for [`BlockSolver::decompose_batch`] (allocated on first use).
+    batch: Option<Box<[SmallEigen; BATCH]>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
@@ -83,6 +88,7 @@ impl BlockSolver {
             sigma_all: vec![0.0; n_r.min(n_c)],
             buf: MemBuffer::new(req),
             small,
+            batch: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
             fast: None,
@@ -243,34 +249,17 @@ impl BlockSolver {
         Ok(())
     }
 
-    /// Brings `self.hankel_gram` to block `k` of `x`: when k follows the previous block,
-    /// the Hankel structure gives G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new
-    /// (n_r dots instead of n_r²/2); the entries are the same dot products either way.
+    /// Brings `self.hankel_gram` to block `k` of `x` (see [`update_gram`]).
     fn update_gram(&mut self, x: &[f64], k: usize, id: usize) {
-        let (n, n_c) = (self.n_r, self.n_c);
-        let g = &mut self.hankel_gram;
-        if self.last_k.is_some_and(|last| last + 1 == id) {
-            for i in 0..n - 1 {
-                for j in 0..n - 1 {
-                    g[i * n + j] = g[(i + 1) * n + j + 1];
-                }
-            }
-            let last = &x[k + n - 1..k + n - 1 + n_c];
-            for j in 0..n {
-                let v = dot(last, &x[k + j..k + j + n_c]);
-                g[(n - 1) * n + j] = v;
-                g[j * n + n - 1] = v;
-            }
-        } else {
-            for i in 0..n {
-                for j in 0..=i {
-                    let v = dot(&x[k + i..k + i + n_c], &x[k + j..k + j + n_c]);
-                    g[i * n + j] = v;
-                    g[j * n + i] = v;
-                }
-            }
-        }
-        self.last_k = Some(id);
+        update_gram(
+            &mut self.hankel_gram,
+            &mut self.last_k,
+            self.n_r,
+            self.n_c,
+            x,
+            k,
+            id,
+        );
     }
 
     fn decompose_small(
@@ -279,37 +268,128 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        let n_r = self.n_r;
         let Some(eig) = self.small.as_mut() else {
             return Err(Error::Numerical("small solver missing".into()));
         };
         eig.a.copy_from_slice(&self.hankel_gram);
-        if !eig.solve() {
-            return Err(Error::Numerical(
-                "tridiagonal QL did not converge on a Hankel block".into(),
-            ));
+        let ok = eig.solve();
+        small_features(eig, ok, &mut self.sigma_all, self.n_r, scale, params, out)
+    }
+
+    /// Decomposes blocks `k … k+BATCH-1` of `x` into `outs`: the same values as BATCH
+    /// [`BlockSolver::decompose`] calls, but with the eigenvalue problems solved together
+    /// ([`SmallEigen::solve_many`]: their latency-bound QL runs overlap).
+    pub(crate) fn decompose_batch(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures; BATCH],
+    ) -> Result<()> {
+        if params.method != Method::Exact || self.small.is_none() {
+            for (j, out) in outs.iter_mut().enumerate() {
+                self.decompose(x, k + j, scale, params, out)?;
+            }
+            return Ok(());
         }
-        for (i, s) in self.sigma_all.iter_mut().enumerate() {
-            *s = eig.values[i].max(0.0).sqrt() * scale;
+        let n_r = self.n_r;
+        let batch = self
+            .batch
+            .get_or_insert_with(|| Box::new(std::array::from_fn(|_| SmallEigen::new(n_r))));
+        for (j, eig) in batch.iter_mut().enumerate() {
+            update_gram(
+                &mut self.hankel_gram,
+                &mut self.last_k,
+                n_r,
+                self.n_c,
+                x,
+                k + j,
+                k + j,
+            );
+            eig.a.copy_from_slice(&self.hankel_gram);
         }
-        out.degenerate = self.sigma_all[0] < DEGENERATE_SIGMA;
-        let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(self.sigma_all.len());
-        out.l = l;
-        out.sigma.clear();
-        out.sigma.extend_from_slice(&self.sigma_all[..l]);
-        out.u.resize(l * n_r, 0.0);
-        if out.degenerate {
-            return Ok(()); // never read: a degenerate block scores 0
-        }
-        for i in 0..l {
-            let (done, rest) = out.u.split_at_mut(i * n_r);
-            eig.vector(i, done, &mut rest[..n_r]);
+        let ok = SmallEigen::solve_many(batch);
+        for ((eig, out), ok) in batch.iter_mut().zip(outs.iter_mut()).zip(ok) {
+            small_features(eig, ok, &mut self.sigma_all, n_r, scale, params, out)?;
         }
         Ok(())
     }
 }
 
+/// Brings the Gram matrix `g` (n × n, row-major) to block `k` of `x`, whose position in its
+/// series is `id`: when `id` follows the previous block (`last`), the Hankel structure gives
+/// G_k[i][j] = G_{k-1}[i+1][j+1], so only the last row is new (n dots instead of n²/2); the
+/// entries are the same dot products either way.
+fn update_gram(
+    g: &mut [f64],
+    last: &mut Option<usize>,
+    n: usize,
+    n_c: usize,
+    x: &[f64],
+    k: usize,
+    id: usize,
+) {
+    if last.is_some_and(|l| l + 1 == id) {
+        for i in 0..n - 1 {
+            for j in 0..n - 1 {
+                g[i * n + j] = g[(i + 1) * n + j + 1];
+            }
+        }
+        let row = &x[k + n - 1..k + n - 1 + n_c];
+        for j in 0..n {
+            let v = dot(row, &x[k + j..k + j + n_c]);
+            g[(n - 1) * n + j] = v;
+            g[j * n + n - 1] = v;
+        }
+    } else {
+        for i in 0..n {
+            for j in 0..=i {
+                let v = dot(&x[k + i..k + i + n_c], &x[k + j..k + j + n_c]);
+                g[i * n + j] = v;
+                g[j * n + i] = v;
+            }
+        }
+    }
+    *last = Some(id);
+}
+
+/// The features of a block from its solved small eigenproblem (`ok`: QL converged).
+fn small_features(
+    eig: &mut SmallEigen,
+    ok: bool,
+    sigma_all: &mut [f64],
+    n_r: usize,
+    scale: f64,
+    params: &RsstParams,
+    out: &mut BlockFeatures,
+) -> Result<()> {
+    if !ok {
+        return Err(Error::Numerical(
+            "tridiagonal QL did not converge on a Hankel block".into(),
+        ));
+    }
+    for (i, s) in sigma_all.iter_mut().enumerate() {
+        *s = eig.values[i].max(0.0).sqrt() * scale;
+    }
+    out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
+    let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
+    out.l = l;
+    out.sigma.clear();
+    out.sigma.extend_from_slice(&sigma_all[..l]);
+    out.u.resize(l * n_r, 0.0);
+    if out.degenerate {
+        return Ok(()); // never read: a degenerate block scores 0
+    }
+    for i in 0..l {
+        let (done, rest) = out.u.split_at_mut(i * n_r);
+        eig.vector(i, done, &mut rest[..n_r]);
+    }
+    Ok(())
+}
+
 /// Dot product with four accumulators (a serial sum is latency-bound).
+#[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);

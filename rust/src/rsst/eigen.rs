@@ -12,6 +12,13 @@
 //!
 //! Cost ≈ (4/3)n³ + O(n²)·(iterations + k) flop, against ≈ 9n³ for a full decomposition.
 
+/// An eigenvalue counts as isolated (its vector comes from the twisted factorisation) when every
+/// other eigenvalue of its block of T is farther than this times ‖T‖: the vector's error angle
+/// is then ≲ ε/1e-4 ≈ 2e-12.
+const ISOLATED_GAP: f64 = 1e-4;
+/// A twisted vector is accepted when |γ_r| ≤ this · m · ε‖T‖ · ‖z‖ (a backward-stable residual).
+const TWISTED_RESIDUAL: f64 = 64.0;
+
 /// Reusable workspace for n × n symmetric problems.
 pub(crate) struct SmallEigen {
     n: usize,
@@ -37,6 +44,13 @@ pub(crate) struct SmallEigen {
     owner: Vec<(f64, usize, usize)>,
     scratch_d: Vec<f64>,
     scratch_e: Vec<f64>,
+    /// Householder vectors, contiguous: reflector k is `hv[k*n + k+1 .. k*n + n]` (leading 1).
+    hv: Vec<f64>,
+    /// Twisted-factorisation scratch: forward and backward multipliers and pivots.
+    lp: Vec<f64>,
+    dp: Vec<f64>,
+    um: Vec<f64>,
+    dm: Vec<f64>,
 }
 
 impl SmallEigen {
@@ -60,25 +74,83 @@ impl SmallEigen {
             owner: Vec::with_capacity(n),
             scratch_d: vec![0.0; n],
             scratch_e: vec![0.0; n],
+            hv: vec![0.0; n * n],
+            lp: vec![0.0; n],
+            dp: vec![0.0; n],
+            um: vec![0.0; n],
+            dm: vec![0.0; n],
         }
     }
 
     /// Eigenvalues of the symmetric matrix in `self.a` (lower triangle read), into
     /// `self.values` descending. Returns false if QL did not converge.
+    pub(crate) fn solve(&mut self) -> bool {
+        self.tridiagonalize();
+        self.eigenvalues()
+    }
+
+    /// [`SmallEigen::solve`] of K matrices of the same size at once: returns each result.
+    /// When no tridiagonal splits (the usual case) their QL runs are interleaved rotation by
+    /// rotation, so the K latency-bound chains overlap; each matrix gets exactly the
+    /// arithmetic of a lone [`SmallEigen::solve`], so the results are identical.
+    pub(crate) fn solve_many<const K: usize>(eigs: &mut [SmallEigen; K]) -> [bool; K] {
+        for s in eigs.iter_mut() {
+            s.tridiagonalize();
+        }
+        let n = eigs[0].n;
+        if n < 2 || eigs.iter().any(|s| s.n != n || !s.unreduced()) {
+            return std::array::from_fn(|j| eigs[j].eigenvalues());
+        }
+        for s in eigs.iter_mut() {
+            s.ty.clear();
+            s.owner.clear();
+            s.scratch_d.copy_from_slice(&s.d);
+            s.scratch_e.copy_from_slice(&s.e);
+        }
+        let ok: [bool; K] = {
+            let mut it = eigs.iter_mut();
+            let mut lanes: [Ql<'_>; K] = std::array::from_fn(|_| {
+                let s = it.next().expect("K solvers");
+                Ql::new(&mut s.scratch_d, &mut s.scratch_e)
+            });
+            ql_lanes(&mut lanes);
+            std::array::from_fn(|j| lanes[j].ok())
+        };
+        for (s, &ok) in eigs.iter_mut().zip(&ok) {
+            if ok {
+                for i in 0..n {
+                    let v = s.scratch_d[i];
+                    s.owner.push((v, 0, n));
+                }
+                s.finish_values();
+            }
+        }
+        ok
+    }
+
+    /// True if no off-diagonal of T is negligible (the split test of `eigenvalues`).
+    fn unreduced(&self) -> bool {
+        let n = self.n;
+        (0..n - 1).all(|i| !self.negligible(i))
+    }
+
+    fn negligible(&self, i: usize) -> bool {
+        self.e[i].abs() <= f64::EPSILON * (self.d[i].abs() + self.d[i + 1].abs())
+    }
+
+    /// Eigenvalues of the tridiagonal (d, e) into `values` and `owner`.
     ///
     /// T is first split where an off-diagonal is negligible (as LAPACK does); each unreduced
     /// block is solved alone, and its eigenvectors live on its rows only. So an already
     /// diagonal or block-diagonal matrix gets the same, axis-aligned basis as LAPACK, also for
     /// repeated eigenvalues (where the basis is otherwise arbitrary).
-    pub(crate) fn solve(&mut self) -> bool {
-        self.tridiagonalize();
+    fn eigenvalues(&mut self) -> bool {
         self.ty.clear();
         self.owner.clear();
         let n = self.n;
         let mut start = 0;
         for i in 0..n {
-            let split = i + 1 == n
-                || self.e[i].abs() <= f64::EPSILON * (self.d[i].abs() + self.d[i + 1].abs());
+            let split = i + 1 == n || self.negligible(i);
             if !split {
                 continue;
             }
@@ -97,11 +169,15 @@ impl SmallEigen {
             }
             start = end;
         }
+        self.finish_values();
+        true
+    }
+
+    fn finish_values(&mut self) {
         self.owner.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (v, o) in self.values.iter_mut().zip(&self.owner) {
             *v = o.0;
         }
-        true
     }
 
     /// Householder reduction of `a` to (d, e), reflectors stored in `a` and `tau`.
@@ -141,6 +217,7 @@ impl SmallEigen {
                 a[(k + 1 + i) * n + k] = x;
                 v[i] = x;
             }
+            self.hv[k * n + k + 1..k * n + n].copy_from_slice(&v[..m]);
             self.tau[k] = tau;
             self.e[k] = beta;
             // w = tau·A22·v, A22 = a[k+1.., k+1..].
@@ -178,6 +255,11 @@ impl SmallEigen {
     /// The unit eigenvector of the `index`-th largest eigenvalue into `out` (len n). Call
     /// for index 0, 1, … in order after [`SmallEigen::solve`]; each vector is made orthogonal
     /// to the earlier ones, which `previous` holds (n per vector, original coordinates).
+    ///
+    /// An eigenvalue well separated from the others of its block of T gets its vector in one
+    /// shot from a twisted factorisation (Dhillon–Parlett; O(m), no iteration); a clustered
+    /// one, or one whose twisted vector fails its residual check, goes through inverse
+    /// iteration with orthogonalisation against the vectors already found (LAPACK `dstein`).
     pub(crate) fn vector(&mut self, index: usize, previous: &[f64], out: &mut [f64]) {
         let n = self.n;
         let (lambda, b0, b1) = self.owner[index];
@@ -190,58 +272,123 @@ impl SmallEigen {
                 .map(|i| self.d[i].abs() + 2.0 * self.e[i].abs())
                 .fold(0.0_f64, f64::max)
                 .max(f64::MIN_POSITIVE);
-            let tiny = norm_t * f64::EPSILON;
-            self.factor(lambda, tiny, b0, b1);
-            // Deterministic pseudo-random starts, different per vector and per restart, so no
-            // start is (nearly) inside the span of the vectors already found.
-            let fill = |y: &mut [f64], restart: u64| {
-                for (i, v) in y[b0..b1].iter_mut().enumerate() {
-                    let h = splitmix64(((index as u64) << 32) ^ (i as u64) ^ (restart << 48));
-                    *v = (h >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-                }
-            };
-            let mut restart = 0u64;
-            fill(&mut self.y, restart);
-            let mut iterations = 0;
-            while iterations < 3 {
-                self.lu_solve(b0, b1);
-                orthogonalize(&mut self.y, &self.ty, n);
-                orthogonalize(&mut self.y, &self.ty, n); // twice is enough (Kahan–Parlett)
-                let nrm = self.y.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if nrm == 0.0 || !nrm.is_finite() {
-                    restart += 1;
-                    if restart > 8 {
-                        break;
-                    }
-                    fill(&mut self.y, restart);
-                    continue;
-                }
-                self.y.iter_mut().for_each(|v| *v /= nrm);
-                iterations += 1;
+            let isolated = self
+                .owner
+                .iter()
+                .enumerate()
+                .filter(|&(j, o)| j != index && o.1 == b0)
+                .all(|(_, o)| (o.0 - lambda).abs() > ISOLATED_GAP * norm_t);
+            if !(isolated && self.twisted(lambda, b0, b1, norm_t)) {
+                self.inverse_iteration(index, lambda, b0, b1, norm_t);
             }
         }
         self.ty.extend_from_slice(&self.y);
-        // z = Q y = H_0 (H_1 (… H_{n-3} y)).
+        // z = Q y = H_0 (H_1 (… H_{n-3} y)), reflectors stored contiguously.
         out.copy_from_slice(&self.y);
         for k in (0..n.saturating_sub(2)).rev() {
             let tau = self.tau[k];
             if tau == 0.0 {
                 continue;
             }
-            let mut s = out[k + 1];
-            for i in k + 2..n {
-                s += self.a[i * n + k] * out[i];
-            }
-            s *= tau;
-            out[k + 1] -= s;
-            for i in k + 2..n {
-                out[i] -= s * self.a[i * n + k];
+            let h = &self.hv[k * n + k + 1..k * n + n];
+            let o = &mut out[k + 1..n];
+            let s = tau * super::block::dot(h, o);
+            for (oi, hi) in o.iter_mut().zip(h) {
+                *oi -= s * hi;
             }
         }
         // Q is orthogonal only to rounding; one more pass keeps ‖Uᵀχ‖ ≤ 1 honest.
         orthogonalize(out, previous, n);
         let nrm = out.iter().map(|v| v * v).sum::<f64>().sqrt();
         out.iter_mut().for_each(|v| *v /= nrm);
+    }
+
+    /// The eigenvector of the unreduced block rows b0..b1 of T for the (accurate) eigenvalue
+    /// `lambda`, by the twisted factorisation T − λI = N_r Δ N_rᵀ with the twist r where |γ_r|
+    /// is smallest: z_r = 1, z_i = −L_i z_{i+1} above, z_{i+1} = −U_i z_i below, so that
+    /// (T − λI) z = γ_r e_r. Writes the unit vector to `self.y[b0..b1]`; false (y unusable)
+    /// if the residual |γ_r|/‖z‖ is not at rounding level.
+    fn twisted(&mut self, lambda: f64, b0: usize, b1: usize, norm_t: f64) -> bool {
+        let m = b1 - b0;
+        let d = &self.d[b0..b1];
+        let e = &self.e[b0..b1];
+        let tiny = norm_t * f64::EPSILON;
+        let guard = |p: f64| if p == 0.0 { tiny } else { p };
+        let (lp, dp) = (&mut self.lp[..m], &mut self.dp[..m]);
+        dp[0] = d[0] - lambda;
+        for i in 0..m - 1 {
+            let l = e[i] / guard(dp[i]);
+            lp[i] = l;
+            dp[i + 1] = (d[i + 1] - lambda) - l * e[i];
+        }
+        let (um, dm) = (&mut self.um[..m], &mut self.dm[..m]);
+        dm[m - 1] = d[m - 1] - lambda;
+        for i in (0..m - 1).rev() {
+            let u = e[i] / guard(dm[i + 1]);
+            um[i] = u;
+            dm[i] = (d[i] - lambda) - u * e[i];
+        }
+        let mut r = 0;
+        let mut best = f64::INFINITY;
+        for i in 0..m {
+            let gamma = (dp[i] + dm[i] - (d[i] - lambda)).abs();
+            if gamma < best {
+                best = gamma;
+                r = i;
+            }
+        }
+        let y = &mut self.y[b0..b1];
+        y[r] = 1.0;
+        for i in (0..r).rev() {
+            y[i] = -lp[i] * y[i + 1];
+        }
+        for i in r..m - 1 {
+            y[i + 1] = -um[i] * y[i];
+        }
+        let nrm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // Written so that a NaN residual also fails.
+        let residual_ok = best <= TWISTED_RESIDUAL * m as f64 * tiny * nrm;
+        if !nrm.is_finite() || !residual_ok {
+            return false;
+        }
+        y.iter_mut().for_each(|v| *v /= nrm);
+        true
+    }
+
+    /// Inverse iteration on the block rows b0..b1 of T for `lambda`, orthogonalised against
+    /// the vectors found so far; the unit result is left in `self.y`.
+    fn inverse_iteration(&mut self, index: usize, lambda: f64, b0: usize, b1: usize, norm_t: f64) {
+        let n = self.n;
+        self.y.iter_mut().for_each(|v| *v = 0.0);
+        let tiny = norm_t * f64::EPSILON;
+        self.factor(lambda, tiny, b0, b1);
+        // Deterministic pseudo-random starts, different per vector and per restart, so no
+        // start is (nearly) inside the span of the vectors already found.
+        let fill = |y: &mut [f64], restart: u64| {
+            for (i, v) in y[b0..b1].iter_mut().enumerate() {
+                let h = splitmix64(((index as u64) << 32) ^ (i as u64) ^ (restart << 48));
+                *v = (h >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            }
+        };
+        let mut restart = 0u64;
+        fill(&mut self.y, restart);
+        let mut iterations = 0;
+        while iterations < 3 {
+            self.lu_solve(b0, b1);
+            orthogonalize(&mut self.y, &self.ty, n);
+            orthogonalize(&mut self.y, &self.ty, n); // twice is enough (Kahan–Parlett)
+            let nrm = self.y.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if nrm == 0.0 || !nrm.is_finite() {
+                restart += 1;
+                if restart > 8 {
+                    break;
+                }
+                fill(&mut self.y, restart);
+                continue;
+            }
+            self.y.iter_mut().for_each(|v| *v /= nrm);
+            iterations += 1;
+        }
     }
 
     /// Pivoted LU of the block rows b0..b1 of T − λI (LAPACK `dgttrf`); pivots below `tiny`
@@ -323,77 +470,250 @@ fn orthogonalize(v: &mut [f64], previous: &[f64], n: usize) {
 /// Eigenvalues of the symmetric tridiagonal (d, e[..n-1]) by implicit QL (EISPACK `tql1`,
 /// as in JAMA). Overwrites `d` with the eigenvalues (unordered) and destroys `e`.
 fn tql1(d: &mut [f64], e: &mut [f64]) -> bool {
-    let n = d.len();
-    if n <= 1 {
+    if d.len() <= 1 {
         return true;
     }
-    // Shift e so that e[i] couples d[i] and d[i+1]; e[n-1] = 0.
-    e[n - 1] = 0.0;
-    let mut f = 0.0;
-    let mut tst1 = 0.0_f64;
-    let eps = f64::EPSILON;
-    for l in 0..n {
-        tst1 = tst1.max(d[l].abs() + e[l].abs());
-        let mut m = l;
-        while m < n {
-            if e[m].abs() <= eps * tst1 {
-                break;
-            }
-            m += 1;
+    let mut lanes = [Ql::new(d, e)];
+    ql_lanes(&mut lanes);
+    lanes[0].ok()
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum QlState {
+    /// Between sweeps: the next step is control logic (deflation test, shift).
+    Idle,
+    /// Inside a QL sweep: rotations at rows i-1, i for i = m … l+1 remain.
+    Sweep,
+    Done,
+    Failed,
+}
+
+/// One implicit-QL run (EISPACK `tql1`) on its own (d, e), advanced one rotation at a time so
+/// that several independent runs can be interleaved and their latency chains overlap.
+struct Ql<'a> {
+    d: &'a mut [f64],
+    e: &'a mut [f64],
+    l: usize,
+    m: usize,
+    /// A new l starts (tst1 and m still to be found).
+    fresh: bool,
+    iter: u32,
+    f: f64,
+    tst1: f64,
+    i: usize,
+    c: f64,
+    c2: f64,
+    c3: f64,
+    s: f64,
+    s2: f64,
+    p: f64,
+    el1: f64,
+    dl1: f64,
+    state: QlState,
+}
+
+impl<'a> Ql<'a> {
+    fn new(d: &'a mut [f64], e: &'a mut [f64]) -> Self {
+        let n = d.len();
+        e[n - 1] = 0.0; // e[i] couples d[i] and d[i+1]
+        Ql {
+            d,
+            e,
+            l: 0,
+            m: 0,
+            fresh: true,
+            iter: 0,
+            f: 0.0,
+            tst1: 0.0,
+            i: 0,
+            c: 1.0,
+            c2: 1.0,
+            c3: 1.0,
+            s: 0.0,
+            s2: 0.0,
+            p: 0.0,
+            el1: 0.0,
+            dl1: 0.0,
+            state: QlState::Idle,
         }
-        if m > l {
-            let mut iter = 0;
-            loop {
-                iter += 1;
-                if iter > 60 {
-                    return false;
-                }
-                let g = d[l];
-                let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = (p * p + 1.0).sqrt();
-                if p < 0.0 {
-                    r = -r;
-                }
-                d[l] = e[l] / (p + r);
-                d[l + 1] = e[l] * (p + r);
-                let dl1 = d[l + 1];
-                let mut h = g - d[l];
-                for di in d.iter_mut().take(n).skip(l + 2) {
-                    *di -= h;
-                }
-                f += h;
-                p = d[m];
-                let mut c = 1.0;
-                let mut c2 = c;
-                let mut c3 = c;
-                let el1 = e[l + 1];
-                let mut s = 0.0;
-                let mut s2 = 0.0;
-                for i in (l..m).rev() {
-                    c3 = c2;
-                    c2 = c;
-                    s2 = s;
-                    let g = c * e[i];
-                    h = c * p;
-                    r = (p * p + e[i] * e[i]).sqrt();
-                    e[i + 1] = s * r;
-                    s = e[i] / r;
-                    c = p / r;
-                    p = c * d[i] - s * g;
-                    d[i + 1] = h + s * (c * g + s * d[i]);
-                }
-                p = -s * s2 * c3 * el1 * e[l] / dl1;
-                e[l] = s * p;
-                d[l] = c * p;
-                if e[l].abs() <= eps * tst1 {
-                    break;
-                }
-            }
-        }
-        d[l] += f;
-        e[l] = 0.0;
     }
-    true
+
+    fn ok(&self) -> bool {
+        self.state == QlState::Done
+    }
+
+    /// Rotations left in the current sweep.
+    fn remaining(&self) -> usize {
+        self.i - self.l
+    }
+
+    /// Control logic up to the start of the next sweep (or the end).
+    fn advance(&mut self) {
+        let n = self.d.len();
+        let eps = f64::EPSILON;
+        while self.state == QlState::Idle {
+            let l = self.l;
+            if l == n {
+                self.state = QlState::Done;
+                return;
+            }
+            if self.fresh {
+                self.tst1 = self.tst1.max(self.d[l].abs() + self.e[l].abs());
+                let mut m = l;
+                while m < n {
+                    if self.e[m].abs() <= eps * self.tst1 {
+                        break;
+                    }
+                    m += 1;
+                }
+                self.m = m;
+                self.iter = 0;
+                self.fresh = false;
+            }
+            let m = self.m;
+            if m == l {
+                self.next_l();
+                continue;
+            }
+            self.iter += 1;
+            if self.iter > 60 {
+                self.state = QlState::Failed;
+                return;
+            }
+            let (d, e) = (&mut *self.d, &mut *self.e);
+            let g = d[l];
+            let mut p = (d[l + 1] - g) / (2.0 * e[l]);
+            let mut r = (p * p + 1.0).sqrt();
+            if p < 0.0 {
+                r = -r;
+            }
+            d[l] = e[l] / (p + r);
+            d[l + 1] = e[l] * (p + r);
+            self.dl1 = d[l + 1];
+            let h = g - d[l];
+            for di in d[l + 2..n].iter_mut() {
+                *di -= h;
+            }
+            self.f += h;
+            p = d[m];
+            self.p = p;
+            self.c = 1.0;
+            self.c2 = 1.0;
+            self.c3 = 1.0;
+            self.el1 = e[l + 1];
+            self.s = 0.0;
+            self.s2 = 0.0;
+            self.i = m;
+            self.state = QlState::Sweep;
+        }
+    }
+
+    /// Deflates d[l] and moves to the next l.
+    fn next_l(&mut self) {
+        let l = self.l;
+        self.d[l] += self.f;
+        self.e[l] = 0.0;
+        self.l += 1;
+        self.fresh = true;
+    }
+
+    /// The end of a sweep: the new e[l], d[l] and the convergence test.
+    fn finish_sweep(&mut self) {
+        let l = self.l;
+        let p = -self.s * self.s2 * self.c3 * self.el1 * self.e[l] / self.dl1;
+        self.e[l] = self.s * p;
+        self.d[l] = self.c * p;
+        self.state = QlState::Idle;
+        if self.e[l].abs() <= f64::EPSILON * self.tst1 {
+            self.next_l();
+        }
+    }
+}
+
+/// Runs K QL runs to completion, interleaving the rotations of those inside a sweep.
+fn ql_lanes<const K: usize>(lanes: &mut [Ql<'_>; K]) {
+    loop {
+        let mut active = 0;
+        let mut k = usize::MAX;
+        for lane in lanes.iter_mut() {
+            lane.advance();
+            if lane.state == QlState::Sweep {
+                active += 1;
+                k = k.min(lane.remaining());
+            }
+        }
+        if active == 0 {
+            return;
+        }
+        if active == K {
+            sweep_lanes(lanes, k);
+        } else {
+            for lane in lanes.iter_mut().filter(|l| l.state == QlState::Sweep) {
+                sweep_lanes(std::array::from_mut(lane), k);
+            }
+        }
+        for lane in lanes.iter_mut() {
+            if lane.state == QlState::Sweep && lane.i == lane.l {
+                lane.finish_sweep();
+            }
+        }
+    }
+}
+
+/// The rotation state of one lane, copied out of [`Ql`] so that it lives in registers.
+#[derive(Clone, Copy)]
+struct Rot {
+    i: usize,
+    c: f64,
+    c2: f64,
+    c3: f64,
+    s: f64,
+    s2: f64,
+    p: f64,
+}
+
+/// `k` rotations of every lane, lane after lane within each step (the chains overlap).
+#[inline(always)]
+fn sweep_lanes<const K: usize>(lanes: &mut [Ql<'_>; K], k: usize) {
+    let mut st: [Rot; K] = std::array::from_fn(|j| {
+        let q = &lanes[j];
+        Rot {
+            i: q.i,
+            c: q.c,
+            c2: q.c2,
+            c3: q.c3,
+            s: q.s,
+            s2: q.s2,
+            p: q.p,
+        }
+    });
+    for _ in 0..k {
+        for (r, q) in st.iter_mut().zip(lanes.iter_mut()) {
+            let i = r.i - 1;
+            r.c3 = r.c2;
+            r.c2 = r.c;
+            r.s2 = r.s;
+            let (ei, di) = (q.e[i], q.d[i]);
+            let g = r.c * ei;
+            let h = r.c * r.p;
+            let rr = (r.p * r.p + ei * ei).sqrt();
+            q.e[i + 1] = r.s * rr;
+            r.s = ei / rr;
+            r.c = r.p / rr;
+            r.p = r.c * di - r.s * g;
+            q.d[i + 1] = h + r.s * (r.c * g + r.s * di);
+            r.i = i;
+        }
+    }
+    for (r, q) in st.iter().zip(lanes.iter_mut()) {
+        q.i = r.i;
+        q.c = r.c;
+        q.c2 = r.c2;
+        q.c3 = r.c3;
+        q.s = r.s;
+        q.s2 = r.s2;
+        q.p = r.p;
+    }
 }
 
 #[cfg(test)]
