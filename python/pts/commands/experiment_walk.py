@@ -8,16 +8,20 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import sys
 from typing import Any
 
+from ._common import add_backend_arguments, backend_from_args
 from .experiment_rar import _experiment_subparsers
 
 
 def _walk(args: argparse.Namespace) -> int:
+    from ..execution import UnitsFailed
+    from ..experiments.situp import default_workers
     from ..experiments.walk import WalkParams, run_walk
     from ..learn import RunConfig
 
-    for name in ("runs", "max_episodes", "workers"):
+    for name in ("runs", "max_episodes"):
         v = getattr(args, name)
         if v is not None and v < 1:
             raise SystemExit(f"pts experiment walk: --{name.replace('_', '-')} must be >= 1, got {v}")
@@ -36,8 +40,14 @@ def _walk(args: argparse.Namespace) -> int:
             raise SystemExit(f"pts experiment walk: --rewards takes a comma list of none, PTS, ED, TW; got {args.rewards!r}")
         kw["rewards"] = rewards
     p = dataclasses.replace(p, **kw)
+    backend = backend_from_args(args, "experiment walk", default_workers=default_workers())
     try:
-        run_walk(args.out, p, workers=args.workers)
+        with backend:
+            run_walk(args.out, p, backend=backend)
+    except UnitsFailed as e:
+        print(f"pts experiment walk: error: {e}\nthe other runs are kept in {args.out}/runs; "
+              "run the same command again to retry the failed ones", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"\ninterrupted: finished runs are kept in {args.out}/runs; run the same command again to resume")
         return 130
@@ -59,8 +69,8 @@ def register(subparsers: Any) -> None:
                    help="episodes after which a run has failed (default 1000; 60 with --quick)")
     s.add_argument("--rewards", default=None, help="comma list of sub-goal rewards (default none,PTS,ED,TW)")
     s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
-    s.add_argument("--workers", type=int, default=None, help="worker processes (default: both cores)")
     s.add_argument("--quick", action="store_true", help="smoke version: 1 run per reward, 3 + 1 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_backend_arguments(s)
     s.set_defaults(func=_walk)
