@@ -183,3 +183,22 @@ def test_backend_options_reject_bad_combinations(tmp_path: Path, monkeypatch: py
         main(["experiment", "situp", "--out", str(tmp_path), "--backend", "ray"])
     assert info.value.code == 1 and 'pip install "pts[ray]"' in capsys.readouterr().err
     assert not list(tmp_path.iterdir())  # nothing started
+
+
+class PickyError(ValueError):
+    """An exception that pickles but cannot be rebuilt (its __init__ wants two arguments)."""
+
+    def __init__(self, path: str, message: str) -> None:
+        super().__init__(f"{path}: {message}")
+
+
+def raise_picky(u: int) -> int:
+    raise PickyError(f"trial{u}.csv", "line 3: ragged row")
+
+
+def test_an_exception_that_cannot_cross_processes_arrives_as_its_builtin_base() -> None:
+    with pytest.raises(UnitsFailed) as info:
+        list(LocalBackend(2).map_unordered(raise_picky, [0, 1]))
+    errors = sorted((f.unit, type(f.error), str(f.error)) for f in info.value.failures)
+    assert errors == [(u, ValueError, f"trial{u}.csv: line 3: ragged row") for u in (0, 1)]
+    assert all(f.reason == "raised" for f in info.value.failures)

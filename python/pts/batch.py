@@ -2,15 +2,20 @@
 
 from __future__ import annotations
 
+import functools
+import math
 import re
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .encoding import Encoding, encode
 from .recording import Recording
 from .spec import SensorSpec
+
+if TYPE_CHECKING:
+    from .execution import Backend
 
 # Two trials' rates are "the same" within this relative difference (rates estimated from
 # rounded stamps differ a little).
@@ -32,14 +37,22 @@ def common_clock(recordings: Sequence[Recording], rate_hz: float | None = None) 
     for i, r in enumerate(recordings):
         if not r.is_uniform:
             raise ValueError(f"trial {i}: time stamps are not evenly spaced; resample it (rate_hz= / --rate HZ)")
-        rates.append(r.sample_rate_hz if len(r) > 1 or r.rate_hz else None)
+        rates.append(_rate(r))
+    _check_rates(rates)
+    return list(recordings)
+
+
+def _rate(r: Recording) -> float | None:
+    return r.sample_rate_hz if len(r) > 1 or r.rate_hz else None
+
+
+def _check_rates(rates: Sequence[float | None]) -> None:
     known = [x for x in rates if x is not None]
     if known and max(known) - min(known) > _RATE_RTOL * max(known):
         raise ValueError(
             f"trials have different rates ({min(known):g} to {max(known):g} Hz); n_r and n_c count samples, "
             "so resample them to one rate (rate_hz= / --rate HZ)"
         )
-    return list(recordings)
 
 
 def load_trials(
@@ -109,7 +122,7 @@ def summary(enc: Encoding, rec: Recording, label: str = "") -> dict[str, Any]:
     return {
         "trial": label,
         "n_samples": len(rec),
-        "rate_hz": rec.sample_rate_hz if len(rec) > 1 or rec.rate_hz else None,
+        "rate_hz": _rate(rec),
         "duration_s": rec.duration_s,
         "pts": enc.string,
         "n_events": len(enc),
@@ -118,3 +131,73 @@ def summary(enc: Encoding, rec: Recording, label: str = "") -> dict[str, Any]:
             for c, k in zip(enc.codes, enc.event_times)
         ],
     }
+
+
+def summarize_files(
+    paths: Sequence[str | Path],
+    specs: Sequence[SensorSpec],
+    *,
+    backend: Backend,
+    rate_hz: float | None = None,
+    chunk_size: int | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+    **load_options: Any,
+) -> list[dict[str, Any]]:
+    """:func:`summary` of each file, in order, with the files read and encoded on ``backend``
+    (:mod:`pts.execution`): the many-files form of ``pts encode``, for a cluster.
+
+    Each unit is a chunk of ``chunk_size`` files (default: about 64 units, at most 64 files each)
+    that a worker reads, puts on the clock (``rate_hz``) and encodes; only the summaries come
+    back. The result is the same as :func:`load_trials` + :func:`encode_many` + :func:`summary`.
+    The workers read the paths themselves: on a cluster they must see the same files (shared
+    storage). Stops at the first file that fails, like the local path.
+
+    Raises:
+        ValueError: ``chunk_size < 1``, a data error in a file (named), or trials at different
+            rates (without ``rate_hz``).
+        OSError: a file a worker cannot read.
+    """
+    from .execution import UnitsFailed
+
+    n = len(paths)
+    if chunk_size is None:
+        chunk_size = max(1, min(64, math.ceil(n / 64)))
+    if not isinstance(chunk_size, int) or chunk_size < 1:
+        raise ValueError(f"chunk_size must be an int >= 1, got {chunk_size!r}")
+    if "input_rate_hz" in load_options:
+        load_options["rate_hz"] = load_options.pop("input_rate_hz")
+    chunks = [(i, tuple(str(p) for p in paths[i:i + chunk_size])) for i in range(0, n, chunk_size)]
+    fn = functools.partial(_summarize_chunk, tuple(specs), rate_hz, load_options)
+    out: list[dict[str, Any] | None] = [None] * n
+    done = 0
+    try:
+        for (start, chunk), summaries in backend.map_unordered(fn, chunks, fail_fast=True):
+            out[start:start + len(chunk)] = summaries
+            done += len(chunk)
+            if progress is not None:
+                progress(done, n, chunk[-1])
+    except UnitsFailed as e:
+        cause = e.failures[0].error
+        if isinstance(cause, (ValueError, OSError)):
+            raise cause from None  # the file's own error, as the local path reports it
+        raise
+    if rate_hz is None:
+        _check_rates([s["rate_hz"] for s in out if s is not None])
+    return [s for s in out if s is not None]
+
+
+def _summarize_chunk(
+    specs: tuple[SensorSpec, ...], rate_hz: float | None, load_options: dict[str, Any],
+    unit: tuple[int, tuple[str, ...]],
+) -> list[dict[str, Any]]:
+    from . import io
+
+    out = []
+    for path in unit[1]:
+        rec = io.load(path, **load_options)
+        if rate_hz is not None:
+            rec = rec.resample(rate_hz)
+        elif not rec.is_uniform:
+            raise ValueError(f"{path}: time stamps are not evenly spaced; resample it (rate_hz= / --rate HZ)")
+        out.append(summary(encode(rec, specs), rec, path))
+    return out

@@ -34,6 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_demo)
     __import__("pts.commands.experiment", fromlist=["register"]).register(sub)
     __import__("pts.commands.experiment_rar", fromlist=["register"]).register(sub)
+    __import__("pts.commands.sweep", fromlist=["register"]).register(sub)
     __import__("pts.commands.experiment_walk", fromlist=["register"]).register(sub)
     __import__("pts.commands.encode", fromlist=["register"]).register(sub)
     __import__("pts.commands.compare", fromlist=["register"]).register(sub)

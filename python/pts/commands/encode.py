@@ -6,26 +6,58 @@ import argparse
 import csv
 import io
 import json
+import sys
 from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
-    load_trials, write_output,
+    EPILOG, EXIT_OK, EXIT_USAGE, HelpFormatter, Progress, add_backend_arguments, add_input_options,
+    backend_from_args, choose_specs, data_errors, encode_all, load_trials, write_output,
 )
 
 
 def encode_files(paths: Sequence[str], args: argparse.Namespace) -> dict[str, Any]:
-    """The Python side of ``pts encode``: specs used and one :func:`pts.batch.summary` per file."""
+    """The Python side of ``pts encode``: specs used and one :func:`pts.batch.summary` per file.
+
+    ``--backend local`` (the default) reads and encodes here, ``--jobs`` threads; ``--backend ray``
+    sends chunks of files to Ray workers (:func:`pts.batch.summarize_files`); same result.
+    """
     from ..batch import summary
 
+    if getattr(args, "backend", "local") != "local":
+        return _encode_on_backend(paths, args)
     recs = load_trials(paths, args)
     specs = choose_specs(args, recs[0])
     encs = encode_all(recs, specs, paths, args)
-    return {
-        "specs": [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c} for s in specs],
-        "trials": [summary(e, r, p) for e, r, p in zip(encs, recs, paths)],
-    }
+    return {"specs": _spec_dicts(specs), "trials": [summary(e, r, p) for e, r, p in zip(encs, recs, paths)]}
+
+
+def _spec_dicts(specs: Sequence[Any]) -> list[dict[str, Any]]:
+    return [{"symbol": s.symbol, "channel": s.channel, "name": s.name, "n_r": s.n_r, "n_c": s.n_c} for s in specs]
+
+
+def _load_options(args: argparse.Namespace) -> dict[str, Any]:
+    options: dict[str, Any] = {"nan": args.nan, "rate_hz": args.input_rate}
+    if args.time_column:
+        options["time_column"] = args.time_column
+    return options
+
+
+def _encode_on_backend(paths: Sequence[str], args: argparse.Namespace) -> dict[str, Any]:
+    from .. import io
+    from ..batch import summarize_files
+
+    backend = backend_from_args(args, "encode")
+    # Default specs come from the first file's channels, as on the local path.
+    options = _load_options(args)
+    first = None if (args.specs or args.preset) else io.load(paths[0], **options)
+    specs = choose_specs(args, first)  # type: ignore[arg-type]
+    show = Progress(len(paths), not args.quiet)
+    with backend:
+        trials = summarize_files(paths, specs, backend=backend, rate_hz=args.rate,
+                                 progress=lambda i, n, p: show(i, n, f"encode {p}"),
+                                 input_rate_hz=options.pop("rate_hz"), **options)
+    return {"specs": _spec_dicts(specs), "trials": trials}
 
 
 def to_csv(result: dict[str, Any]) -> str:
@@ -41,6 +73,10 @@ def to_csv(result: dict[str, Any]) -> str:
 
 @data_errors("encode")
 def run(args: argparse.Namespace) -> int:
+    if args.backend == "local" and args.workers is not None:
+        print("pts encode: error: --workers is for --backend ray; on this machine use -j/--jobs N (threads)",
+              file=sys.stderr)
+        return EXIT_USAGE
     result = encode_files(args.files, args)
     text = to_csv(result) if args.format == "csv" else json.dumps(result, indent=1) + "\n"
     write_output(text, args.output)
@@ -60,4 +96,6 @@ def register(sub: Any) -> None:
     add_input_options(p)
     p.add_argument("--format", choices=("json", "csv"), default="json", help="output format (default json)")
     p.add_argument("-o", "--output", metavar="FILE", help="write there instead of stdout")
+    add_backend_arguments(p, workers_help="with --backend ray: at most N Ray workers (default: one per CPU "
+                          "of the cluster); locally, -j/--jobs sets the threads")
     p.set_defaults(func=run)

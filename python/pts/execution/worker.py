@@ -7,6 +7,8 @@ a :class:`WorkerInitError` instead of a dead worker (which would be retried in v
 
 from __future__ import annotations
 
+import builtins
+import pickle
 import signal
 from collections.abc import Callable
 from typing import Any
@@ -36,4 +38,19 @@ def run(fn: Callable[[Any], Any], unit: Any) -> Any:
         except Exception as e:
             raise WorkerInitError(f"worker initialisation failed: {type(e).__name__}: {e}") from e
         _state["ready"] = True
-    return fn(unit)
+    try:
+        return fn(unit)
+    except Exception as e:
+        raise portable(e) from None
+
+
+def portable(e: Exception) -> Exception:
+    """``e`` if it survives pickling (it must reach the driver), else its nearest built-in base
+    class with the same message (an exception whose ``__init__`` takes other arguments than
+    its ``args`` cannot be rebuilt on the other side)."""
+    try:
+        pickle.loads(pickle.dumps(e))
+        return e
+    except Exception:
+        base = next(c for c in type(e).__mro__ if getattr(builtins, c.__name__, None) is c)
+        return base(str(e))
