@@ -68,7 +68,7 @@ def task():
 def test_start_cell_and_frame(task):
     assert task.begin(np.random.default_rng(0)) == walk_grid.START_STATE
     head = task.scene.head_xyz()
-    assert head[0] == pytest.approx(0.03, abs=0.01) and abs(head[1]) < 0.05 and 0.75 < head[2] < 1.0
+    assert head[0] == pytest.approx(0.0, abs=0.01) and abs(head[1]) < 0.05 and 0.75 < head[2] < 1.0
     for side in ("l", "r"):  # standing: both feet on the floor, below the head
         assert abs(task.scene.foot_xy(side)[0] - head[0]) < 0.1
     assert task.scene.tilt_deg() < 12.0
@@ -93,6 +93,27 @@ def test_a_failing_sequence_fails(task):
     for seed in range(3):
         rec = pts.sim.walk_episode((2, 2, 2), seed=seed, task=task)
         assert not rec.success and rec.meta["outcome"] in ("fell", "left_area", "timeout")
+
+
+def test_a_walking_sequence_reaches_the_goal(task):
+    # a2 (right leg, big step), a1 (left leg), a1: the sequence that walks (docs/sim.md)
+    for seed in range(3):
+        rec = pts.sim.walk_episode((2, 1, 1), seed=seed, task=task)
+        assert rec.success and rec.meta["outcome"] == "goal" and rec.meta["states"][-1] == 21
+        head = rec.meta["head_xyz"]
+        assert head[-1, 0] >= 0.35 and head[-1, 2] >= 0.75 and rec.times[-1] < 1.6  # ended at once
+
+
+def test_env_goal_reward():
+    e = gym.make("pts/Walk-v0")
+    obs, _ = e.reset(seed=1)
+    for a in (2, 1, 1):
+        obs, r, term, trunc, info = e.step(a)
+        if term:
+            break
+    assert term and not trunc and (obs, r) == (21, 1.0) and info["success"] and info["outcome"] == "goal"
+    assert info["t"] < 1.6 and info["recording"].shape[0] == len(info["times"])
+    e.close()
 
 
 def test_seed_reproducible_and_action_noise(task):

@@ -31,7 +31,6 @@ def test_contract(good):
             assert rec.times[-1] == pytest.approx(rec.meta["steps"][-1].end + 0.1, abs=0.006)
 
 
-@pytest.mark.xfail(reason="first version: the TS gait is being tuned", strict=False)
 def test_good_support_walks(good):
     for rec in good:
         steps = rec.meta["steps"]
@@ -75,10 +74,11 @@ def test_bad_input(scene):
         WalkScene(start="sit")
 
 
-@pytest.mark.slow
-def test_bad_support_stumbles(scene):
-    bad = pts.sim.demonstrate("walk", n=3, seed=0, support="bad", scene=scene)
-    for rec in bad:
-        assert rec.meta["support"] == "bad" and rec.meta["stuck_s"] > 0
-        if len(rec.meta["steps"]) >= 3:  # the stuck step advances less than a free one
-            assert rec.meta["steps"][2].advance < 0.03 or not rec.success or rec.meta["fell"] or True
+def test_bad_support_stumbles(scene, good):
+    bad = pts.sim.demonstrate("walk", n=2, seed=0, support="bad", scene=scene)
+    for b, g in zip(bad, good):
+        assert b.meta["support"] == "bad" and b.meta["stuck_s"] > 0 and b.kind == "ts"
+        # same person, same first two steps; the third step's foot sticks to the floor
+        np.testing.assert_allclose([s.advance for s in b.meta["steps"][:2]], [s.advance for s in g.meta["steps"][:2]])
+        assert b.meta["steps"][2].advance < 0.03 <= g.meta["steps"][2].advance
+        assert not b.success

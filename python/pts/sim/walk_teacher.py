@@ -74,14 +74,9 @@ class WalkTeacher:
         self.n_steps = int(c["steps"])
         self.pace = float(rng.uniform(*c["pace_m_s"]))
         self.stiffness = float(rng.uniform(*c["stiffness_n_m"]))
-        side = c["first_side"]
-        t = float(c["lead_s"])
+        self.rng = rng
         self.stimuli: list[Stimulus] = []
-        for _ in range(self.n_steps):
-            dur = float(rng.uniform(*c["stimulus_s"]))
-            self.stimuli.append(Stimulus(side, t, dur, float(rng.uniform(*c["lift_m"]))))
-            t += dur + float(rng.uniform(*c["gap_s"]))
-            side = "r" if side == "l" else "l"
+        self._add_stimulus(str(c["first_side"]), float(c["lead_s"]), 1.0)
         self.stuck_s = float(rng.uniform(*c["stuck_s"]))
         d = scene.data
         self._site = [scene.robot.site[f"{s}_grasp"] for s in SIDES]
@@ -97,6 +92,33 @@ class WalkTeacher:
         self.last_side: str | None = None
 
     # -- the person -----------------------------------------------------------
+    def _add_stimulus(self, side: str, start: float, scale: float) -> None:
+        c, r = self.cfg, self.rng
+        self.stimuli.append(Stimulus(side, start, float(r.uniform(*c["stimulus_s"])), scale * float(r.uniform(*c["lift_m"]))))
+
+    def _plan(self, t: float) -> None:
+        """After a stimulus ends, the person plans the next: the other arm once the robot has
+        stepped, the same arm raised higher (x ``repeat_gain``) when it has not reacted."""
+        c, last = self.cfg, self.stimuli[-1]
+        if t < last.start + last.duration or len(self.steps) >= self.n_steps:
+            return
+        reacted = bool(self.steps) and self.steps[-1].start >= last.start
+        repeats = 0
+        for s in reversed(self.stimuli[:-1]):
+            if s.side != last.side:
+                break
+            repeats += 1
+        if reacted:
+            side, scale = ("r" if last.side == "l" else "l"), 1.0
+        else:
+            side, scale = last.side, float(c["repeat_gain"]) ** (repeats + 1)
+        self._add_stimulus(side, last.start + last.duration + float(self.rng.uniform(*c["gap_s"])), scale)
+
+    def _lead(self, leg: str) -> float:
+        """How far (m, along x) the ``leg`` foot is ahead of the other one."""
+        other = "l" if leg == "r" else "r"
+        return float(self.scene.foot_xy(leg)[0] - self.scene.foot_xy(other)[0])
+
     def _feet_x(self) -> float:
         return float(np.mean([self.scene.foot_xy(s)[0] for s in SIDES]))
 
@@ -122,17 +144,21 @@ class WalkTeacher:
             self._hand_x = np.minimum(self._hand_x + self.pace * dt, self._hand0[:, 0] + base + c["lead_max_m"])
         # the robot: arm F/T change since t = 0 (force norm), left vs right
         ft = np.array([[row[names.index(f"{s}_arm_ft_force_{a}")] for a in "xyz"] for s in SIDES])
-        busy = bool(self.steps) and t < self.steps[-1].end
-        if self._ft0 is None or busy:  # the detector re-zeroes while the robot itself moves
+        busy = bool(self.steps) and t < self.steps[-1].end + c["refractory_s"]
+        if self._ft0 is None or busy:  # the detector re-zeroes while the robot itself moves ...
             self._ft0 = ft
         change = np.linalg.norm(ft - self._ft0, axis=1)
+        # ... and follows slow drifts (the person's pull as they walk on): a high-pass filter
+        self._ft0 = self._ft0 + (dt / c["baseline_tau_s"]) * (ft - self._ft0)
         for k, side in enumerate(SIDES):
             if side != self.last_side and change[k] - change[1 - k] > c["detect_n"] and len(self.steps) < self.n_steps:
-                self._react(side, t)
+                if self.stimuli[-1].side == side:  # the arm the person raised (not a side effect)
+                    self._react(side, t)
                 break
-        for st in self.steps:  # a step's advance: its foot's forward travel since the reaction
+        self._plan(t)
+        for st in self.steps:  # a step's advance: how far its foot got ahead of the other one
             if t <= st.end:
-                st.advance = float(self.scene.foot_xy(STEP_LEG[st.side])[0] - st.foot_start[0])
+                st.advance = float(self._lead(STEP_LEG[st.side]) - st.foot_start[0])
         if self.stuck is not None and t >= self.stuck[2]:
             self.stuck = None
 
@@ -140,7 +166,7 @@ class WalkTeacher:
         sc = self.scene
         sc.command_at(sc.postures[REACTION[side]], self.cfg["reaction_velocity_deg_s"])
         leg = STEP_LEG[side]
-        self.steps.append(Step(side, t, t + sc.traj.duration, sc.foot_xy(leg)))  # type: ignore[union-attr]
+        self.steps.append(Step(side, t, t + sc.traj.duration, np.array([self._lead(leg), 0.0])))  # type: ignore[union-attr]
         self.last_side = side
         if self.support == "bad" and len(self.steps) == int(self.cfg["stuck_step"]):
             self.stuck = (leg, sc.foot_xy(leg), t + self.stuck_s)
@@ -206,8 +232,7 @@ def demonstrate_walk(
     rec = sensors.Recorder(scene.robot, rng, capacity=1024, noise=noise)
     rec.sample(scene.data)
     c = scene.config.teacher
-    last = teacher.stimuli[-1]
-    max_s = last.start + last.duration + 2.0  # no reaction to the last stimulus by then: give up
+    max_s = float(c["max_s"])  # a demonstration that has not taken its steps by then fails
     head = [scene.head_xyz()]
     diverged = fell = False
     try:
