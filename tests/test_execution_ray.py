@@ -98,6 +98,9 @@ def test_a_tiny_sweep_gives_the_local_table(backend: RayBackend, tmp_path: Path,
     run_sweep(tmp_path / "local", grid, n_demos=2, backend=LocalBackend(1), progress=lambda m: None)
     assert len(_table(tmp_path / "ray")) == 4
     assert _table(tmp_path / "ray") == _table(tmp_path / "local")
+    msgs: list[str] = []  # what ray finished, the local backend resumes (the keys name no backend)
+    run_sweep(tmp_path / "ray", grid, n_demos=2, backend=LocalBackend(1), progress=msgs.append)
+    assert any("resuming: 4 already finished" in m for m in msgs) and not any(m.startswith("[") for m in msgs)
 
 
 def test_the_situp_experiment_on_ray_gives_the_local_runs(backend: RayBackend, tmp_path: Path,

@@ -10,6 +10,7 @@ process and would need ``ray.cancel`` for the queued ones.)
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
@@ -81,11 +82,13 @@ class RayBackend:
         """Connect to (or start) Ray now; returns the CPUs it reports. Idempotent."""
         ray = _ray()
         if not ray.is_initialized():
-            opts: dict[str, Any] = {"include_dashboard": False, "log_to_driver": True} | self.init_options
+            opts: dict[str, Any] = dict(self.init_options)
             if self.address is not None:
                 opts["address"] = self.address
-            elif self.num_cpus is not None:
-                opts["num_cpus"] = self.num_cpus
+            elif not os.environ.get("RAY_ADDRESS"):  # a local instance: size it, no dashboard
+                opts.setdefault("include_dashboard", False)
+                if self.num_cpus is not None:
+                    opts["num_cpus"] = self.num_cpus
             ray.init(**opts)
             self._started = True
         return float(ray.cluster_resources().get("CPU", 1.0))

@@ -52,10 +52,14 @@ def figure(names: Sequence[str], rows: Sequence[dict[str, Any]], path: Path, *, 
                 top.scatter(np.full(used.size, pos[x] + shift), used, s=8, alpha=0.25,
                             color=COLORS.get(reward or "", "0.3"), linewidths=0)
             color = COLORS.get(reward or "", "0.2")
-            lbl = reward if reward is not None else "median"
-            top.plot(at, med, "o-", color=color, label=lbl, lw=1.6, ms=4)
-            top.fill_between(at, lo, hi, color=color, alpha=0.15, lw=0)
-            bottom.plot(at, conv, "o-", color=color, lw=1.2, ms=3)
+            lbl = reward if reward is not None else "median, 25-75 %"
+            top.plot(at, med, "o-" if numeric else "o", color=color, label=lbl, lw=1.6, ms=4)
+            if numeric:
+                top.fill_between(at, lo, hi, color=color, alpha=0.15, lw=0)
+            else:  # categories: no band between them, a bar at each
+                top.errorbar(at, med, yerr=[np.subtract(med, lo), np.subtract(hi, med)], fmt="none",
+                             ecolor=color, elinewidth=6, alpha=0.3)
+            bottom.plot(at, conv, "o-" if numeric else "o", color=color, lw=1.2, ms=3)
         top.set_ylabel("episodes used (median, 25-75 %)" if j == 0 else "")
         top.set_title(f"vs {name}" + (" (other parameters pooled)" if len(axes_names) > 1 else ""), fontsize=9)
         bottom.set_ylim(-0.05, 1.05)
@@ -64,7 +68,7 @@ def figure(names: Sequence[str], rows: Sequence[dict[str, Any]], path: Path, *, 
         if not numeric:
             bottom.set_xticks([pos[x] for x in xs], [str(x) for x in xs])
         if j == 0:
-            top.legend(fontsize=8, title="reward", title_fontsize=8)
+            top.legend(fontsize=8, title="reward" if name != "reward" else None, title_fontsize=8)
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
