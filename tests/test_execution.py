@@ -202,3 +202,48 @@ def test_an_exception_that_cannot_cross_processes_arrives_as_its_builtin_base() 
     errors = sorted((f.unit, type(f.error), str(f.error)) for f in info.value.failures)
     assert errors == [(u, ValueError, f"trial{u}.csv: line 3: ragged row") for u in (0, 1)]
     assert all(f.reason == "raised" for f in info.value.failures)
+
+
+def _trials(tmp_path: Path, n: int) -> list[str]:
+    import numpy as np
+
+    rng = np.random.default_rng(1)
+    files = []
+    for i in range(n):
+        t = np.arange(250) / 50.0
+        x = np.column_stack([np.sin(t * (2 + i)), np.cumsum(rng.standard_normal(250))])
+        path = tmp_path / f"t{i}.csv"
+        np.savetxt(path, np.column_stack([t, x]), delimiter=",", header="time,a,b", comments="")
+        files.append(str(path))
+    return files
+
+
+def test_encoding_files_in_chunks_on_a_backend_equals_the_local_path(tmp_path: Path) -> None:
+    from pts import batch, presets
+
+    files = _trials(tmp_path, 5)
+    specs = presets.per_channel(("a", "b"))
+    recs = batch.load_trials(files)
+    expected = [batch.summary(e, r, p) for e, r, p in zip(batch.encode_many(recs, specs), recs, files)]
+    seen: list[int] = []
+    got = batch.summarize_files(files, specs, backend=LocalBackend(2), chunk_size=2,
+                                progress=lambda i, n, p: seen.append(i))
+    assert got == expected and sorted(seen)[-1] == 5
+    with pytest.raises(ValueError, match="chunk_size must be an int >= 1"):
+        batch.summarize_files(files, specs, backend=LocalBackend(1), chunk_size=0)
+    # Different rates are refused as on the local path (n_r, n_c count samples).
+    import numpy as np
+
+    slow = tmp_path / "slow.csv"
+    np.savetxt(slow, np.column_stack([np.arange(100) / 10.0, np.ones((100, 2))]), delimiter=",",
+               header="time,a,b", comments="")
+    with pytest.raises(ValueError, match="trials have different rates"):
+        batch.summarize_files([*files, str(slow)], specs, backend=LocalBackend(1))
+
+
+def test_pts_encode_workers_is_for_the_ray_backend(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from pts.cli import main
+
+    files = _trials(tmp_path, 2)
+    assert main(["encode", *files, "-q", "--workers", "2"]) == 2
+    assert "--workers is for --backend ray" in capsys.readouterr().err
