@@ -102,6 +102,7 @@ def test_a_walking_sequence_reaches_the_goal(task):
         assert rec.success and rec.meta["outcome"] == "goal" and rec.meta["states"][-1] == 21
         head = rec.meta["head_xyz"]
         assert head[-1, 0] >= 0.35 and head[-1, 2] >= 0.75 and rec.times[-1] < 1.6  # ended at once
+        assert rec.meta["head_over_feet_m"] < 0.3  # it stepped: the feet came along
 
 
 def test_env_goal_reward():
@@ -208,4 +209,19 @@ def test_check_env(env):
 def test_env_action_noise_kwarg():
     e = gym.make("pts/Walk-v0", noise=False, action_noise_deg=10.0)
     assert e.unwrapped.task.action_noise_deg == 10.0 and not e.unwrapped.task.noise
+    e.close()
+
+
+def test_locate_matches_cell_and_inside():
+    g = pts.sim.WALK_GRID
+    rng = np.random.default_rng(0)
+    for p in rng.uniform([-0.2, -0.35, 0.4], [0.6, 0.35, 1.1], size=(500, 3)):
+        assert g.locate(*p) == (g.cell(p) if g.inside(p) else -1)
+
+
+def test_render_rgb_array():
+    e = gym.make("pts/Walk-v0", render_mode="rgb_array", width=64, height=48)
+    e.reset(seed=0)
+    img = e.render()
+    assert img.shape == (48, 64, 3) and img.dtype == np.uint8 and img.std() > 0
     e.close()

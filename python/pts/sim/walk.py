@@ -115,11 +115,12 @@ class WalkTask:
     def _check(self, data: mujoco.MjData) -> None:
         head = self.scene.head_xyz()
         self.head.append(head)
+        cell = WALK_GRID.locate(float(head[0]), float(head[1]), float(head[2]))
         if self.scene.fallen():
             self.outcome = "fell"
-        elif not WALK_GRID.inside(head):
+        elif cell < 0:
             self.outcome = "left_area"
-        elif WALK_GRID.cell(head) == GOAL_STATE:
+        elif cell == GOAL_STATE:
             self.outcome = "goal"
         if self.on_sample is not None:
             self.on_sample(data)
@@ -146,6 +147,7 @@ class WalkTask:
                 actions=list(self.actions), states=list(self.states), outcome=self.outcome,
                 diverged=self.outcome == "diverged", fell=self.outcome == "fell",
                 left_area=self.outcome == "left_area", head_xyz=np.array(self.head),
+                head_over_feet_m=self.scene.head_over_feet_m(),
                 action_noise_deg=self.action_noise_deg, start_state=START_STATE, goal_state=GOAL_STATE, **meta,
             ),
         )

@@ -76,6 +76,17 @@ class Grid:
         g = np.clip(g, 0, n - 1)
         return self.index(int(g[0]), int(g[1]), int(g[2]))
 
+    def locate(self, x: float, y: float, z: float) -> int:
+        """Cell index of (x, y, z) (m), or -1 outside the workspace: the unchecked fast path
+        that the 200 Hz trial check uses (:meth:`cell` and :meth:`inside` validate their input)."""
+        (x0, y0, z0), (x1, y1, z1), (nx, ny, nz) = self.lo, self.hi, self.parts
+        if not (x0 <= x <= x1 and y0 <= y <= y1 and z0 <= z <= z1):
+            return -1
+        gx = min(int((x - x0) / (x1 - x0) * nx), nx - 1)
+        gy = min(int((y - y0) / (y1 - y0) * ny), ny - 1)
+        gz = min(int((z - z0) / (z1 - z0) * nz), nz - 1)
+        return (gx * ny + gy) * nz + gz
+
     def centre(self, i: int) -> np.ndarray:
         """Centre (m, (3,)) of cell ``i``."""
         g = np.asarray(self.coords(i)) + 0.5

@@ -77,7 +77,9 @@ class WalkScene(Scene):
         # Scene.__init__ builds the supine sit-up start; the standing one is built here and
         # everything else (command, run, free_servos, diverged) is Scene's.
         self.config = config or WalkConfig.from_toml()  # type: ignore[assignment]
-        self.model = model_mod.build_model(visual=visual, actuators=self.config.actuators, scene=self.config.scene)
+        spec = model_mod.build_spec(visual=visual, actuators=self.config.actuators, scene=self.config.scene)
+        spec.camera("side").pos = self.config.scene["camera_pos"]  # a standing robot is taller than a sitting one
+        self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         self.robot = model_mod.robot(self.model)
         self._kp0, self._kv0 = control.servo_gains(self.model)
@@ -165,8 +167,8 @@ class WalkScene(Scene):
 
     def tilt_deg(self) -> float:
         """Angle of the chest's long axis from vertical (deg, >= 0; any direction)."""
-        up = self.data.xmat[self._chest].reshape(3, 3)[:, 1]
-        return float(np.rad2deg(np.arccos(np.clip(up[2], -1.0, 1.0))))
+        up_z = float(self.data.xmat[self._chest, 7])  # z component of the chest's y axis
+        return float(np.degrees(np.arccos(max(-1.0, min(1.0, up_z)))))
 
     def fallen(self) -> bool:
         """The chest is tilted more than ``fall_deg`` from vertical."""
@@ -175,3 +177,9 @@ class WalkScene(Scene):
     def foot_xy(self, side: str) -> np.ndarray:
         """Position (m) of the ``side`` ("l"/"r") foot on the floor plane, (2,)."""
         return self.data.xpos[self.robot.body[model_mod.TIE_LINKS[side]], :2].copy()
+
+    def head_over_feet_m(self) -> float:
+        """Horizontal distance (m) of the head from the midpoint of the feet: ~0 standing; the
+        walking {a2, a1, a1} reaches the goal at 0.25-0.30, a forward bow or topple at > 0.3."""
+        mid = 0.5 * (self.foot_xy("l") + self.foot_xy("r"))
+        return float(np.hypot(*(self.data.xpos[self._head, :2] - mid)))
