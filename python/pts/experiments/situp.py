@@ -24,7 +24,8 @@ from ..execution import Backend
 from ..learn import QConfig, RunConfig
 from . import analysis, figures, paper, report
 from .demonstration import DemoPhase, demonstration_phase
-from .runs import Job, execute, run_seed
+from .learning_phase import learning_phase
+from .runs import ENV_ID, run_seed
 from .store import RunStore, params_key
 from .subgoal_section import subgoal_results
 
@@ -105,32 +106,9 @@ def run_situp(
     key = params_key({"format": RESULTS_FORMAT, "params": p.to_dict(), "version": __version__,
                       "demo": demo.summary() | {"seconds": None}})
     store = RunStore(out)
-    done: dict[tuple[str, int], dict[str, Any]] = {}
-    jobs = []
-    for k in range(p.runs):
-        for reward in p.rewards:
-            prev = store.load(reward, k, key)
-            if prev is not None:
-                done[(reward, k)] = prev
-            else:
-                jobs.append(Job(reward, k, run_seed(p.seed, k)))
-    total = len(done) + len(jobs)
-    if done:
-        progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
-    t_runs = time.perf_counter()
-    w = workers or default_workers()
-    for job, summary, recs in execute(jobs, demo, p.q, p.run, w, p.online, backend=backend):
-        summary["key"] = key
-        store.save(job.reward, job.run, summary, recs)
-        done[(job.reward, job.run)] = summary
-        n = len(done)
-        el = time.perf_counter() - t_runs
-        fresh = n - (total - len(jobs))
-        eta = el / fresh * (total - n) if fresh else 0.0
-        state = f"converged in {summary['speed']}" if summary["converged"] else f"failed after {summary['episodes']}"
-        progress(f"[{n:>3}/{total}] {job.reward:>4} run {job.run}: {state} episodes  "
-                 f"({summary['wall_s']:.1f} s; elapsed {el:.0f} s, ~{eta:.0f} s left)")
-    t_runs = time.perf_counter() - t_runs
+    done, t_runs = learning_phase(store, key, p.rewards, p.runs, p.seed, demo, p.q, p.run, online=p.online,
+                                  workers=workers or default_workers(), env_id=ENV_ID, progress=progress,
+                                  backend=backend)
     return _finish(out, p, demo, done, store, key, t_start, t_runs, progress)
 
 
