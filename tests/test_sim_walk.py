@@ -225,3 +225,11 @@ def test_render_rgb_array():
     img = e.render()
     assert img.shape == (48, 64, 3) and img.dtype == np.uint8 and img.std() > 0
     e.close()
+
+
+@pytest.mark.slow
+def test_action_noise_gives_successes_and_failures(task):
+    # Sec. III-B2 needs both; with sigma = 10 deg on every joint ~4 % of {a2, a1, a1} walks
+    # reach the goal (docs/sim.md). Seed 49 is one of them (pins the current physics).
+    outcomes = [pts.sim.walk_episode((2, 1, 1), seed=s, task=task, action_noise_deg=10.0).success for s in (45, 49)]
+    assert outcomes == [False, True]

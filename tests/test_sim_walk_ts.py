@@ -82,3 +82,11 @@ def test_bad_support_stumbles(scene, good):
         np.testing.assert_allclose([s.advance for s in b.meta["steps"][:2]], [s.advance for s in g.meta["steps"][:2]])
         assert b.meta["steps"][2].advance < 0.03 <= g.meta["steps"][2].advance
         assert not b.success
+
+
+@pytest.mark.slow
+def test_ten_good_demonstrations(scene):
+    demos = pts.sim.demonstrate("walk", n=10, seed=0, support="good", scene=scene)
+    assert sum(d.success for d in demos) >= 9
+    durations = [d.times[-1] for d in demos]
+    assert max(durations) - min(durations) > 0.2  # like a person's: timing varies

@@ -23,7 +23,9 @@ def ss_table(task: WalkTask, seeds: int) -> tuple[list[str], list[float]]:
     """Markdown rows (sequence | success rate | goal/fell/left/timeout | goal time | final cells) and episode wall times (s)."""
     rows, walls = [], []
     for seq in itertools.product(range(3), repeat=3):
-        outs, t_goal, final = [], [], collections.Counter()
+        outs: list[str] = []
+        t_goal: list[float] = []
+        final: collections.Counter[int] = collections.Counter()
         for s in range(seeds):
             t0 = time.perf_counter()
             rec = run_walk(task, seq, s)

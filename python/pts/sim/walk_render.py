@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -29,7 +30,7 @@ def render_walk(out_dir: str, *, seed: int = 0, width: int = 320, height: int = 
     paths = [os.path.join(out_dir, n) for n in ("walk_ss.png", "walk_ts.png", "walk_ts_bad.png", "walk_ts_vs_ss.png")]
     frames: list[tuple[float, np.ndarray]] = []
 
-    def grabber(cam: Camera):
+    def grabber(cam: Camera) -> Callable[[mujoco.MjData], None]:
         def grab(d: mujoco.MjData) -> None:
             if round(d.time * 1000) % 50 == 0:  # candidate frames every 50 ms
                 frames.append((d.time, cam.frame()))
