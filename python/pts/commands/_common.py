@@ -182,3 +182,24 @@ def write_output(text: str, out: str | None) -> None:
             fh.write(text)
     else:
         sys.stdout.write(text)
+
+
+def run_experiment(command: str, out: str, backend: Any, job: Callable[[Any], object]) -> int:
+    """Run ``job(backend)`` inside ``with backend``; failed units and Ctrl-C become exit codes.
+
+    The experiments save each finished run at once, so both messages say that running the same
+    command again resumes (and retries the failed units).
+    """
+    from ..execution import UnitsFailed
+
+    try:
+        with backend:
+            job(backend)
+    except UnitsFailed as e:
+        print(f"pts {command}: error: {e}\nthe other runs are kept in {out}/runs; "
+              "run the same command again to retry the failed ones", file=sys.stderr)
+        return EXIT_DATA
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: finished runs are kept in {out}/runs; run the same command again to resume")
+        return 130
+    return 0

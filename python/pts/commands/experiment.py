@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import sys
 from typing import Any
 
-from ._common import add_backend_arguments, backend_from_args
+from ._common import add_backend_arguments, backend_from_args, run_experiment
 
 
 def _situp(args: argparse.Namespace) -> int:
-    from ..execution import UnitsFailed
     from ..experiments.situp import SitUpParams, default_workers, run_situp
 
     if args.runs is not None and args.runs < 1:
@@ -19,17 +17,7 @@ def _situp(args: argparse.Namespace) -> int:
     backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
     p = dataclasses.replace(p, online=args.online, **({} if args.runs is None else {"runs": args.runs}))
-    try:
-        with backend:
-            run_situp(args.out, p, backend=backend)
-    except UnitsFailed as e:
-        print(f"pts experiment situp: error: {e}\nthe other runs are kept in {args.out}/runs; "
-              "run the same command again to retry the failed ones", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f"\ninterrupted: finished runs are kept in {args.out}/runs; run the same command again to resume")
-        return 130
-    return 0
+    return run_experiment("experiment situp", args.out, backend, lambda b: run_situp(args.out, p, backend=b))
 
 
 def register(subparsers: Any) -> None:

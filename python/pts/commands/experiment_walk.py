@@ -8,15 +8,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import sys
 from typing import Any
 
-from ._common import add_backend_arguments, backend_from_args
+from ._common import add_backend_arguments, backend_from_args, run_experiment
 from .experiment_rar import _experiment_subparsers
 
 
 def _walk(args: argparse.Namespace) -> int:
-    from ..execution import UnitsFailed
     from ..experiments.situp import default_workers
     from ..experiments.walk import WalkParams, run_walk
     from ..learn import RunConfig
@@ -41,17 +39,7 @@ def _walk(args: argparse.Namespace) -> int:
         kw["rewards"] = rewards
     p = dataclasses.replace(p, **kw)
     backend = backend_from_args(args, "experiment walk", default_workers=default_workers())
-    try:
-        with backend:
-            run_walk(args.out, p, backend=backend)
-    except UnitsFailed as e:
-        print(f"pts experiment walk: error: {e}\nthe other runs are kept in {args.out}/runs; "
-              "run the same command again to retry the failed ones", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f"\ninterrupted: finished runs are kept in {args.out}/runs; run the same command again to resume")
-        return 130
-    return 0
+    return run_experiment("experiment walk", args.out, backend, lambda b: run_walk(args.out, p, backend=b))
 
 
 def register(subparsers: Any) -> None:
