@@ -3,7 +3,8 @@
 Official URDF (:mod:`pts.sim.urdf`) + fitted collision primitives
 (:mod:`pts.sim.collision`) + what MuJoCo needs on top, all added with MjSpec:
 
-* a bed (box on a floor plane); robot geoms collide with the bed/floor only
+* a bed (box on a floor plane; none when ``scene['bed_size']`` is false, as in the walking
+  scene, whose ``floor_friction`` then sets the floor's); robot geoms collide with the bed/floor only
   (``contype=2, conaffinity=1`` vs ``1, 2``), never with themselves;
 * one position servo per revolute joint (gains/limits from ``situp.toml``);
 * sites and sensors: the four limb F/T sensors (``force`` at a site in the link
