@@ -233,3 +233,16 @@ def test_action_noise_gives_successes_and_failures(task):
     # reach the goal (docs/sim.md). Seed 49 is one of them (pins the current physics).
     outcomes = [pts.sim.walk_episode((2, 1, 1), seed=s, task=task, action_noise_deg=10.0).success for s in (45, 49)]
     assert outcomes == [False, True]
+
+
+def test_walk_episode_reuses_one_scene_and_is_reproducible():
+    import time
+
+    a = pts.sim.walk_episode((1, 0, 1), seed=2, action_noise_deg=3.0)
+    t0 = time.perf_counter()
+    b = pts.sim.walk_episode((1, 0, 1), seed=2, action_noise_deg=3.0)
+    c = pts.sim.walk_episode((1, 0, 1), seed=2, noise=False)
+    assert time.perf_counter() - t0 < 0.6  # no new scene per call (a build takes ~0.8 s)
+    np.testing.assert_array_equal(a.data, b.data)
+    fresh = pts.sim.walk_episode((1, 0, 1), seed=2, noise=False, task=WalkTask())  # a new scene: the same trial
+    np.testing.assert_array_equal(c.data, fresh.data)

@@ -105,6 +105,7 @@ def walk_episode(
     (paper Sec. III-B2: 10). Pass a ``pts.sim.walk.WalkTask`` as ``task`` to reuse its scene
     (its own ``noise``/``action_noise_deg`` are then replaced by these). Equals
     ``gymnasium.make("pts/Walk-v0", ...)`` reset with ``seed`` and stepped with ``actions``.
+    Without ``task`` one scene per process is built on first use and reused (~0.1 s per call after).
     """
     from .walk_api import walk_episode as _walk_episode
 

@@ -45,11 +45,16 @@ def walk_episode(
     actions: Sequence[int], seed: int, *, action_noise_deg: float = 0.0, noise: bool = True, task: WalkTask | None = None
 ) -> Recording:
     """One SS walk (see :func:`pts.sim.api.walk_episode`)."""
+    global _DEFAULT_TASK
     sigma = check_noise(action_noise_deg)
-    if task is None:
-        task = WalkTask(noise=noise, action_noise_deg=sigma)
+    if task is None:  # one scene per process (building one takes ~0.8 s; every trial resets it fully)
+        if _DEFAULT_TASK is None:
+            _DEFAULT_TASK = WalkTask()
+        task = _DEFAULT_TASK
     elif not isinstance(task, WalkTask):
         raise TypeError(f"task must be a WalkTask, got {type(task).__name__}")
-    else:
-        task.noise, task.action_noise_deg = noise, sigma
+    task.noise, task.action_noise_deg = noise, sigma
     return run_walk(task, actions, seed)
+
+
+_DEFAULT_TASK: WalkTask | None = None
