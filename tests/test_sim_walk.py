@@ -68,7 +68,10 @@ def task():
 def test_start_cell_and_frame(task):
     assert task.begin(np.random.default_rng(0)) == walk_grid.START_STATE
     head = task.scene.head_xyz()
-    assert head[0] == pytest.approx(0.0, abs=0.01) and abs(head[1]) < 0.05 and 0.75 < head[2] < 1.0
+    x0 = task.scene.config.scene["head_start_xy"][0]
+    # the head starts where walk.toml puts it, inside the start cell (x < 0.05 m, its front edge)
+    assert head[0] == pytest.approx(x0, abs=0.004) and head[0] < 0.05
+    assert abs(head[1]) < 0.05 and 0.75 < head[2] < 1.0
     for side in ("l", "r"):  # standing: both feet on the floor, below the head
         assert abs(task.scene.foot_xy(side)[0] - head[0]) < 0.1
     assert task.scene.tilt_deg() < 12.0
@@ -229,9 +232,9 @@ def test_render_rgb_array():
 
 @pytest.mark.slow
 def test_action_noise_gives_successes_and_failures(task):
-    # Sec. III-B2 needs both; with sigma = 10 deg on every joint ~4 % of {a2, a1, a1} walks
-    # reach the goal (docs/sim.md). Seed 49 is one of them (pins the current physics).
-    outcomes = [pts.sim.walk_episode((2, 1, 1), seed=s, task=task, action_noise_deg=10.0).success for s in (45, 49)]
+    # Sec. III-B2 needs both; with sigma = 10 deg on the walk-action joints ~10 % of {a2, a1, a1}
+    # walks reach the goal (docs/sim.md). Seed 54 is one of them (pins the current physics).
+    outcomes = [pts.sim.walk_episode((2, 1, 1), seed=s, task=task, action_noise_deg=10.0).success for s in (53, 54)]
     assert outcomes == [False, True]
 
 

@@ -101,7 +101,7 @@ def walk_episode(
 ) -> Recording:
     """One self-sustained walk with ``actions`` (one per decision at 0.0, 0.4, 0.8 s, e.g. ``(0, 1, 2)``).
 
-    ``action_noise_deg``: std (deg) of seeded Gaussian noise on every commanded joint angle
+    ``action_noise_deg``: std (deg) of seeded Gaussian noise on the commanded angles of the walk-action joints (``walk.toml [task] noise_joints``)
     (paper Sec. III-B2: 10). Pass a ``pts.sim.walk.WalkTask`` as ``task`` to reuse its scene
     (its own ``noise``/``action_noise_deg`` are then replaced by these). Equals
     ``gymnasium.make("pts/Walk-v0", ...)`` reset with ``seed`` and stepped with ``actions``.

@@ -35,7 +35,7 @@ class WalkEnv(gym.Env[np.int64, np.int64]):
     Args:
         render_mode: None or ``"rgb_array"``.
         noise: sensor noise on (default) or off.
-        action_noise_deg: std (deg) of seeded Gaussian noise on every commanded joint angle.
+        action_noise_deg: std (deg) of seeded Gaussian noise on the commanded angles of the walk-action joints.
         config: scene parameters (default ``walk.toml``).
         width, height: rendered image size in pixels.
     """

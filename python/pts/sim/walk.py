@@ -7,8 +7,9 @@ trial at once: fallen (chest tilt > ``fall_deg``), left the workspace, head in t
 cell (success); otherwise the trial ends at 1.6 s without the goal. Diverging
 physics ends it as a failure.
 
-``action_noise_deg`` > 0 adds seeded N(0, sigma) degrees to every joint angle of every
-commanded posture (paper Sec. III-B2 makes successful and failed walks that way).
+``action_noise_deg`` > 0 adds seeded N(0, sigma) degrees to the joint angles the walk actions
+set (``walk.toml [task] noise_joints``: torso roll, hip pitch and roll) of every commanded
+posture (paper Sec. III-B2 makes successful and failed walks that way).
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ class WalkTask:
     Args:
         scene: the physics (default: a new ``WalkScene()`` standing in "init").
         noise: sensor noise on the recordings.
-        action_noise_deg: std (deg) of the Gaussian noise added to every commanded joint angle.
+        action_noise_deg: std (deg) of the Gaussian noise added to the commanded angles of ``noise_joints``.
     """
 
     def __init__(self, scene: WalkScene | None = None, *, noise: bool = True, action_noise_deg: float = 0.0):
@@ -67,6 +68,8 @@ class WalkTask:
         #: called with MjData after every 5 ms sample (e.g. to render frames)
         self.on_sample: Callable[[mujoco.MjData], None] | None = None
         self._act_rng = np.random.default_rng(0)
+        self._noise_mask = np.zeros(self.scene.robot.n_joints)
+        self._noise_mask[[self.scene.robot.joint_index(j) for j in self.scene.config.noise_joints]] = 1.0
 
     # -- trial --------------------------------------------------------------
     def begin(self, rng: np.random.Generator | None) -> int:
@@ -95,7 +98,8 @@ class WalkTask:
         cfg = self.scene.config
         target = self.scene.postures[WALK_ACTIONS[a]].copy()
         if self.action_noise_deg > 0:
-            target += np.deg2rad(self.action_noise_deg) * self._act_rng.standard_normal(len(target))
+            draw = self._act_rng.standard_normal(len(target))  # one draw per joint keeps the stream fixed
+            target += np.deg2rad(self.action_noise_deg) * draw * self._noise_mask
         self.scene.command(target)
         self.actions.append(a)
         times = (*cfg.decision_times, cfg.episode_s)

@@ -35,6 +35,7 @@ class WalkConfig:
     decision_times: tuple[float, ...]
     episode_s: float
     fall_deg: float
+    noise_joints: tuple[str, ...]  # the joints ``action_noise_deg`` perturbs (Table II's walk-action joints)
     scene: dict[str, Any]
     teacher: dict[str, Any] = field(repr=False)
     actuators: dict[str, Any] = field(repr=False)
@@ -58,6 +59,7 @@ class WalkConfig:
             decision_times=tuple(float(x) for x in task["decision_times"]),
             episode_s=float(task["episode_s"]),
             fall_deg=float(task["fall_deg"]),
+            noise_joints=tuple(str(j) for j in task["noise_joints"]),
             scene=cfg["scene"],
             teacher=cfg["teacher"],
             actuators=cfg["actuators"],
