@@ -306,6 +306,86 @@ fn lcs_many_into(a: &[u32], seqs: &[&[u32]], out: &mut [usize]) {
     }
 }
 
+/// Sequences of A whose match masks share one table in [`MultiWord`]: the bit-parallel
+/// update then runs on LANES independent words at once (plain `[u64; LANES]` arithmetic that
+/// the compiler turns into SIMD), one table load per symbol of B for all of them.
+const LANES: usize = 8;
+
+/// Largest symbol bound [`MultiWord`] tabulates (its table has this many rows of LANES words).
+const MULTI_ALPHABET: usize = 1024;
+
+/// Match masks of up to [`LANES`] sequences of at most 64 symbols, interleaved:
+/// `table[c][l]` is bit i set iff `a_l[i] == c`. Row `rows` stays zero: every symbol of B at
+/// or beyond it (absent from all of A's lanes) maps there.
+struct MultiWord {
+    rows: usize,
+    table: Vec<[u64; LANES]>,
+    valid: [u64; LANES],
+    used: usize,
+}
+
+impl MultiWord {
+    fn new(seqs: &[&[u32]]) -> Option<Self> {
+        if seqs.len() > LANES || seqs.iter().any(|s| s.len() > 64) {
+            return None;
+        }
+        let max = seqs.iter().flat_map(|s| s.iter()).copied().max();
+        let rows = match max {
+            Some(m) if (m as usize) < MULTI_ALPHABET => m as usize + 1,
+            Some(_) => return None,
+            None => 0,
+        };
+        let mut table = vec![[0u64; LANES]; rows + 1];
+        let mut valid = [0u64; LANES];
+        for (l, a) in seqs.iter().enumerate() {
+            for (i, &c) in a.iter().enumerate() {
+                table[c as usize][l] |= 1u64 << i;
+            }
+            valid[l] = if a.len() == 64 {
+                !0
+            } else {
+                (1u64 << a.len()) - 1
+            };
+        }
+        Some(MultiWord {
+            rows,
+            table,
+            valid,
+            used: seqs.len(),
+        })
+    }
+
+    /// |LCS(a_l, b)| for every lane l.
+    #[inline]
+    fn lcs<S: Copy + Into<u32>>(&self, b: &[S]) -> [u32; LANES] {
+        let mut v = [!0u64; LANES];
+        for &c in b {
+            let idx = (c.into() as usize).min(self.rows);
+            let m = &self.table[idx];
+            for l in 0..LANES {
+                let u = v[l] & m[l];
+                v[l] = v[l].wrapping_add(u) | (v[l] & !m[l]);
+            }
+        }
+        let mut out = [0u32; LANES];
+        for l in 0..LANES {
+            out[l] = (!v[l] & self.valid[l]).count_ones();
+        }
+        out
+    }
+
+    /// Fills `block` (`used` rows of `nb` = `seqs_b.len()` entries) with the lengths against B.
+    fn fill<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
+        let nb = seqs_b.len();
+        for (j, b) in seqs_b.iter().enumerate() {
+            let v = self.lcs(b);
+            for l in 0..self.used {
+                block[l * nb + j] = v[l] as usize;
+            }
+        }
+    }
+}
+
 /// The |A| × |B| matrix of LCS lengths, row-major, computed on up to `threads` threads
 /// (`None`: every available core; small matrices run on one).
 pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) -> Vec<usize> {
@@ -314,36 +394,46 @@ pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) 
     if nb == 0 {
         return out;
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = threads.unwrap_or(cores).max(1);
-    // Threads only pay beyond ~10k pairs (spawning costs tens of µs).
-    let threads = if na * nb < 10_000 { 1 } else { threads.min(na) };
-    // PTS codes are small channel indices: byte copies of B, made once, halve the traffic of
-    // the OneWord rows.
+    // Threads only pay beyond ~10k pairs (spawning costs tens of µs); asking the OS for the
+    // core count only when the caller did not say.
+    let threads = if na * nb < 10_000 {
+        1
+    } else {
+        threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .clamp(1, na.div_ceil(LANES))
+    };
+    // PTS codes are small channel indices: byte copies of B, made once, quarter the traffic.
     let bytes_b = as_bytes(seqs_b);
     let byte_refs: Option<Vec<&[u8]>> = bytes_b
         .as_ref()
         .map(|bb| bb.iter().map(|v| v.as_slice()).collect());
-    let row = |a: &[u32], out_row: &mut [usize]| match (
-        &byte_refs,
-        OneWord::<256>::new(a.iter().copied()),
-    ) {
-        (Some(bb), Some(w)) => w.row(bb, out_row),
-        _ => lcs_many_into(a, seqs_b, out_row),
+    // LANES rows of A at a time through one interleaved table; rows it cannot hold (over 64
+    // symbols, huge symbols) one by one.
+    let group = |rows_a: &[&[u32]], block: &mut [usize]| match MultiWord::new(rows_a) {
+        Some(mw) => match &byte_refs {
+            Some(bb) => mw.fill(bb, block),
+            None => mw.fill(seqs_b, block),
+        },
+        None => {
+            for (a, out_row) in rows_a.iter().zip(block.chunks_mut(nb)) {
+                lcs_many_into(a, seqs_b, out_row);
+            }
+        }
     };
     if threads == 1 {
-        for (a, out_row) in seqs_a.iter().zip(out.chunks_mut(nb)) {
-            row(a, out_row);
+        for (rows_a, block) in seqs_a.chunks(LANES).zip(out.chunks_mut(LANES * nb)) {
+            group(rows_a, block);
         }
         return out;
     }
-    let rows_per = na.div_ceil(threads);
-    let row = &row;
+    let rows_per = na.div_ceil(threads).div_ceil(LANES) * LANES;
+    let group = &group;
     std::thread::scope(|scope| {
         for (rows_a, block) in seqs_a.chunks(rows_per).zip(out.chunks_mut(rows_per * nb)) {
             scope.spawn(move || {
-                for (a, out_row) in rows_a.iter().zip(block.chunks_mut(nb)) {
-                    row(a, out_row);
+                for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
+                    group(ra, bl);
                 }
             });
         }
@@ -438,6 +528,36 @@ mod tests {
                 assert_eq!(m[0], want);
                 assert_eq!(m[5], b.len());
                 assert_eq!(m[6], want);
+            }
+        }
+    }
+
+    #[test]
+    fn matrix_equals_pairwise_lengths() {
+        let mut seed = 11u64;
+        for &(na, nb, alpha, max_len) in &[
+            (1, 1, 3, 5),
+            (9, 7, 11, 50),
+            (17, 5, 300, 64),
+            (13, 4, 2000, 70),
+            (20, 3, 5, 130),
+            (121, 90, 11, 50), // enough pairs for threads
+        ] {
+            let gen = |seed: &mut u64| -> Vec<u32> {
+                let n = (lcg(seed) % (max_len + 1)) as usize;
+                (0..n).map(|_| (lcg(seed) % alpha) as u32).collect()
+            };
+            let a: Vec<Vec<u32>> = (0..na).map(|_| gen(&mut seed)).collect();
+            let b: Vec<Vec<u32>> = (0..nb).map(|_| gen(&mut seed)).collect();
+            let ar: Vec<&[u32]> = a.iter().map(|v| v.as_slice()).collect();
+            let br: Vec<&[u32]> = b.iter().map(|v| v.as_slice()).collect();
+            for threads in [Some(1), Some(3)] {
+                let m = lcs_matrix(&ar, &br, threads);
+                for i in 0..na {
+                    for j in 0..nb {
+                        assert_eq!(m[i * nb + j], dp_len(&a[i], &b[j]), "{i} {j}");
+                    }
+                }
             }
         }
     }
