@@ -123,9 +123,11 @@ impl Masks {
 pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
     // Masks over the shorter sequence: fewer words per step.
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    match OneWord::<256>::new(a.iter().copied()) {
-        Some(w) => w.lcs(b.iter().copied()),
-        None => Masks::new(a).lcs_len(b),
+    let mut w = OneWord::<256>::empty();
+    if w.fill(a.iter().copied()) {
+        w.lcs(b.iter().copied())
+    } else {
+        Masks::new(a).lcs_len(b)
     }
 }
 
@@ -134,20 +136,59 @@ pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
 pub fn lcs_len_str(a: &str, b: &str) -> usize {
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
     // ASCII: bytes are chars, and skipping UTF-8 decoding is a tenth of the call.
+    // An ASCII symbol never matches a byte of a multi-byte UTF-8 character (all ≥ 0x80), and
+    // symbols that match nothing leave the bit vector unchanged: b may be walked by bytes.
     if a.is_ascii() {
-        if let Some(w) = OneWord::<128>::new(a.bytes().map(u32::from)) {
-            return if b.is_ascii() {
-                w.lcs(b.bytes().map(u32::from))
-            } else {
-                w.lcs(b.chars().map(u32::from))
-            };
+        if let Some(n) = lcs_short_ascii(a.as_bytes(), b.as_bytes()) {
+            return n;
         }
-    } else if let Some(w) = OneWord::<256>::new(a.chars().map(u32::from)) {
-        return w.lcs(b.chars().map(u32::from));
+        let mut w = OneWord::<128>::empty();
+        if w.fill(a.bytes().map(u32::from)) {
+            return w.lcs(b.bytes().map(u32::from));
+        }
+    } else {
+        let mut w = OneWord::<256>::empty();
+        if w.fill(a.chars().map(u32::from)) {
+            return w.lcs(b.chars().map(u32::from));
+        }
     }
     let a: Vec<u32> = a.chars().map(u32::from).collect();
     let b: Vec<u32> = b.chars().map(u32::from).collect();
     lcs_len(&a, &b)
+}
+
+/// |LCS(a, b)| for an ASCII `a` of at most 64 bytes spanning fewer than 64 byte values (a
+/// PTS string): a 64-entry table offset by a's smallest byte, so that building it touches
+/// half a kilobyte. Bytes of `b` outside the span, or not in `a`, match nothing.
+fn lcs_short_ascii(a: &[u8], b: &[u8]) -> Option<usize> {
+    if a.len() > 64 {
+        return None;
+    }
+    if a.is_empty() {
+        return Some(0);
+    }
+    // Plain folds vectorise (the Option-returning min/max do not).
+    let lo = a.iter().fold(u8::MAX, |m, &c| m.min(c));
+    let hi = a.iter().fold(0u8, |m, &c| m.max(c));
+    if hi - lo >= 64 {
+        return None;
+    }
+    let mut table = [0u64; 64];
+    for (i, &c) in a.iter().enumerate() {
+        table[((c - lo) & 63) as usize] |= 1u64 << i;
+    }
+    let mut v = !0u64;
+    for &c in b {
+        let idx = c.wrapping_sub(lo) as usize;
+        let m = if idx < 64 { table[idx] } else { 0 };
+        v = v.wrapping_add(v & m) | (v & !m);
+    }
+    let valid = if a.len() == 64 {
+        !0
+    } else {
+        (1u64 << a.len()) - 1
+    };
+    Some((!v & valid).count_ones() as usize)
 }
 
 /// One longest common subsequence of `a` and `b` (the DP of eq. 3 with a traceback that
@@ -200,16 +241,31 @@ struct OneWord<const N: usize = 256> {
 impl<const N: usize> OneWord<N> {
     /// The table of `a`, or `None` if `a` has more than 64 symbols or one ≥ N.
     fn new(a: impl IntoIterator<Item = u32>) -> Option<Self> {
-        let mut table = [0u64; N];
-        let mut len = 0;
-        for c in a {
-            if len == 64 || c as usize >= N {
-                return None;
-            }
-            table[c as usize] |= 1u64 << len;
-            len += 1;
+        let mut w = Self::empty();
+        w.fill(a).then_some(w)
+    }
+
+    /// No symbols yet. Callers on the one-call path build in place (`empty` + `fill`): an
+    /// `Option<Self>` return would copy the 1–2 KB table.
+    #[inline(always)]
+    fn empty() -> Self {
+        OneWord {
+            len: 0,
+            table: [0u64; N],
         }
-        Some(OneWord { len, table })
+    }
+
+    /// Adds the symbols of `a`; false if there are more than 64 or one is ≥ N.
+    #[inline(always)]
+    fn fill(&mut self, a: impl IntoIterator<Item = u32>) -> bool {
+        for c in a {
+            if self.len == 64 || c as usize >= N {
+                return false;
+            }
+            self.table[c as usize] |= 1u64 << self.len;
+            self.len += 1;
+        }
+        true
     }
 
     #[inline]
