@@ -626,6 +626,11 @@ mod tests {
             ("abcde", "ace"),
             ("aé b", "éab"),
             ("x", ""),
+            // ASCII a against multi-byte b (walked by bytes): spans near 0x7f and wide spans.
+            ("abc", "aébΩc€"),
+            ("\u{7f}~}|", "~\u{80}\u{7f}ÿ|}"),
+            ("A~ ", "~ A\u{ff}~"),
+            ("\u{0}\u{7f}", "\u{7f}\u{0}é"),
         ];
         for (a, b) in cases {
             let ia: Vec<u32> = a.chars().map(u32::from).collect();
