@@ -55,6 +55,8 @@ pub(crate) struct BlockSolver {
     sigma_all: Vec<f64>,
     buf: MemBuffer,
     small: Option<SmallEigen>,
+    /// The n_c × n_c route for blocks with fewer columns than rows (see [`Lifted`]).
+    lifted: Option<Box<Lifted>>,
     /// Solvers for [`BlockSolver::decompose_batch`] (allocated on first use).
     batch: Option<Box<[SmallEigen; BATCH]>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
@@ -67,6 +69,16 @@ impl BlockSolver {
     /// Allocates the workspace for n_r × n_c blocks.
     pub(crate) fn new(n_r: usize, n_c: usize) -> Self {
         Self::with_solver(n_r, n_c, n_r <= SMALL_LIMIT)
+    }
+
+    /// The workspace for a scan with `p`: blocks with fewer columns than rows are solved
+    /// through their n_c × n_c Gram matrix BᵀB in exact mode ([`Lifted`]).
+    pub(crate) fn for_params(p: &RsstParams) -> Self {
+        let mut s = Self::new(p.n_r, p.n_c);
+        if p.method == Method::Exact && p.n_c < p.n_r && p.n_r <= SMALL_LIMIT {
+            s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
+        }
+        s
     }
 
     /// A workspace that uses [`SmallEigen`] if `small`, else faer.
@@ -89,6 +101,7 @@ impl BlockSolver {
             buf: MemBuffer::new(req),
             small,
             batch: None,
+            lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
             fast: None,
@@ -120,6 +133,14 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
+        if params.method == Method::Exact {
+            if let Some(lifted) = self.lifted.as_mut() {
+                lifted.update_gram(x, k, id);
+                lifted.small.a.copy_from_slice(&lifted.gram);
+                let ok = lifted.small.solve();
+                return lifted.features(0, ok, &mut self.sigma_all, x, k, scale, params, out);
+            }
+        }
         self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
             return self.decompose_fast(rank, scale, params, out);
@@ -293,6 +314,25 @@ impl BlockSolver {
             }
             return Ok(());
         }
+        if let Some(lifted) = self.lifted.as_mut() {
+            for (j, eig) in lifted.batch.iter_mut().enumerate() {
+                update_gram(
+                    &mut lifted.gram,
+                    &mut lifted.last_k,
+                    lifted.n_c,
+                    lifted.n_r,
+                    x,
+                    k + j,
+                    k + j,
+                );
+                eig.a.copy_from_slice(&lifted.gram);
+            }
+            let ok = SmallEigen::solve_many(&mut lifted.batch);
+            for (j, (out, ok)) in outs.iter_mut().zip(ok).enumerate() {
+                lifted.features(j + 1, ok, &mut self.sigma_all, x, k + j, scale, params, out)?;
+            }
+            return Ok(());
+        }
         let n_r = self.n_r;
         let batch = self
             .batch
@@ -314,6 +354,137 @@ impl BlockSolver {
             small_features(eig, ok, &mut self.sigma_all, n_r, scale, params, out)?;
         }
         Ok(())
+    }
+}
+
+/// Below this σ_{l-1}/σ_0 a lifted vector u = B·v/σ loses digits (its error grows like
+/// ε·σ_0/σ): such a block is solved through B·Bᵀ instead.
+const LIFT_MIN_RATIO: f64 = 1e-3;
+
+/// Blocks with fewer columns than rows (n_c < n_r): B·Bᵀ has rank n_c, so its nonzero
+/// eigenvalues are those of the smaller BᵀB (n_c × n_c, also Hankel-shift structured: entry
+/// (c, d) is W_c·W_d), and each leading left vector is u = B·v/σ for the right vector v.
+/// The lifted vectors are re-orthogonalised (twice) against the earlier ones.
+struct Lifted {
+    n_r: usize,
+    n_c: usize,
+    gram: Vec<f64>,
+    last_k: Option<usize>,
+    small: SmallEigen,
+    batch: Box<[SmallEigen; BATCH]>,
+    /// Right vectors of the block being finished (n_c each).
+    v: Vec<f64>,
+    /// B·Bᵀ solver for the rare block whose kept σ fall below [`LIFT_MIN_RATIO`].
+    direct: SmallEigen,
+    direct_sigma: Vec<f64>,
+}
+
+impl Lifted {
+    fn new(n_r: usize, n_c: usize) -> Self {
+        Lifted {
+            n_r,
+            n_c,
+            gram: vec![0.0; n_c * n_c],
+            last_k: None,
+            small: SmallEigen::new(n_c),
+            batch: Box::new(std::array::from_fn(|_| SmallEigen::new(n_c))),
+            v: Vec::with_capacity(n_c * n_c),
+            direct: SmallEigen::new(n_r),
+            direct_sigma: vec![0.0; n_c],
+        }
+    }
+
+    fn update_gram(&mut self, x: &[f64], k: usize, id: usize) {
+        update_gram(
+            &mut self.gram,
+            &mut self.last_k,
+            self.n_c,
+            self.n_r,
+            x,
+            k,
+            id,
+        );
+    }
+
+    /// The features of block `k` of `x` from solver `which` (0: `small`, j + 1: `batch[j]`).
+    #[allow(clippy::too_many_arguments)]
+    fn features(
+        &mut self,
+        which: usize,
+        ok: bool,
+        sigma_all: &mut [f64],
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        let (n_r, n_c) = (self.n_r, self.n_c);
+        let eig = if which == 0 {
+            &mut self.small
+        } else {
+            &mut self.batch[which - 1]
+        };
+        if !ok {
+            return Err(Error::Numerical(
+                "tridiagonal QL did not converge on a Hankel block".into(),
+            ));
+        }
+        for (i, s) in sigma_all.iter_mut().enumerate() {
+            *s = eig.values[i].max(0.0).sqrt() * scale;
+        }
+        out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
+        let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
+        out.l = l;
+        out.sigma.clear();
+        out.sigma.extend_from_slice(&sigma_all[..l]);
+        out.u.resize(l * n_r, 0.0);
+        if out.degenerate {
+            return Ok(()); // never read: a degenerate block scores 0
+        }
+        if !(sigma_all[l - 1] >= LIFT_MIN_RATIO * sigma_all[0]) {
+            return self.direct_features(x, k, scale, params, out);
+        }
+        self.v.resize(l * n_c, 0.0);
+        for i in 0..l {
+            let (done, rest) = self.v.split_at_mut(i * n_c);
+            eig.vector(i, done, &mut rest[..n_c]);
+        }
+        for i in 0..l {
+            let v = &self.v[i * n_c..(i + 1) * n_c];
+            let (done, rest) = out.u.split_at_mut(i * n_r);
+            let u = &mut rest[..n_r];
+            for (r, ur) in u.iter_mut().enumerate() {
+                *ur = dot(&x[k + r..k + r + n_c], v);
+            }
+            for _ in 0..2 {
+                for p in done.chunks_exact(n_r) {
+                    let d = dot(p, u);
+                    for (ui, pi) in u.iter_mut().zip(p) {
+                        *ui -= d * pi;
+                    }
+                }
+            }
+            let nrm = dot(u, u).sqrt();
+            u.iter_mut().for_each(|v| *v /= nrm);
+        }
+        Ok(())
+    }
+
+    /// Block `k` through its n_r × n_r Gram matrix B·Bᵀ, built directly (no shift update).
+    fn direct_features(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        let (n, n_c) = (self.n_r, self.n_c);
+        let mut last = None;
+        update_gram(&mut self.direct.a, &mut last, n, n_c, x, k, k);
+        let ok = self.direct.solve();
+        small_features(&mut self.direct, ok, &mut self.direct_sigma, n, scale, params, out)
     }
 }
 

@@ -71,7 +71,7 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     // BATCH - 1 slots more than a (past, future) pair spans: blocks are decomposed BATCH at a
     // time, up to BATCH - 1 ahead of need.
     let ring_len = dist + block::BATCH;
-    let mut solver = BlockSolver::new(p.n_r, p.n_c);
+    let mut solver = BlockSolver::for_params(p);
     // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
     // subnormals) without breaking the shift structure that block.rs exploits. A power of two:
     // IEEE arithmetic scales exactly, so the result equals the unscaled one bit for bit
@@ -92,7 +92,7 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         .saturating_mul(p.n_r.min(p.n_c))
         .saturating_mul(8);
     if ring_bytes > RING_BYTES_LIMIT {
-        let mut past_solver = BlockSolver::new(p.n_r, p.n_c);
+        let mut past_solver = BlockSolver::for_params(p);
         let (mut past, mut fut) = (BlockFeatures::default(), BlockFeatures::default());
         for t in t_min..=t_max {
             let kf = (t as isize + p.g) as usize;
@@ -250,8 +250,8 @@ mod tests {
         // Same computation, forced through the two-solver path.
         let span = p.block_span();
         let (t_min, t_max) = p.scored_range(x.len()).expect("long enough");
-        let mut a = BlockSolver::new(6, 5);
-        let mut b = BlockSolver::new(6, 5);
+        let mut a = BlockSolver::for_params(&p);
+        let mut b = BlockSolver::for_params(&p);
         let (mut fp, mut ff) = (BlockFeatures::default(), BlockFeatures::default());
         let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let scale = pow2_at_or_below(max);

@@ -95,7 +95,7 @@ impl RsstStream {
         }
         Ok(RsstStream {
             ring: vec![BlockFeatures::default(); dist + 1],
-            solver: BlockSolver::new(p.n_r, p.n_c),
+            solver: BlockSolver::for_params(&p),
             p,
             x: Tail::default(),
             xhat: Tail::default(),
