@@ -244,19 +244,15 @@ impl BlockSolver {
         let top1: f64 = fast.theta.iter().map(|l| l.max(0.0)).sum();
         let top2: f64 = fast.theta.iter().map(|l| l.max(0.0).powi(2)).sum();
         let cap = fast.theta[q - 1].max(0.0);
-        let tail = super::fast::geometric_tail(
+        for (s, t) in self.sigma_all.iter_mut().zip(&fast.theta) {
+            *s = t.max(0.0).sqrt();
+        }
+        super::fast::geometric_tail(
             (trace - top1).max(0.0),
             (frob2 - top2).max(0.0),
-            r - q,
             cap,
+            &mut self.sigma_all[q..],
         );
-        for (i, s) in self.sigma_all.iter_mut().enumerate() {
-            *s = if i < q {
-                fast.theta[i].max(0.0).sqrt()
-            } else {
-                tail[i - q]
-            };
-        }
         let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(q);
         out.degenerate = self.sigma_all[0] * scale < DEGENERATE_SIGMA;
         out.l = l;

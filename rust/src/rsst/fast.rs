@@ -129,27 +129,30 @@ impl FastSubspace {
 
 /// Singular values of a tail of `m` eigenvalues known only by their sum `s1` and sum of
 /// squares `s2`: the geometric sequence λ_i = a·ρ^i (ρ ∈ (0, 1]) with those two moments,
-/// capped at `cap` (the tail lies below the last Ritz value). Descending, length m.
-pub(crate) fn geometric_tail(s1: f64, s2: f64, m: usize, cap: f64) -> Vec<f64> {
+/// capped at `cap` (the tail lies below the last Ritz value). Descending, into `out` (len m).
+///
+/// The moment ratio has a closed form, (Σρ^{2i})/(Σρ^i)² = (1−ρ^{2m})(1−ρ)/((1−ρ^m)²(1+ρ)),
+/// so each bisection step is O(1); the tail only steers the l estimate, 1e-9 in ρ is plenty.
+pub(crate) fn geometric_tail(s1: f64, s2: f64, cap: f64, out: &mut [f64]) {
+    let m = out.len();
     if m == 0 {
-        return Vec::new();
+        return;
     }
     if s1 <= 0.0 {
-        return vec![0.0; m];
+        out.iter_mut().for_each(|v| *v = 0.0);
+        return;
     }
     // s2 / s1² ranges from 1/m (flat, ρ = 1) to 1 (one value, ρ → 0); it decreases in ρ.
     let target = (s2 / (s1 * s1)).clamp(1.0 / m as f64, 1.0);
     let ratio = |rho: f64| {
-        let (mut a, mut b, mut p) = (0.0, 0.0, 1.0);
-        for _ in 0..m {
-            a += p;
-            b += p * p;
-            p *= rho;
+        if rho > 1.0 - 1e-6 {
+            return 1.0 / m as f64;
         }
-        b / (a * a)
+        let pm = rho.powi(m as i32);
+        (1.0 - pm * pm) * (1.0 - rho) / ((1.0 - pm) * (1.0 - pm) * (1.0 + rho))
     };
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    for _ in 0..50 {
+    for _ in 0..32 {
         let mid = 0.5 * (lo + hi);
         if ratio(mid) > target {
             lo = mid;
@@ -158,9 +161,17 @@ pub(crate) fn geometric_tail(s1: f64, s2: f64, m: usize, cap: f64) -> Vec<f64> {
         }
     }
     let rho = 0.5 * (lo + hi);
-    let norm: f64 = (0..m).map(|i| rho.powi(i as i32)).sum();
-    let a = (s1 / norm).min(cap);
-    (0..m).map(|i| (a * rho.powi(i as i32)).sqrt()).collect()
+    let mut p = 1.0;
+    let mut norm = 0.0;
+    for _ in 0..m {
+        norm += p;
+        p *= rho;
+    }
+    let mut a = (s1 / norm).min(cap);
+    for v in out.iter_mut() {
+        *v = a.sqrt();
+        a *= rho;
+    }
 }
 
 /// out[:, i] = G · basis[:, i] for i < q (G row-major n × n, vectors column-major).
@@ -198,11 +209,13 @@ mod tests {
         let lam: Vec<f64> = (0..6).map(|i| 8.0 * 0.5f64.powi(i)).collect();
         let s1: f64 = lam.iter().sum();
         let s2: f64 = lam.iter().map(|v| v * v).sum();
-        let t = geometric_tail(s1, s2, 6, 100.0);
+        let mut t = [0.0; 6];
+        geometric_tail(s1, s2, 100.0, &mut t);
         for (a, b) in t.iter().zip(&lam) {
             assert!((a - b.sqrt()).abs() < 1e-6, "{t:?}");
         }
-        let flat = geometric_tail(4.0, 4.0, 4, 100.0);
+        let mut flat = [0.0; 4];
+        geometric_tail(4.0, 4.0, 100.0, &mut flat);
         assert!(flat.iter().all(|v| (v - 1.0).abs() < 1e-6));
     }
 
