@@ -111,6 +111,7 @@ def main() -> None:
 
     n = 20_000 if args.quick else 100_000
     x = signal(n)
+    t_numpy: dict[int, float] = {}
     for m in (10, 30):
         n_case = n if m == 10 else n // 5
         xs = x[:n_case]
@@ -120,6 +121,7 @@ def main() -> None:
         assert err < 1e-6, f"numpy peer disagrees with pts at {m}x{m}: {err}"
         t_pts = best_of(lambda: pts.rsst(xs, m, m), repeat)
         t_np = best_of(lambda: numpy_rsst(xs, m, m), repeat)
+        t_numpy[m] = t_np
         rows.append((f"RSST {m}x{m}, {n_case} samples", t_pts, t_np, "numpy batched eigh",
                      f"{n_case / t_pts / 1e3:.0f}k samples/s"))
     try:
@@ -134,6 +136,20 @@ def main() -> None:
         t_pts = best_of(lambda: pts.rsst(xs, 30, 30), repeat)
         rows.append((f"RSST 30x30 vs fastsst SST, {xs.size} samples", t_pts, t_f, "fastsst (Lanczos SST)",
                      f"{xs.size / t_pts / 1e3:.0f}k samples/s"))
+
+    # RSST fast mode (approximate) at 30x30: its speed against both peers and its distance from
+    # the exact scores (the issue asks max|fast - exact| <= 0.02 and identical transitions).
+    xs = x[: n // 5]
+    exact = pts.rsst(xs, 30, 30)
+    fast = pts.rsst(xs, 30, 30, method="fast")
+    dev = float(np.abs(fast - exact).max())
+    same = np.array_equal(pts.find_transitions(fast, w=30), pts.find_transitions(exact, w=30))
+    t_fast = best_of(lambda: pts.rsst(xs, 30, 30, method="fast"), repeat)
+    t_np = t_numpy[30]  # the same 20,000 samples as the exact 30x30 row
+    note = f"{xs.size / t_fast / 1e3:.0f}k samples/s, max|fast-exact| {dev:.3f}, transitions {'same' if same else 'differ'}"
+    rows.append((f"RSST 30x30 fast mode, {xs.size} samples", t_fast, t_np, "numpy batched eigh", note))
+    if SingularSpectrumTransformation is not None:
+        rows.append((f"RSST 30x30 fast mode vs fastsst, {xs.size} samples", t_fast, t_f, "fastsst (Lanczos SST)", ""))
 
     # PTS of one 11-sensor, 240-sample episode with Table I sit-up (simulation) specs.
     table_i = [(8, 8), (6, 6), (8, 8), (8, 6), (10, 10), (10, 10), (10, 10), (10, 10), (10, 10), (8, 4), (16, 4)]
