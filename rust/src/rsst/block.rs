@@ -438,7 +438,9 @@ impl Lifted {
         if out.degenerate {
             return Ok(()); // never read: a degenerate block scores 0
         }
-        if !(sigma_all[l - 1] >= LIFT_MIN_RATIO * sigma_all[0]) {
+        // Written so that a NaN ratio also takes the direct route.
+        let liftable = sigma_all[l - 1] >= LIFT_MIN_RATIO * sigma_all[0];
+        if !liftable {
             return self.direct_features(x, k, scale, params, out);
         }
         self.v.resize(l * n_c, 0.0);
@@ -662,6 +664,60 @@ mod tests {
                         (dot.abs() - 1.0).abs() < 1e-8,
                         "{n_r}x{n_c} k={k} i={i}: {dot}"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lifted_route_agrees_with_the_row_gram_matrix() {
+        // Generic signal (lifted vectors) and a near-sinusoid (σ beyond the first two tiny:
+        // the fixed-l blocks take the direct fallback), through single and batched calls.
+        let generic: Vec<f64> = (0..90)
+            .map(|i| ((i * 13 % 7) as f64).cos() + 0.03 * i as f64)
+            .collect();
+        let sine: Vec<f64> = (0..90)
+            .map(|i| (0.3 * i as f64).sin() + 1e-9 * ((i * 7 % 5) as f64))
+            .collect();
+        for x in [&generic, &sine] {
+            for (n_r, n_c) in [(6, 5), (8, 4), (16, 4), (10, 3)] {
+                for rule in [LRule::Tangent, LRule::Fixed(n_c)] {
+                    let mut p = RsstParams::new(n_r, n_c);
+                    p.l_rule = rule;
+                    let mut lifted = BlockSolver::for_params(&p);
+                    assert!(lifted.lifted.is_some());
+                    let mut plain = BlockSolver::new(n_r, n_c);
+                    let mut batch: [BlockFeatures; BATCH] = Default::default();
+                    lifted
+                        .decompose_batch(x, 20, 1.0, &p, &mut batch)
+                        .expect("batch");
+                    for k in [20, 21, 22, 23, 40] {
+                        let (mut fa, mut fb) = (BlockFeatures::default(), BlockFeatures::default());
+                        lifted.decompose(x, k, 1.0, &p, &mut fa).expect("lifted");
+                        plain.decompose(x, k, 1.0, &p, &mut fb).expect("plain");
+                        if k < 24 {
+                            assert_eq!(batch[k - 20].u, fa.u, "batch = single");
+                        }
+                        assert_eq!(fa.l, fb.l);
+                        for i in 0..fa.l {
+                            assert!((fa.sigma[i] - fb.sigma[i]).abs() < 1e-9 * fb.sigma[0]);
+                        }
+                        // Same kept subspace: the projectors agree where σ is well above 0.
+                        let well = (0..fa.l).all(|i| fb.sigma[i] > 1e-4 * fb.sigma[0]);
+                        if well {
+                            for r in 0..n_r {
+                                for c in 0..n_r {
+                                    let pa: f64 = (0..fa.l)
+                                        .map(|i| fa.u[i * n_r + r] * fa.u[i * n_r + c])
+                                        .sum();
+                                    let pb: f64 = (0..fb.l)
+                                        .map(|i| fb.u[i * n_r + r] * fb.u[i * n_r + c])
+                                        .sum();
+                                    assert!((pa - pb).abs() < 1e-8, "{n_r}x{n_c} k={k}");
+                                }
+                            }
+                        }
+                    }
                 }
             }
         }
