@@ -123,9 +123,11 @@ impl Masks {
 pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
     // Masks over the shorter sequence: fewer words per step.
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    match OneWord::<256>::new(a.iter().copied()) {
-        Some(w) => w.lcs(b.iter().copied()),
-        None => Masks::new(a).lcs_len(b),
+    let mut w = OneWord::<256>::empty();
+    if w.fill(a.iter().copied()) {
+        w.lcs(b.iter().copied())
+    } else {
+        Masks::new(a).lcs_len(b)
     }
 }
 
@@ -134,20 +136,59 @@ pub fn lcs_len(a: &[u32], b: &[u32]) -> usize {
 pub fn lcs_len_str(a: &str, b: &str) -> usize {
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
     // ASCII: bytes are chars, and skipping UTF-8 decoding is a tenth of the call.
+    // An ASCII symbol never matches a byte of a multi-byte UTF-8 character (all ≥ 0x80), and
+    // symbols that match nothing leave the bit vector unchanged: b may be walked by bytes.
     if a.is_ascii() {
-        if let Some(w) = OneWord::<128>::new(a.bytes().map(u32::from)) {
-            return if b.is_ascii() {
-                w.lcs(b.bytes().map(u32::from))
-            } else {
-                w.lcs(b.chars().map(u32::from))
-            };
+        if let Some(n) = lcs_short_ascii(a.as_bytes(), b.as_bytes()) {
+            return n;
         }
-    } else if let Some(w) = OneWord::<256>::new(a.chars().map(u32::from)) {
-        return w.lcs(b.chars().map(u32::from));
+        let mut w = OneWord::<128>::empty();
+        if w.fill(a.bytes().map(u32::from)) {
+            return w.lcs(b.bytes().map(u32::from));
+        }
+    } else {
+        let mut w = OneWord::<256>::empty();
+        if w.fill(a.chars().map(u32::from)) {
+            return w.lcs(b.chars().map(u32::from));
+        }
     }
     let a: Vec<u32> = a.chars().map(u32::from).collect();
     let b: Vec<u32> = b.chars().map(u32::from).collect();
     lcs_len(&a, &b)
+}
+
+/// |LCS(a, b)| for an ASCII `a` of at most 64 bytes spanning fewer than 64 byte values (a
+/// PTS string): a 64-entry table offset by a's smallest byte, so that building it touches
+/// half a kilobyte. Bytes of `b` outside the span, or not in `a`, match nothing.
+fn lcs_short_ascii(a: &[u8], b: &[u8]) -> Option<usize> {
+    if a.len() > 64 {
+        return None;
+    }
+    if a.is_empty() {
+        return Some(0);
+    }
+    // Plain folds vectorise (the Option-returning min/max do not).
+    let lo = a.iter().fold(u8::MAX, |m, &c| m.min(c));
+    let hi = a.iter().fold(0u8, |m, &c| m.max(c));
+    if hi - lo >= 64 {
+        return None;
+    }
+    let mut table = [0u64; 64];
+    for (i, &c) in a.iter().enumerate() {
+        table[((c - lo) & 63) as usize] |= 1u64 << i;
+    }
+    let mut v = !0u64;
+    for &c in b {
+        let idx = c.wrapping_sub(lo) as usize;
+        let m = if idx < 64 { table[idx] } else { 0 };
+        v = v.wrapping_add(v & m) | (v & !m);
+    }
+    let valid = if a.len() == 64 {
+        !0
+    } else {
+        (1u64 << a.len()) - 1
+    };
+    Some((!v & valid).count_ones() as usize)
 }
 
 /// One longest common subsequence of `a` and `b` (the DP of eq. 3 with a traceback that
@@ -200,16 +241,31 @@ struct OneWord<const N: usize = 256> {
 impl<const N: usize> OneWord<N> {
     /// The table of `a`, or `None` if `a` has more than 64 symbols or one ≥ N.
     fn new(a: impl IntoIterator<Item = u32>) -> Option<Self> {
-        let mut table = [0u64; N];
-        let mut len = 0;
-        for c in a {
-            if len == 64 || c as usize >= N {
-                return None;
-            }
-            table[c as usize] |= 1u64 << len;
-            len += 1;
+        let mut w = Self::empty();
+        w.fill(a).then_some(w)
+    }
+
+    /// No symbols yet. Callers on the one-call path build in place (`empty` + `fill`): an
+    /// `Option<Self>` return would copy the 1–2 KB table.
+    #[inline(always)]
+    fn empty() -> Self {
+        OneWord {
+            len: 0,
+            table: [0u64; N],
         }
-        Some(OneWord { len, table })
+    }
+
+    /// Adds the symbols of `a`; false if there are more than 64 or one is ≥ N.
+    #[inline(always)]
+    fn fill(&mut self, a: impl IntoIterator<Item = u32>) -> bool {
+        for c in a {
+            if self.len == 64 || c as usize >= N {
+                return false;
+            }
+            self.table[c as usize] |= 1u64 << self.len;
+            self.len += 1;
+        }
+        true
     }
 
     #[inline]
@@ -306,6 +362,86 @@ fn lcs_many_into(a: &[u32], seqs: &[&[u32]], out: &mut [usize]) {
     }
 }
 
+/// Sequences of A whose match masks share one table in [`MultiWord`]: the bit-parallel
+/// update then runs on LANES independent words at once (plain `[u64; LANES]` arithmetic that
+/// the compiler turns into SIMD), one table load per symbol of B for all of them.
+const LANES: usize = 8;
+
+/// Largest symbol bound [`MultiWord`] tabulates (its table has this many rows of LANES words).
+const MULTI_ALPHABET: usize = 1024;
+
+/// Match masks of up to [`LANES`] sequences of at most 64 symbols, interleaved:
+/// `table[c][l]` is bit i set iff `a_l[i] == c`. Row `rows` stays zero: every symbol of B at
+/// or beyond it (absent from all of A's lanes) maps there.
+struct MultiWord {
+    rows: usize,
+    table: Vec<[u64; LANES]>,
+    valid: [u64; LANES],
+    used: usize,
+}
+
+impl MultiWord {
+    fn new(seqs: &[&[u32]]) -> Option<Self> {
+        if seqs.len() > LANES || seqs.iter().any(|s| s.len() > 64) {
+            return None;
+        }
+        let max = seqs.iter().flat_map(|s| s.iter()).copied().max();
+        let rows = match max {
+            Some(m) if (m as usize) < MULTI_ALPHABET => m as usize + 1,
+            Some(_) => return None,
+            None => 0,
+        };
+        let mut table = vec![[0u64; LANES]; rows + 1];
+        let mut valid = [0u64; LANES];
+        for (l, a) in seqs.iter().enumerate() {
+            for (i, &c) in a.iter().enumerate() {
+                table[c as usize][l] |= 1u64 << i;
+            }
+            valid[l] = if a.len() == 64 {
+                !0
+            } else {
+                (1u64 << a.len()) - 1
+            };
+        }
+        Some(MultiWord {
+            rows,
+            table,
+            valid,
+            used: seqs.len(),
+        })
+    }
+
+    /// |LCS(a_l, b)| for every lane l.
+    #[inline]
+    fn lcs<S: Copy + Into<u32>>(&self, b: &[S]) -> [u32; LANES] {
+        let mut v = [!0u64; LANES];
+        for &c in b {
+            let idx = (c.into() as usize).min(self.rows);
+            let m = &self.table[idx];
+            for l in 0..LANES {
+                let u = v[l] & m[l];
+                v[l] = v[l].wrapping_add(u) | (v[l] & !m[l]);
+            }
+        }
+        let mut out = [0u32; LANES];
+        for l in 0..LANES {
+            out[l] = (!v[l] & self.valid[l]).count_ones();
+        }
+        out
+    }
+
+    /// Fills `block` (`used` rows of `nb` = `seqs_b.len()` entries) with the lengths against B.
+    fn fill<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
+        let nb = seqs_b.len();
+        for (j, b) in seqs_b.iter().enumerate() {
+            let v = self.lcs(b);
+            for l in 0..self.used {
+                block[l * nb + j] = v[l] as usize;
+            }
+        }
+    }
+}
+
 /// The |A| × |B| matrix of LCS lengths, row-major, computed on up to `threads` threads
 /// (`None`: every available core; small matrices run on one).
 pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) -> Vec<usize> {
@@ -314,36 +450,46 @@ pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) 
     if nb == 0 {
         return out;
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = threads.unwrap_or(cores).max(1);
-    // Threads only pay beyond ~10k pairs (spawning costs tens of µs).
-    let threads = if na * nb < 10_000 { 1 } else { threads.min(na) };
-    // PTS codes are small channel indices: byte copies of B, made once, halve the traffic of
-    // the OneWord rows.
+    // Threads only pay beyond ~10k pairs (spawning costs tens of µs); asking the OS for the
+    // core count only when the caller did not say.
+    let threads = if na * nb < 10_000 {
+        1
+    } else {
+        threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .clamp(1, na.div_ceil(LANES))
+    };
+    // PTS codes are small channel indices: byte copies of B, made once, quarter the traffic.
     let bytes_b = as_bytes(seqs_b);
     let byte_refs: Option<Vec<&[u8]>> = bytes_b
         .as_ref()
         .map(|bb| bb.iter().map(|v| v.as_slice()).collect());
-    let row = |a: &[u32], out_row: &mut [usize]| match (
-        &byte_refs,
-        OneWord::<256>::new(a.iter().copied()),
-    ) {
-        (Some(bb), Some(w)) => w.row(bb, out_row),
-        _ => lcs_many_into(a, seqs_b, out_row),
+    // LANES rows of A at a time through one interleaved table; rows it cannot hold (over 64
+    // symbols, huge symbols) one by one.
+    let group = |rows_a: &[&[u32]], block: &mut [usize]| match MultiWord::new(rows_a) {
+        Some(mw) => match &byte_refs {
+            Some(bb) => mw.fill(bb, block),
+            None => mw.fill(seqs_b, block),
+        },
+        None => {
+            for (a, out_row) in rows_a.iter().zip(block.chunks_mut(nb)) {
+                lcs_many_into(a, seqs_b, out_row);
+            }
+        }
     };
     if threads == 1 {
-        for (a, out_row) in seqs_a.iter().zip(out.chunks_mut(nb)) {
-            row(a, out_row);
+        for (rows_a, block) in seqs_a.chunks(LANES).zip(out.chunks_mut(LANES * nb)) {
+            group(rows_a, block);
         }
         return out;
     }
-    let rows_per = na.div_ceil(threads);
-    let row = &row;
+    let rows_per = na.div_ceil(threads).div_ceil(LANES) * LANES;
+    let group = &group;
     std::thread::scope(|scope| {
         for (rows_a, block) in seqs_a.chunks(rows_per).zip(out.chunks_mut(rows_per * nb)) {
             scope.spawn(move || {
-                for (a, out_row) in rows_a.iter().zip(block.chunks_mut(nb)) {
-                    row(a, out_row);
+                for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
+                    group(ra, bl);
                 }
             });
         }
@@ -443,6 +589,36 @@ mod tests {
     }
 
     #[test]
+    fn matrix_equals_pairwise_lengths() {
+        let mut seed = 11u64;
+        for &(na, nb, alpha, max_len) in &[
+            (1, 1, 3, 5),
+            (9, 7, 11, 50),
+            (17, 5, 300, 64),
+            (13, 4, 2000, 70),
+            (20, 3, 5, 130),
+            (121, 90, 11, 50), // enough pairs for threads
+        ] {
+            let gen = |seed: &mut u64| -> Vec<u32> {
+                let n = (lcg(seed) % (max_len + 1)) as usize;
+                (0..n).map(|_| (lcg(seed) % alpha) as u32).collect()
+            };
+            let a: Vec<Vec<u32>> = (0..na).map(|_| gen(&mut seed)).collect();
+            let b: Vec<Vec<u32>> = (0..nb).map(|_| gen(&mut seed)).collect();
+            let ar: Vec<&[u32]> = a.iter().map(|v| v.as_slice()).collect();
+            let br: Vec<&[u32]> = b.iter().map(|v| v.as_slice()).collect();
+            for threads in [Some(1), Some(3)] {
+                let m = lcs_matrix(&ar, &br, threads);
+                for i in 0..na {
+                    for j in 0..nb {
+                        assert_eq!(m[i * nb + j], dp_len(&a[i], &b[j]), "{i} {j}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn string_path_equals_the_integer_path() {
         let cases = [
             ("ABBA", "BAAB"),
@@ -450,6 +626,11 @@ mod tests {
             ("abcde", "ace"),
             ("aé b", "éab"),
             ("x", ""),
+            // ASCII a against multi-byte b (walked by bytes): spans near 0x7f and wide spans.
+            ("abc", "aébΩc€"),
+            ("\u{7f}~}|", "~\u{80}\u{7f}ÿ|}"),
+            ("A~ ", "~ A\u{ff}~"),
+            ("\u{0}\u{7f}", "\u{7f}\u{0}é"),
         ];
         for (a, b) in cases {
             let ia: Vec<u32> = a.chars().map(u32::from).collect();
