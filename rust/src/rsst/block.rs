@@ -482,7 +482,15 @@ impl Lifted {
         let mut last = None;
         update_gram(&mut self.direct.a, &mut last, n, n_c, x, k, k);
         let ok = self.direct.solve();
-        small_features(&mut self.direct, ok, &mut self.direct_sigma, n, scale, params, out)
+        small_features(
+            &mut self.direct,
+            ok,
+            &mut self.direct_sigma,
+            n,
+            scale,
+            params,
+            out,
+        )
     }
 }
 
