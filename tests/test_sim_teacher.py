@@ -92,6 +92,8 @@ def test_weak_hips_are_the_limit():
 
 def test_bad_demonstrate_arguments(scene):
     with pytest.raises(ValueError, match="task must be one of"):
+        pts.sim.demonstrate("run", n=1, scene=scene)
+    with pytest.raises(ValueError, match="not a walking scene"):  # a sit-up scene cannot walk
         pts.sim.demonstrate("walk", n=1, scene=scene)
     with pytest.raises(ValueError, match="n must be an int >= 1"):
         pts.sim.demonstrate("situp", n=0, scene=scene)
