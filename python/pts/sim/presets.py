@@ -25,6 +25,24 @@ def load(name: str) -> dict[str, Any]:
     return copy.deepcopy(_load(name))
 
 
+def load_with_overrides(name: str, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """:func:`load` with ``overrides`` applied: a dict updates that top-level table, anything else
+    replaces the key (for experiments and tests).
+
+    Raises:
+        ValueError: for a top-level key the file does not have.
+    """
+    cfg = load(name)
+    for key, value in (overrides or {}).items():
+        if key not in cfg:
+            raise ValueError(f"unknown config table {key!r}; known: {sorted(cfg)}")
+        if isinstance(value, dict) and isinstance(cfg[key], dict):
+            cfg[key].update(value)
+        else:
+            cfg[key] = value
+    return cfg
+
+
 @dataclass(frozen=True)
 class ServoGains:
     """Position servo of one joint: tau = kp (q_ref - q) - kv dq, |tau| <= limit."""

@@ -25,6 +25,21 @@ class DivergedError(RuntimeError):
     """MuJoCo reported bad accelerations (mjWARN_BADQACC): the physics diverged."""
 
 
+def task_config_fields(cfg: dict[str, Any]) -> dict[str, Any]:
+    """The fields every task config (sit-up, walk) reads alike from its TOML tables."""
+    t, task = cfg["trajectory"], cfg["task"]
+    return dict(
+        postures=cfg["postures"],
+        max_velocity_deg_s=float(t["max_velocity_deg_s"]),
+        min_duration_s=float(t["min_duration_s"]),
+        decision_times=tuple(float(x) for x in task["decision_times"]),
+        episode_s=float(task["episode_s"]),
+        scene=cfg["scene"],
+        teacher=cfg["teacher"],
+        actuators=cfg["actuators"],
+    )
+
+
 @dataclass(frozen=True)
 class SitUpConfig:
     """Parameters of the sit-up scene (defaults: ``situp.toml``)."""
@@ -43,26 +58,11 @@ class SitUpConfig:
     @classmethod
     def from_toml(cls, overrides: dict[str, Any] | None = None) -> "SitUpConfig":
         """Read ``situp.toml``; ``overrides`` replaces top-level tables/keys (for experiments)."""
-        cfg = presets.load("situp.toml")
-        for key, value in (overrides or {}).items():
-            if key not in cfg:
-                raise ValueError(f"unknown config table {key!r}; known: {sorted(cfg)}")
-            if isinstance(value, dict) and isinstance(cfg[key], dict):
-                cfg[key].update(value)
-            else:
-                cfg[key] = value
-        t, task = cfg["trajectory"], cfg["task"]
+        cfg = presets.load_with_overrides("situp.toml", overrides)
         return cls(
-            postures=cfg["postures"],
-            max_velocity_deg_s=float(t["max_velocity_deg_s"]),
-            min_duration_s=float(t["min_duration_s"]),
-            decision_times=tuple(float(x) for x in task["decision_times"]),
-            episode_s=float(task["episode_s"]),
-            upright_min_deg=float(task["upright_min_deg"]),
-            upright_max_deg=float(task["upright_max_deg"]),
-            scene=cfg["scene"],
-            teacher=cfg["teacher"],
-            actuators=cfg["actuators"],
+            **task_config_fields(cfg),
+            upright_min_deg=float(cfg["task"]["upright_min_deg"]),
+            upright_max_deg=float(cfg["task"]["upright_max_deg"]),
         )
 
 

@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from . import control, model as model_mod, presets
-from .scene import DivergedError, Scene
+from .scene import DivergedError, Scene, task_config_fields
 
 #: Robot frame (x backward, y right, z up) -> world (x forward, y left, z up): yaw 180 deg.
 _FACING_X = np.array([0.0, 0.0, 0.0, 1.0])
@@ -43,26 +43,11 @@ class WalkConfig:
     @classmethod
     def from_toml(cls, overrides: dict[str, Any] | None = None) -> "WalkConfig":
         """Read ``walk.toml``; ``overrides`` updates top-level tables (dicts) or replaces keys."""
-        cfg = presets.load("walk.toml")
-        for key, value in (overrides or {}).items():
-            if key not in cfg:
-                raise ValueError(f"unknown config table {key!r}; known: {sorted(cfg)}")
-            if isinstance(value, dict) and isinstance(cfg[key], dict):
-                cfg[key].update(value)
-            else:
-                cfg[key] = value
-        t, task = cfg["trajectory"], cfg["task"]
+        cfg = presets.load_with_overrides("walk.toml", overrides)
         return cls(
-            postures=cfg["postures"],
-            max_velocity_deg_s=float(t["max_velocity_deg_s"]),
-            min_duration_s=float(t["min_duration_s"]),
-            decision_times=tuple(float(x) for x in task["decision_times"]),
-            episode_s=float(task["episode_s"]),
-            fall_deg=float(task["fall_deg"]),
-            noise_joints=tuple(str(j) for j in task["noise_joints"]),
-            scene=cfg["scene"],
-            teacher=cfg["teacher"],
-            actuators=cfg["actuators"],
+            **task_config_fields(cfg),
+            fall_deg=float(cfg["task"]["fall_deg"]),
+            noise_joints=tuple(str(j) for j in cfg["task"]["noise_joints"]),
         )
 
 
