@@ -258,13 +258,16 @@ impl<const N: usize> OneWord<N> {
     /// Adds the symbols of `a`; false if there are more than 64 or one is ≥ N.
     #[inline(always)]
     fn fill(&mut self, a: impl IntoIterator<Item = u32>) -> bool {
+        // The count in a local: a field would be reloaded after every table store.
+        let mut len = self.len;
         for c in a {
-            if self.len == 64 || c as usize >= N {
+            if len == 64 || c as usize >= N {
                 return false;
             }
-            self.table[c as usize] |= 1u64 << self.len;
-            self.len += 1;
+            self.table[c as usize] |= 1u64 << len;
+            len += 1;
         }
+        self.len = len;
         true
     }
 
