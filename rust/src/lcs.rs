@@ -415,7 +415,7 @@ impl MultiWord {
     }
 
     /// |LCS(a_l, b)| for every lane l.
-    #[inline]
+    #[inline(always)]
     fn lcs<S: Copy + Into<u32>>(&self, b: &[S]) -> [u32; LANES] {
         let mut v = [!0u64; LANES];
         for &c in b {
@@ -433,8 +433,40 @@ impl MultiWord {
         out
     }
 
-    /// Fills `block` (`used` rows of `nb` = `seqs_b.len()` entries) with the lengths against B.
+    /// Fills `block` (`used` rows of `nb` = `seqs_b.len()` entries) with the lengths against B,
+    /// with the widest vectors the CPU has: the LANES words are one AVX-512 register or two
+    /// AVX2 ones (the portable build has SSE2's two words per register).
     fn fill<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F (checked on the line above).
+                return unsafe { self.fill_avx512(seqs_b, block) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked on the line above).
+                return unsafe { self.fill_avx2(seqs_b, block) };
+            }
+        }
+        self.fill_portable(seqs_b, block)
+    }
+
+    /// [`MultiWord::fill_portable`] compiled for AVX-512F (integer ops: same results).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn fill_avx512<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
+        self.fill_portable(seqs_b, block)
+    }
+
+    /// [`MultiWord::fill_portable`] compiled for AVX2 (integer ops: same results).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fill_avx2<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
+        self.fill_portable(seqs_b, block)
+    }
+
+    #[inline(always)]
+    fn fill_portable<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
         let nb = seqs_b.len();
         for (j, b) in seqs_b.iter().enumerate() {
             let v = self.lcs(b);
@@ -617,6 +649,31 @@ mod tests {
                         assert_eq!(m[i * nb + j], dp_len(&a[i], &b[j]), "{i} {j}");
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn every_matrix_kernel_gives_the_same_lengths() {
+        let mut seed = 5u64;
+        let a: Vec<Vec<u32>> = (0..8)
+            .map(|i| (0..(i * 9) % 65).map(|_| (lcg(&mut seed) % 13) as u32).collect())
+            .collect();
+        let b: Vec<Vec<u8>> = (0..9)
+            .map(|j| (0..(j * 11) % 70).map(|_| (lcg(&mut seed) % 15) as u8).collect())
+            .collect();
+        let ar: Vec<&[u32]> = a.iter().map(|v| v.as_slice()).collect();
+        let br: Vec<&[u8]> = b.iter().map(|v| v.as_slice()).collect();
+        let mw = MultiWord::new(&ar).expect("fits");
+        let mut want = vec![0; 8 * 9];
+        mw.fill_portable(&br, &mut want);
+        let mut got = vec![0; 8 * 9];
+        mw.fill(&br, &mut got);
+        assert_eq!(got, want);
+        for i in 0..8 {
+            for j in 0..9 {
+                let bj: Vec<u32> = b[j].iter().map(|&c| u32::from(c)).collect();
+                assert_eq!(want[i * 9 + j], dp_len(&a[i], &bj));
             }
         }
     }
