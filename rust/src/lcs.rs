@@ -657,10 +657,18 @@ mod tests {
     fn every_matrix_kernel_gives_the_same_lengths() {
         let mut seed = 5u64;
         let a: Vec<Vec<u32>> = (0..8)
-            .map(|i| (0..(i * 9) % 65).map(|_| (lcg(&mut seed) % 13) as u32).collect())
+            .map(|i| {
+                (0..(i * 9) % 65)
+                    .map(|_| (lcg(&mut seed) % 13) as u32)
+                    .collect()
+            })
             .collect();
         let b: Vec<Vec<u8>> = (0..9)
-            .map(|j| (0..(j * 11) % 70).map(|_| (lcg(&mut seed) % 15) as u8).collect())
+            .map(|j| {
+                (0..(j * 11) % 70)
+                    .map(|_| (lcg(&mut seed) % 15) as u8)
+                    .collect()
+            })
             .collect();
         let ar: Vec<&[u32]> = a.iter().map(|v| v.as_slice()).collect();
         let br: Vec<&[u8]> = b.iter().map(|v| v.as_slice()).collect();
