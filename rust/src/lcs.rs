@@ -368,7 +368,7 @@ fn lcs_many_into(a: &[u32], seqs: &[&[u32]], out: &mut [usize]) {
 /// Sequences of A whose match masks share one table in [`MultiWord`]: the bit-parallel
 /// update then runs on LANES independent words at once (plain `[u64; LANES]` arithmetic that
 /// the compiler turns into SIMD), one table load per symbol of B for all of them.
-const LANES: usize = 8;
+const LANES: usize = 16;
 
 /// Largest symbol bound [`MultiWord`] tabulates (its table has this many rows of LANES words).
 const MULTI_ALPHABET: usize = 1024;
