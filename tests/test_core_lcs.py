@@ -236,3 +236,12 @@ def test_accepted_symbol_types(kind):
     np.testing.assert_array_equal(pts.lcs_many(conv(a), [conv(b), conv(a)]), [want, 90])
     np.testing.assert_array_equal(pts.lcs_matrix([conv(a)], [conv(b)]), [[want]])
     assert pts.similarity_pts(conv(a), conv(b)) == want / 90
+
+
+def test_lcs_matrix_of_int64_codes_names_the_array_with_a_negative_symbol() -> None:
+    # int64 code arrays take a vectorised validation path; a bad one must still be named
+    good = np.array([1, 2, 3], dtype=np.int64)
+    with pytest.raises(ValueError, match=r"seqs_b\[1\]: symbols must be >= 0"):
+        pts.lcs_matrix([good], [good, np.array([4, -1], dtype=np.int64)])
+    enc_like = type("Enc", (), {"codes": good})()
+    assert pts.lcs_matrix([enc_like, good[::-1]], [good]).tolist() == [[3], [1]]

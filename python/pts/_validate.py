@@ -102,7 +102,28 @@ def as_symbol_list(seqs: Any, name: str = "seqs") -> list[IntArray]:
         items = list(seqs)
     except TypeError:
         raise TypeError(f"{name} must be a sequence of sequences, got {type(seqs).__name__}") from None
+    fast = _int64_vectors(items)
+    if fast is not None:
+        return fast
     return [as_symbols(s, f"{name}[{i}]") for i, s in enumerate(items)]
+
+
+def _int64_vectors(items: list[Any]) -> list[IntArray] | None:
+    """``items`` as they are when every one is (or is an Encoding of) a 1-D int64 array with no
+    negative symbol — the common case (codes of encodings), checked in one vectorised pass
+    instead of one numpy round trip per array. None: take the general path (it names the culprit)."""
+    out = []
+    for s in items:
+        if type(s) is not np.ndarray:
+            s = getattr(s, "codes", None)
+            if type(s) is not np.ndarray:
+                return None
+        if s.dtype != np.int64 or s.ndim != 1:
+            return None
+        out.append(s if s.flags.c_contiguous else np.ascontiguousarray(s))
+    if out and np.concatenate(out).min(initial=0) < 0:
+        return None
+    return out
 
 
 def check_int(v: Any, name: str, minimum: int | None = None) -> int:
