@@ -169,13 +169,12 @@ def main() -> None:
     t_one = best_of(lambda: pts.lcs_len(strs[0], strs[1]), repeat)
     t_one_rf = best_of(lambda: LCSseq.similarity(strs[0], strs[1]), repeat) if LCSseq else None
     rows.append(("one LCS call from Python, 50x50 (str)", t_one, t_one_rf, "rapidfuzz LCSseq.similarity", ""))
-    half = len(strs) // 2
+    n = len(strs)  # the many-vs-many case: every string against every string
     # threads=1: single-threaded like every row (cdist's default workers=1).
-    t_mat = best_of(lambda: pts.lcs_matrix(seqs[:half], seqs[half:], threads=1), repeat, 0.5)
-    t_mat_rf = (best_of(lambda: cdist(strs[:half], strs[half:], scorer=LCSseq.similarity), repeat, 0.5)
-                if LCSseq else None)
-    rows.append((f"LCS matrix {half}x{half}, 50 symbols", t_mat, t_mat_rf, "rapidfuzz process.cdist",
-                 f"{half * half / t_mat / 1e6:.1f}M pairs/s"))
+    t_mat = best_of(lambda: pts.lcs_matrix(seqs, seqs, threads=1), repeat, 0.5)
+    t_mat_rf = best_of(lambda: cdist(strs, strs, scorer=LCSseq.similarity), repeat, 0.5) if LCSseq else None
+    rows.append((f"LCS matrix {n}x{n}, 50 symbols", t_mat, t_mat_rf, "rapidfuzz process.cdist",
+                 f"{n * n / t_mat / 1e6:.1f}M pairs/s"))
 
     ref = rng.normal(size=(320, 11))
     cur = rng.normal(size=(240, 11))
