@@ -421,23 +421,10 @@ impl Lifted {
         } else {
             &mut self.batch[which - 1]
         };
-        if !ok {
-            return Err(Error::Numerical(
-                "tridiagonal QL did not converge on a Hankel block".into(),
-            ));
-        }
-        for (i, s) in sigma_all.iter_mut().enumerate() {
-            *s = eig.values[i].max(0.0).sqrt() * scale;
-        }
-        out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
-        let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
-        out.l = l;
-        out.sigma.clear();
-        out.sigma.extend_from_slice(&sigma_all[..l]);
-        out.u.resize(l * n_r, 0.0);
-        if out.degenerate {
+        if set_spectrum(&eig.values, ok, sigma_all, n_r, scale, params, out)? {
             return Ok(()); // never read: a degenerate block scores 0
         }
+        let l = out.l;
         // Written so that a NaN ratio also takes the direct route.
         let liftable = sigma_all[l - 1] >= LIFT_MIN_RATIO * sigma_all[0];
         if !liftable {
@@ -532,6 +519,36 @@ fn update_gram(
 }
 
 /// The features of a block from its solved small eigenproblem (`ok`: QL converged).
+/// The singular values of a block from its Gram eigenvalues (`values`, descending, scaled back by
+/// `scale`), the l rule, and `out`'s σ, l, degenerate flag and (sized) vector buffer of `n_rows`
+/// rows. Ok(true): the block is degenerate (it scores 0, no vectors are needed).
+fn set_spectrum(
+    values: &[f64],
+    ok: bool,
+    sigma_all: &mut [f64],
+    n_rows: usize,
+    scale: f64,
+    params: &RsstParams,
+    out: &mut BlockFeatures,
+) -> Result<bool> {
+    if !ok {
+        return Err(Error::Numerical(
+            "tridiagonal QL did not converge on a Hankel block".into(),
+        ));
+    }
+    debug_assert!(values.len() >= sigma_all.len());
+    for (s, &v) in sigma_all.iter_mut().zip(values) {
+        *s = v.max(0.0).sqrt() * scale;
+    }
+    out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
+    let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
+    out.l = l;
+    out.sigma.clear();
+    out.sigma.extend_from_slice(&sigma_all[..l]);
+    out.u.resize(l * n_rows, 0.0);
+    Ok(out.degenerate)
+}
+
 fn small_features(
     eig: &mut SmallEigen,
     ok: bool,
@@ -541,23 +558,10 @@ fn small_features(
     params: &RsstParams,
     out: &mut BlockFeatures,
 ) -> Result<()> {
-    if !ok {
-        return Err(Error::Numerical(
-            "tridiagonal QL did not converge on a Hankel block".into(),
-        ));
-    }
-    for (i, s) in sigma_all.iter_mut().enumerate() {
-        *s = eig.values[i].max(0.0).sqrt() * scale;
-    }
-    out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
-    let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
-    out.l = l;
-    out.sigma.clear();
-    out.sigma.extend_from_slice(&sigma_all[..l]);
-    out.u.resize(l * n_r, 0.0);
-    if out.degenerate {
+    if set_spectrum(&eig.values, ok, sigma_all, n_r, scale, params, out)? {
         return Ok(()); // never read: a degenerate block scores 0
     }
+    let l = out.l;
     for i in 0..l {
         let (done, rest) = out.u.split_at_mut(i * n_r);
         eig.vector(i, done, &mut rest[..n_r]);
