@@ -203,3 +203,14 @@ def run_experiment(command: str, out: str, backend: Any, job: Callable[[Any], ob
         print(f"\ninterrupted: finished runs are kept in {out}/runs; run the same command again to resume")
         return 130
     return 0
+
+
+def experiment_subparsers(subparsers: Any) -> Any:
+    """The sub-parsers of ``pts experiment`` (registered by :mod:`pts.commands.experiment`), to add one to."""
+    exp = subparsers.choices.get("experiment")
+    if exp is None:
+        raise RuntimeError("register pts.commands.experiment before the commands that add experiments to it")
+    for action in exp._actions:  # argparse keeps a command's sub-parsers as one of its actions
+        if isinstance(action, argparse._SubParsersAction):
+            return action
+    raise RuntimeError("pts experiment has no sub-commands to add to")

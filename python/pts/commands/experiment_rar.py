@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ._common import experiment_subparsers
+
 
 def _rar(args: argparse.Namespace) -> int:
     import dataclasses
@@ -25,19 +27,9 @@ def _rar(args: argparse.Namespace) -> int:
     return 0
 
 
-def _experiment_subparsers(subparsers: Any) -> Any:
-    exp = subparsers.choices.get("experiment")
-    if exp is None:
-        raise RuntimeError("register pts.commands.experiment before pts.commands.experiment_rar")
-    for action in exp._actions:  # argparse keeps a command's sub-parsers as one of its actions
-        if isinstance(action, argparse._SubParsersAction):
-            return action
-    raise RuntimeError("pts experiment has no sub-commands to add rar to")
-
-
 def register(subparsers: Any) -> None:
     """Add ``rar`` to the ``experiment`` command among ``subparsers`` (the ``pts`` sub-parsers)."""
-    s = _experiment_subparsers(subparsers).add_parser(
+    s = experiment_subparsers(subparsers).add_parser(
         "rar", help="Fig. 12c, Table IV (RAR): roll-and-rise trials vs the TS sit-up reference, random-length test",
         description="Six scripted roll-and-rise trials on the simulated iCub, compared with the TS sit-up "
         "reference under ED, TW and PTS (Fig. 12c), their PTS lengths next to TS/SS sit-ups (Table IV), and "

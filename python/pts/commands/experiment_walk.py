@@ -10,8 +10,7 @@ import argparse
 import dataclasses
 from typing import Any
 
-from ._common import add_backend_arguments, backend_from_args, run_experiment
-from .experiment_rar import _experiment_subparsers
+from ._common import add_backend_arguments, backend_from_args, experiment_subparsers, run_experiment
 
 
 def _walk(args: argparse.Namespace) -> int:
@@ -44,7 +43,7 @@ def _walk(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add ``walk`` to the ``experiment`` command among ``subparsers`` (the ``pts`` sub-parsers)."""
-    s = _experiment_subparsers(subparsers).add_parser(
+    s = experiment_subparsers(subparsers).add_parser(
         "walk", help="Table III(b), Fig. 8b, Fig. 12b, Table IV (walk): learning the SS walk with PTS sub-goals",
         description="Demonstration phase (10 TS walks with good support, 3 with bad support), then Q-learning "
         "runs of the SS walk on the 24-cell grid for each sub-goal reward (none, PTS; ED, TW as an extension), "
