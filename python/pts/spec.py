@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -64,15 +64,20 @@ class SensorSpec:
 
     def core_options(self) -> dict[str, Any]:
         """The mapping the Rust core reads (windows, RSST options, peak options; no labels)."""
-        d = asdict(self)
-        rsst = {k: d[k] for k in RsstOptions.__annotations__}
-        return {
-            "n_r": self.n_r,
-            "n_c": self.n_c,
-            "rsst": rsst_options(**rsst),
-            "threshold": float(self.threshold),
-            "peak_window": self.peak_window,
-        }
+        # Built once per spec (the spec is frozen): a learning loop encodes with the same specs
+        # thousands of times, and building it (option checks included) cost ~20 % of an episode's PTS.
+        cached = self.__dict__.get("_core_options")
+        if cached is None:
+            rsst = {k: getattr(self, k) for k in RsstOptions.__annotations__}
+            cached = {
+                "n_r": self.n_r,
+                "n_c": self.n_c,
+                "rsst": rsst_options(**rsst),
+                "threshold": float(self.threshold),
+                "peak_window": self.peak_window,
+            }
+            object.__setattr__(self, "_core_options", cached)
+        return cached | {"rsst": dict(cached["rsst"])}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> SensorSpec:
