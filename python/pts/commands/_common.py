@@ -184,11 +184,11 @@ def write_output(text: str, out: str | None) -> None:
         sys.stdout.write(text)
 
 
-def run_experiment(command: str, out: str, backend: Any, job: Callable[[Any], object]) -> int:
+def run_experiment(command: str, kept: str, backend: Any, job: Callable[[Any], object]) -> int:
     """Run ``job(backend)`` inside ``with backend``; failed units and Ctrl-C become exit codes.
 
-    The experiments save each finished run at once, so both messages say that running the same
-    command again resumes (and retries the failed units).
+    The jobs save each finished unit at once (``kept`` says where), so both messages say that
+    running the same command again resumes (and retries the failed units).
     """
     from ..execution import UnitsFailed
 
@@ -196,11 +196,12 @@ def run_experiment(command: str, out: str, backend: Any, job: Callable[[Any], ob
         with backend:
             job(backend)
     except UnitsFailed as e:
-        print(f"pts {command}: error: {e}\nthe other runs are kept in {out}/runs; "
+        print(f"pts {command}: error: {e}\nthe finished runs are kept in {kept}; "
               "run the same command again to retry the failed ones", file=sys.stderr)
         return EXIT_DATA
     except KeyboardInterrupt:
-        print(f"\ninterrupted: finished runs are kept in {out}/runs; run the same command again to resume")
+        print(f"\ninterrupted: finished runs are kept in {kept}; run the same command again to resume",
+              file=sys.stderr)
         return 130
     return 0
 

@@ -17,7 +17,7 @@ def _situp(args: argparse.Namespace) -> int:
     backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
     p = dataclasses.replace(p, online=args.online, **({} if args.runs is None else {"runs": args.runs}))
-    return run_experiment("experiment situp", args.out, backend, lambda b: run_situp(args.out, p, backend=b))
+    return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b))
 
 
 def register(subparsers: Any) -> None:

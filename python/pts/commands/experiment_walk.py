@@ -38,7 +38,7 @@ def _walk(args: argparse.Namespace) -> int:
         kw["rewards"] = rewards
     p = dataclasses.replace(p, **kw)
     backend = backend_from_args(args, "experiment walk", default_workers=default_workers())
-    return run_experiment("experiment walk", args.out, backend, lambda b: run_walk(args.out, p, backend=b))
+    return run_experiment("experiment walk", f"{args.out}/runs", backend, lambda b: run_walk(args.out, p, backend=b))
 
 
 def register(subparsers: Any) -> None:

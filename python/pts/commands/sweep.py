@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
-from ._common import EXIT_DATA, EXIT_OK, HelpFormatter, add_backend_arguments, backend_from_args
+from ._common import HelpFormatter, add_backend_arguments, backend_from_args, run_experiment
 
 EPILOG = """\
 parameters (--param NAME=VALUES; values: a comma list, integers also A..B inclusive or A..B:STEP):
@@ -37,7 +36,6 @@ def _param(text: str) -> str:
 
 
 def _situp(args: argparse.Namespace) -> int:
-    from ..execution import UnitsFailed
     from ..experiments.situp import default_workers
     from ..experiments.sweep import run_sweep
     from ..experiments.sweep_params import ParamError, make_grid
@@ -52,20 +50,13 @@ def _situp(args: argparse.Namespace) -> int:
         parser.error(str(e))
     backend = backend_from_args(args, "sweep situp", default_workers=default_workers())
     try:
-        with backend:
-            run_sweep(args.out, grid, n_demos=args.n_demos, demo_seed=args.demo_seed, online=args.online,
-                      backend=backend)
+        return run_experiment(
+            "sweep situp", f"{args.out}/units.jsonl (and the table)", backend,
+            lambda b: run_sweep(args.out, grid, n_demos=args.n_demos, demo_seed=args.demo_seed, online=args.online,
+                                backend=b),
+        )
     except ParamError as e:
-        parser.error(str(e))
-    except UnitsFailed as e:
-        print(f"pts sweep situp: error: {e}\nthe finished runs are in {args.out}/units.jsonl and the table; "
-              "run the same command again to retry the failed ones", file=sys.stderr)
-        return EXIT_DATA
-    except KeyboardInterrupt:
-        print(f"\ninterrupted: finished runs are kept in {args.out}/units.jsonl; run the same command again "
-              "to resume", file=sys.stderr)
-        return 130
-    return EXIT_OK
+        parser.error(str(e))  # exits (2)
 
 
 def register(subparsers: Any) -> None:

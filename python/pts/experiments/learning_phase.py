@@ -7,10 +7,9 @@ written under the same parameters ``key`` (see :mod:`pts.experiments.store`).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from typing import Any
 
-from ..learn import QConfig, RunConfig
 from .demonstration import DemoPhase
 from .runs import Job, execute, run_seed
 from .store import RunStore
@@ -19,14 +18,9 @@ from .store import RunStore
 def learning_phase(
     store: RunStore,
     key: str,
-    rewards: Sequence[str],
-    n_runs: int,
-    seed: int,
+    p: Any,
     demo: DemoPhase,
-    q: QConfig,
-    rc: RunConfig,
     *,
-    online: bool,
     workers: int,
     env_id: str,
     progress: Callable[[str], None],
@@ -34,18 +28,22 @@ def learning_phase(
 ) -> tuple[dict[tuple[str, int], dict[str, Any]], float]:
     """Every (reward, run) of the experiment, loaded if finished under ``key`` or run now.
 
+    ``p`` is the experiment's parameters (:class:`~pts.experiments.situp.SitUpParams`,
+    :class:`~pts.experiments.walk.WalkParams`): its ``rewards``, ``runs``, ``seed``, ``q``, ``run``
+    and ``online`` are read.
+
     Returns:
         the run summaries by (reward, run index), and the wall time of the runs done now (s).
     """
     done: dict[tuple[str, int], dict[str, Any]] = {}
     jobs = []
-    for k in range(n_runs):
-        for reward in rewards:
+    for k in range(p.runs):
+        for reward in p.rewards:
             prev = store.load(reward, k, key)
             if prev is not None:
                 done[(reward, k)] = prev
             else:
-                jobs.append(Job(reward, k, run_seed(seed, k)))
+                jobs.append(Job(reward, k, run_seed(p.seed, k)))
     total = len(done) + len(jobs)
     if done:
         progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
@@ -53,7 +51,7 @@ def learning_phase(
     kw: dict[str, Any] = {"env_id": env_id}
     if backend is not None:
         kw["backend"] = backend
-    for job, summary, recs in execute(jobs, demo, q, rc, workers, online, **kw):
+    for job, summary, recs in execute(jobs, demo, p.q, p.run, workers, p.online, **kw):
         summary["key"] = key
         store.save(job.reward, job.run, summary, recs)
         done[(job.reward, job.run)] = summary

@@ -95,14 +95,34 @@ def write_table_iv_csv(path: Path, t4: dict[str, Any]) -> None:
             w.writerow([k, v["n"], v["mean"], v["var"], v["std"], v["paper_mean"], v["paper_variance"]])
 
 
-def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
-    """table_iii.csv/.md, table_iv.csv/.md, fig12a.csv/.md in ``out``."""
+def write_speed_table_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    """A learning-speed table (Table III, III(b)) as CSV, the paired comparison as three columns."""
     flat = [{k: v for k, v in r.items() if k != "vs_none"}
             | {f"vs_none_{k}": (r["vs_none"] or {}).get(k) for k in ("faster", "same", "slower")} for r in rows]
-    with (out / "table_iii.csv").open("w", newline="") as fh:
+    with path.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(flat[0]) if flat else ["reward"])
         w.writeheader()
         w.writerows(flat)
+
+
+def report_tail(results: dict[str, Any], figures: list[str]) -> list[str]:
+    """The closing sections every experiment report shares: time, reference PTS, figures."""
+    d = results["demonstrations"]
+    ref = d["reference"]
+    lines = ["", "## Time", "", "| part | s |", "|---|---|"]
+    lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
+    lines += ["", "## Reference PTS", "", f"`{d['pts'][ref]}` ({d['pts_lengths'][ref]} symbols); "
+              f"c^E = {d['c_e']:.3g}, c^T = {d['c_t']:.3g} (1 / median distance of the other demonstrations).", ""]
+    if figures:
+        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures]
+    else:
+        lines += ["Figures skipped: matplotlib is not installed (`pip install matplotlib`)."]
+    return lines
+
+
+def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
+    """table_iii.csv/.md, table_iv.csv/.md, fig12a.csv/.md in ``out``."""
+    write_speed_table_csv(out / "table_iii.csv", rows)
     (out / "table_iii.md").write_text(table_iii_markdown(rows))
     write_table_iv_csv(out / "table_iv.csv", t4)
     (out / "table_iv.md").write_text(table_iv_markdown(t4))
@@ -177,12 +197,5 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
               shaping_note(results["shaping_usage"]), ""]
     if "subgoals" in results:
         lines += ["", subgoals_markdown(results["subgoals"])]
-    lines += ["", "## Time", "", "| part | s |", "|---|---|"]
-    lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
-    lines += ["", "## Reference PTS", "", f"`{d['pts'][d['reference']]}` ({d['pts_lengths'][d['reference']]} symbols); "
-              f"c^E = {d['c_e']:.3g}, c^T = {d['c_t']:.3g} (1 / median distance of the other demonstrations).", ""]
-    if figures:
-        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures]
-    else:
-        lines += ["Figures skipped: matplotlib is not installed (`pip install matplotlib`)."]
+    lines += report_tail(results, figures)
     (out / "report.md").write_text("\n".join(lines) + "\n")

@@ -106,7 +106,7 @@ def run_situp(
     key = params_key({"format": RESULTS_FORMAT, "params": p.to_dict(), "version": __version__,
                       "demo": demo.summary() | {"seconds": None}})
     store = RunStore(out)
-    done, t_runs = learning_phase(store, key, p.rewards, p.runs, p.seed, demo, p.q, p.run, online=p.online,
+    done, t_runs = learning_phase(store, key, p, demo,
                                   workers=workers or default_workers(), env_id=ENV_ID, progress=progress,
                                   backend=backend)
     return _finish(out, p, demo, done, store, key, t_start, t_runs, progress)

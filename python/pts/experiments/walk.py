@@ -101,7 +101,7 @@ def run_walk(
     key = params_key({"format": RESULTS_FORMAT, "task": "walk", "params": p.to_dict(), "version": __version__,
                       "demo": ph.summary() | {"seconds": None}})
     store = RunStore(out)
-    done, t_runs = learning_phase(store, key, p.rewards, p.runs, p.seed, ph, p.q, p.run, online=p.online,
+    done, t_runs = learning_phase(store, key, p, ph,
                                   workers=workers or default_workers(), env_id=ENV_ID, progress=progress,
                                   backend=backend)
     return _finish(out, p, demos, done, store, key, t_start, t_runs, progress)

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from . import walk_paper
-from .report import write_table_iv_csv
+from .report import report_tail, write_speed_table_csv, write_table_iv_csv
 from .store import write_json
 
 
@@ -92,12 +92,7 @@ def disagreements(rows: list[dict[str, Any]], rob: dict[str, Any], t4: dict[str,
 
 def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob: dict[str, Any]) -> None:
     """table_iii_walk.csv/.md, table_iv_walk.csv/.md, fig12b.csv/.md in ``out``."""
-    flat = [{k: v for k, v in r.items() if k != "vs_none"}
-            | {f"vs_none_{k}": (r["vs_none"] or {}).get(k) for k in ("faster", "same", "slower")} for r in rows]
-    with (out / "table_iii_walk.csv").open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(flat[0]) if flat else ["reward"])
-        w.writeheader()
-        w.writerows(flat)
+    write_speed_table_csv(out / "table_iii_walk.csv", rows)
     (out / "table_iii_walk.md").write_text(table_iii_walk_markdown(rows))
     write_table_iv_csv(out / "table_iv_walk.csv", t4)
     (out / "table_iv_walk.md").write_text(table_iv_walk_markdown(t4))
@@ -135,10 +130,5 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
     ]
     notes = disagreements(rows, rob, t4)
     lines += [f"- {n}" for n in notes] or ["- Nowhere measured here."]
-    lines += ["", "## Time", "", "| part | s |", "|---|---|"]
-    lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
-    lines += ["", "## Reference PTS", "", f"`{d['pts'][d['reference']]}` ({ref_len} symbols); "
-              f"c^E = {d['c_e']:.3g}, c^T = {d['c_t']:.3g} (1 / median distance of the other demonstrations).", ""]
-    if figures:
-        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures]
+    lines += report_tail(results, figures)
     (out / "report.md").write_text("\n".join(lines) + "\n")
