@@ -15,6 +15,7 @@ use faer::{Mat, Par};
 
 use super::eigen::SmallEigen;
 use super::fast::FastSubspace;
+use super::lanes::{hankel_grams, LaneEigen, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
@@ -26,8 +27,8 @@ const FAST_MAX_STEPS: usize = 2;
 /// Fast mode stops refining when the leading Ritz values move less than this (relative to λ₀).
 const FAST_TOL: f64 = 1e-6;
 
-/// Blocks decomposed together by [`BlockSolver::decompose_batch`].
-pub(crate) const BATCH: usize = 4;
+/// Blocks decomposed together by [`BlockSolver::decompose_batch`]: one per SIMD lane.
+pub(crate) const BATCH: usize = LANES;
 
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
@@ -57,8 +58,9 @@ pub(crate) struct BlockSolver {
     small: Option<SmallEigen>,
     /// The n_c × n_c route for blocks with fewer columns than rows (see [`Lifted`]).
     lifted: Option<Box<Lifted>>,
-    /// Solvers for [`BlockSolver::decompose_batch`] (allocated on first use).
-    batch: Option<Box<[SmallEigen; BATCH]>>,
+    /// Exact mode: the Gram matrices of [`BATCH`] blocks solved together (see lanes.rs);
+    /// `small` then solves the rare block a lane fails on.
+    lanes: Option<Box<LaneEigen>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
@@ -75,8 +77,12 @@ impl BlockSolver {
     /// through their n_c × n_c Gram matrix BᵀB in exact mode ([`Lifted`]).
     pub(crate) fn for_params(p: &RsstParams) -> Self {
         let mut s = Self::new(p.n_r, p.n_c);
-        if p.method == Method::Exact && p.n_c < p.n_r && p.n_r <= SMALL_LIMIT {
-            s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
+        if p.method == Method::Exact && p.n_r <= SMALL_LIMIT {
+            if p.n_c < p.n_r {
+                s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
+                s.small = Some(SmallEigen::new(p.n_c));
+            }
+            s.lanes = Some(Box::new(LaneEigen::new(p.n_r.min(p.n_c))));
         }
         s
     }
@@ -100,7 +106,7 @@ impl BlockSolver {
             sigma_all: vec![0.0; n_r.min(n_c)],
             buf: MemBuffer::new(req),
             small,
-            batch: None,
+            lanes: None,
             lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
@@ -133,13 +139,8 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        if params.method == Method::Exact {
-            if let Some(lifted) = self.lifted.as_mut() {
-                lifted.update_gram(x, k, id);
-                lifted.small.a.copy_from_slice(&lifted.gram);
-                let ok = lifted.small.solve();
-                return lifted.features(0, ok, &mut self.sigma_all, x, k, scale, params, out);
-            }
+        if params.method == Method::Exact && self.lanes.is_some() {
+            return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out));
         }
         self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
@@ -294,8 +295,8 @@ impl BlockSolver {
     }
 
     /// Decomposes blocks `k … k+BATCH-1` of `x` into `outs`: the same values as BATCH
-    /// [`BlockSolver::decompose`] calls, but with the eigenvalue problems solved together
-    /// ([`SmallEigen::solve_many`]: their latency-bound QL runs overlap).
+    /// [`BlockSolver::decompose`] calls, but (exact mode) with the eigenproblems solved
+    /// together, one per SIMD lane.
     pub(crate) fn decompose_batch(
         &mut self,
         x: &[f64],
@@ -304,52 +305,113 @@ impl BlockSolver {
         params: &RsstParams,
         outs: &mut [BlockFeatures; BATCH],
     ) -> Result<()> {
-        if params.method != Method::Exact || self.small.is_none() {
-            for (j, out) in outs.iter_mut().enumerate() {
-                self.decompose(x, k + j, scale, params, out)?;
-            }
-            return Ok(());
+        if params.method == Method::Exact && self.lanes.is_some() {
+            return self.decompose_lanes(x, k, scale, params, outs);
         }
-        if let Some(lifted) = self.lifted.as_mut() {
-            for (j, eig) in lifted.batch.iter_mut().enumerate() {
-                update_gram(
-                    &mut lifted.gram,
-                    &mut lifted.last_k,
-                    lifted.n_c,
-                    lifted.n_r,
-                    x,
-                    k + j,
-                    k + j,
-                );
-                eig.a.copy_from_slice(&lifted.gram);
-            }
-            let ok = SmallEigen::solve_many(&mut lifted.batch);
-            for (j, (out, ok)) in outs.iter_mut().zip(ok).enumerate() {
-                lifted.features(j + 1, ok, &mut self.sigma_all, x, k + j, scale, params, out)?;
-            }
-            return Ok(());
-        }
-        let n_r = self.n_r;
-        let batch = self
-            .batch
-            .get_or_insert_with(|| Box::new(std::array::from_fn(|_| SmallEigen::new(n_r))));
-        for (j, eig) in batch.iter_mut().enumerate() {
-            update_gram(
-                &mut self.hankel_gram,
-                &mut self.last_k,
-                n_r,
-                self.n_c,
-                x,
-                k + j,
-                k + j,
-            );
-            eig.a.copy_from_slice(&self.hankel_gram);
-        }
-        let ok = SmallEigen::solve_many(batch);
-        for ((eig, out), ok) in batch.iter_mut().zip(outs.iter_mut()).zip(ok) {
-            small_features(eig, ok, &mut self.sigma_all, n_r, scale, params, out)?;
+        for (j, out) in outs.iter_mut().enumerate() {
+            self.decompose(x, k + j, scale, params, out)?;
         }
         Ok(())
+    }
+
+    /// Blocks `k … k+outs.len()-1` (at most [`BATCH`]) through the lane solver; a block whose
+    /// lane failed goes through [`BlockSolver::decompose_scalar`].
+    fn decompose_lanes(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures],
+    ) -> Result<()> {
+        let Some(lanes) = self.lanes.as_mut() else {
+            return Err(Error::Numerical("lane solver missing".into()));
+        };
+        let count = outs.len();
+        let n = lanes.n();
+        // B·Bᵀ (n_r rows, dots over n_c) or, lifted, BᵀB (n_c rows, dots over n_r).
+        let len = if self.lifted.is_some() { self.n_r } else { self.n_c };
+        hankel_grams(&mut lanes.a, n, len, x, k, count);
+        lanes.solve();
+        let lanes: &LaneEigen = lanes;
+        let mut failed = [false; BATCH];
+        for (j, out) in outs.iter_mut().enumerate() {
+            if !lanes.ok(j) {
+                failed[j] = true;
+                continue;
+            }
+            let solved = Solved::Lane(lanes, j);
+            match self.lifted.as_mut() {
+                Some(lifted) => {
+                    lifted.features(solved, &mut self.sigma_all, x, k + j, scale, params, out)?
+                }
+                None => solved_features(solved, &mut self.sigma_all, self.n_r, scale, params, out)?,
+            }
+        }
+        for (j, out) in outs.iter_mut().enumerate() {
+            if failed[j] {
+                self.decompose_scalar(x, k + j, scale, params, out)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Block `k` through the one-at-a-time exact solver (Gram matrix built afresh, so the
+    /// result does not depend on the blocks decomposed before).
+    fn decompose_scalar(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        let Some(eig) = self.small.as_mut() else {
+            return Err(Error::Numerical("small solver missing".into()));
+        };
+        if let Some(lifted) = self.lifted.as_mut() {
+            lifted.last_k = None;
+            lifted.update_gram(x, k, k);
+            eig.a.copy_from_slice(&lifted.gram);
+            let ok = eig.solve();
+            let solved = Solved::Small(eig, ok);
+            return lifted.features(solved, &mut self.sigma_all, x, k, scale, params, out);
+        }
+        self.last_k = None;
+        self.update_gram(x, k, k);
+        self.decompose_small(scale, params, out)
+    }
+}
+
+/// A solved eigenproblem of one block: a scalar solver (and whether QL converged) or a lane.
+enum Solved<'a> {
+    Small(&'a mut SmallEigen, bool),
+    Lane(&'a LaneEigen, usize),
+}
+
+impl Solved<'_> {
+    /// Eigenvalues, descending.
+    fn values(&self) -> &[f64] {
+        match self {
+            Solved::Small(eig, _) => &eig.values,
+            Solved::Lane(lanes, j) => lanes.values(*j),
+        }
+    }
+
+    fn ok(&self) -> bool {
+        match self {
+            Solved::Small(_, ok) => *ok,
+            Solved::Lane(lanes, j) => lanes.ok(*j),
+        }
+    }
+
+    /// The unit vector of the i-th largest eigenvalue into `out`; `previous` holds vectors
+    /// 0 … i-1 (the scalar solver orthogonalises against them).
+    fn vector(&mut self, i: usize, previous: &[f64], out: &mut [f64]) {
+        match self {
+            Solved::Small(eig, _) => eig.vector(i, previous, out),
+            Solved::Lane(lanes, j) => lanes.vector(*j, i, out),
+        }
     }
 }
 
@@ -366,8 +428,6 @@ struct Lifted {
     n_c: usize,
     gram: Vec<f64>,
     last_k: Option<usize>,
-    small: SmallEigen,
-    batch: Box<[SmallEigen; BATCH]>,
     /// Right vectors of the block being finished (n_c each).
     v: Vec<f64>,
     /// B·Bᵀ solver for the rare block whose kept σ fall below [`LIFT_MIN_RATIO`].
@@ -382,8 +442,6 @@ impl Lifted {
             n_c,
             gram: vec![0.0; n_c * n_c],
             last_k: None,
-            small: SmallEigen::new(n_c),
-            batch: Box::new(std::array::from_fn(|_| SmallEigen::new(n_c))),
             v: Vec::with_capacity(n_c * n_c),
             direct: SmallEigen::new(n_r),
             direct_sigma: vec![0.0; n_c],
@@ -402,12 +460,11 @@ impl Lifted {
         );
     }
 
-    /// The features of block `k` of `x` from solver `which` (0: `small`, j + 1: `batch[j]`).
+    /// The features of block `k` of `x` from its solved n_c × n_c problem.
     #[allow(clippy::too_many_arguments)]
     fn features(
         &mut self,
-        which: usize,
-        ok: bool,
+        mut solved: Solved<'_>,
         sigma_all: &mut [f64],
         x: &[f64],
         k: usize,
@@ -416,12 +473,7 @@ impl Lifted {
         out: &mut BlockFeatures,
     ) -> Result<()> {
         let (n_r, n_c) = (self.n_r, self.n_c);
-        let eig = if which == 0 {
-            &mut self.small
-        } else {
-            &mut self.batch[which - 1]
-        };
-        if set_spectrum(&eig.values, ok, sigma_all, n_r, scale, params, out)? {
+        if set_spectrum(solved.values(), solved.ok(), sigma_all, n_r, scale, params, out)? {
             return Ok(()); // never read: a degenerate block scores 0
         }
         let l = out.l;
@@ -433,7 +485,7 @@ impl Lifted {
         self.v.resize(l * n_c, 0.0);
         for i in 0..l {
             let (done, rest) = self.v.split_at_mut(i * n_c);
-            eig.vector(i, done, &mut rest[..n_c]);
+            solved.vector(i, done, &mut rest[..n_c]);
         }
         for i in 0..l {
             let v = &self.v[i * n_c..(i + 1) * n_c];
@@ -558,13 +610,25 @@ fn small_features(
     params: &RsstParams,
     out: &mut BlockFeatures,
 ) -> Result<()> {
-    if set_spectrum(&eig.values, ok, sigma_all, n_r, scale, params, out)? {
+    solved_features(Solved::Small(eig, ok), sigma_all, n_r, scale, params, out)
+}
+
+/// σ, l and the l leading vectors (n_r each) of a block from its solved n_r × n_r problem.
+fn solved_features(
+    mut solved: Solved<'_>,
+    sigma_all: &mut [f64],
+    n_r: usize,
+    scale: f64,
+    params: &RsstParams,
+    out: &mut BlockFeatures,
+) -> Result<()> {
+    if set_spectrum(solved.values(), solved.ok(), sigma_all, n_r, scale, params, out)? {
         return Ok(()); // never read: a degenerate block scores 0
     }
     let l = out.l;
     for i in 0..l {
         let (done, rest) = out.u.split_at_mut(i * n_r);
-        eig.vector(i, done, &mut rest[..n_r]);
+        solved.vector(i, done, &mut rest[..n_r]);
     }
     Ok(())
 }

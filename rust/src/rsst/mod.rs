@@ -10,6 +10,8 @@ mod block;
 mod eigen;
 mod fast;
 mod filter;
+mod lanes;
+mod simd;
 mod params;
 mod stream;
 

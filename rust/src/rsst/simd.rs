@@ -1,0 +1,397 @@
+//! Sixteen f64 lanes as one value: AVX-512F (two registers), AVX2 (four) or plain arrays.
+//!
+//! The lane solver (lanes.rs) is written once against [`Simd`]; a zero-sized token picks the
+//! instruction set. Every operation but [`Simd::rsqrt`] is a single correctly rounded IEEE
+//! operation (add, sub, mul, div, sqrt, fused multiply-add) or exact bit manipulation, so the
+//! implementations agree to the last bit except where `rsqrt` is involved (AVX-512 refines a
+//! hardware estimate; the others divide) — there they agree to rounding. On one machine the
+//! results are deterministic. The portable one calls `f64::mul_add` (slow on a CPU without
+//! FMA, but the x86-64 CPUs that lack FMA also lack AVX2 and take this path rarely).
+//!
+//! LLVM's auto-vectoriser, given `[f64; 8]` loops, vectorised across the wrong dimension
+//! (gathers over rows) and kept square roots and divisions scalar; explicit vectors fix that.
+//! Two AVX-512 registers per value (not one) because the QL rotations are a dependent chain
+//! of square roots and divisions: two independent chains per instruction hide its latency.
+
+use super::lanes::{Lane, LANES};
+
+/// One bit per lane.
+pub(crate) type Bits = u16;
+
+/// Operations on [`LANES`] f64 at once. The token (`self`) proves the CPU supports them.
+pub(crate) trait Simd: Copy {
+    /// [`LANES`] f64.
+    type V: Copy;
+    /// [`LANES`] booleans.
+    type M: Copy;
+    fn splat(self, v: f64) -> Self::V;
+    fn load(self, l: &Lane) -> Self::V;
+    fn store(self, l: &mut Lane, v: Self::V);
+    fn add(self, a: Self::V, b: Self::V) -> Self::V;
+    fn sub(self, a: Self::V, b: Self::V) -> Self::V;
+    fn mul(self, a: Self::V, b: Self::V) -> Self::V;
+    /// a·b + c with one rounding (fused multiply-add).
+    fn mul_add(self, a: Self::V, b: Self::V, c: Self::V) -> Self::V;
+    fn div(self, a: Self::V, b: Self::V) -> Self::V;
+    fn sqrt(self, a: Self::V) -> Self::V;
+    /// 1/√a for a > 0, within 2 ulp (exact division of a correctly rounded root, or on
+    /// AVX-512 the 14-bit estimate refined by two Newton steps: no divider, pipelined).
+    fn rsqrt(self, a: Self::V) -> Self::V;
+    fn abs(self, a: Self::V) -> Self::V;
+    /// |mag| with the sign of `sign`.
+    fn copysign(self, mag: Self::V, sign: Self::V) -> Self::V;
+    /// a > b (false where either is NaN).
+    fn gt(self, a: Self::V, b: Self::V) -> Self::M;
+    /// a == b (false where either is NaN).
+    fn eq(self, a: Self::V, b: Self::V) -> Self::M;
+    /// m ? a : b per lane.
+    fn select(self, m: Self::M, a: Self::V, b: Self::V) -> Self::V;
+    /// Bit j set where lane j is true.
+    fn bits(self, m: Self::M) -> Bits;
+    /// The mask with lane j true where bit j is set.
+    fn mask(self, bits: Bits) -> Self::M;
+}
+
+/// Plain arrays: any CPU.
+#[derive(Clone, Copy)]
+pub(crate) struct Portable;
+
+impl Simd for Portable {
+    type V = Lane;
+    type M = Bits;
+    #[inline(always)]
+    fn splat(self, v: f64) -> Lane {
+        Lane::splat(v)
+    }
+    #[inline(always)]
+    fn load(self, l: &Lane) -> Lane {
+        *l
+    }
+    #[inline(always)]
+    fn store(self, l: &mut Lane, v: Lane) {
+        *l = v;
+    }
+    #[inline(always)]
+    fn add(self, a: Lane, b: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j] + b[j]))
+    }
+    #[inline(always)]
+    fn sub(self, a: Lane, b: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j] - b[j]))
+    }
+    #[inline(always)]
+    fn mul(self, a: Lane, b: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j] * b[j]))
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Lane, b: Lane, c: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j].mul_add(b[j], c[j])))
+    }
+    #[inline(always)]
+    fn div(self, a: Lane, b: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j] / b[j]))
+    }
+    #[inline(always)]
+    fn sqrt(self, a: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j].sqrt()))
+    }
+    #[inline(always)]
+    fn rsqrt(self, a: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| 1.0 / a[j].sqrt()))
+    }
+    #[inline(always)]
+    fn abs(self, a: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| a[j].abs()))
+    }
+    #[inline(always)]
+    fn copysign(self, mag: Lane, sign: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| mag[j].copysign(sign[j])))
+    }
+    #[inline(always)]
+    fn gt(self, a: Lane, b: Lane) -> Bits {
+        (0..LANES).fold(0, |m, j| m | (Bits::from(a[j] > b[j]) << j))
+    }
+    #[inline(always)]
+    fn eq(self, a: Lane, b: Lane) -> Bits {
+        (0..LANES).fold(0, |m, j| m | (Bits::from(a[j] == b[j]) << j))
+    }
+    #[inline(always)]
+    fn select(self, m: Bits, a: Lane, b: Lane) -> Lane {
+        Lane(std::array::from_fn(|j| if m >> j & 1 == 1 { a[j] } else { b[j] }))
+    }
+    #[inline(always)]
+    fn bits(self, m: Bits) -> Bits {
+        m
+    }
+    #[inline(always)]
+    fn mask(self, bits: Bits) -> Bits {
+        bits
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use x86::{Avx2, Avx512};
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::{Bits, Lane, Simd};
+    use std::arch::x86_64::*;
+
+    /// AVX-512F: two registers per value. Made only by [`Avx512::detect`].
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx512(());
+
+    impl Avx512 {
+        /// The token, if this CPU has AVX-512F.
+        pub(crate) fn detect() -> Option<Self> {
+            std::arch::is_x86_feature_detected!("avx512f").then_some(Avx512(()))
+        }
+    }
+
+    type Z2 = [__m512d; 2];
+
+    /// |m| with the sign of s. A named `inline(always)` function, not a closure: a closure
+    /// is not forced inline, and an intrinsic cannot be inlined into code without its
+    /// target feature (it would stay a call).
+    #[inline(always)]
+    fn copysign512(m: __m512d, s: __m512d) -> __m512d {
+        // SAFETY: only called by `Avx512` methods (the CPU has AVX-512F).
+        unsafe {
+            let bit = _mm512_set1_epi64(i64::MIN);
+            let m = _mm512_andnot_si512(bit, _mm512_castpd_si512(m));
+            let s = _mm512_and_si512(bit, _mm512_castpd_si512(s));
+            _mm512_castsi512_pd(_mm512_or_si512(m, s))
+        }
+    }
+
+    /// 1/√a: `vrsqrt14pd` (relative error < 2⁻¹⁴) and two Newton steps y·(3/2 − a/2·y²)
+    /// (error ≈ 2⁻²⁸, then ≈ 2⁻⁵³ plus rounding).
+    #[inline(always)]
+    fn rsqrt512(a: __m512d) -> __m512d {
+        // SAFETY: only called by `Avx512` methods (the CPU has AVX-512F).
+        unsafe {
+            let half_a = _mm512_mul_pd(_mm512_set1_pd(0.5), a);
+            let three_halves = _mm512_set1_pd(1.5);
+            let mut y = _mm512_rsqrt14_pd(a);
+            for _ in 0..2 {
+                let yy = _mm512_mul_pd(y, y);
+                y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_a, yy, three_halves));
+            }
+            y
+        }
+    }
+
+    // SAFETY (every block below): an `Avx512` exists only if the CPU has AVX-512F, and the
+    // loads/stores go through `&Lane` / `&mut Lane` (16 valid f64).
+    impl Simd for Avx512 {
+        type V = Z2;
+        type M = Bits;
+        #[inline(always)]
+        fn splat(self, v: f64) -> Z2 {
+            unsafe { [_mm512_set1_pd(v); 2] }
+        }
+        #[inline(always)]
+        fn load(self, l: &Lane) -> Z2 {
+            unsafe { [_mm512_loadu_pd(l.as_ptr()), _mm512_loadu_pd(l.as_ptr().add(8))] }
+        }
+        #[inline(always)]
+        fn store(self, l: &mut Lane, v: Z2) {
+            unsafe {
+                _mm512_storeu_pd(l.as_mut_ptr(), v[0]);
+                _mm512_storeu_pd(l.as_mut_ptr().add(8), v[1]);
+            }
+        }
+        #[inline(always)]
+        fn add(self, a: Z2, b: Z2) -> Z2 {
+            unsafe { [_mm512_add_pd(a[0], b[0]), _mm512_add_pd(a[1], b[1])] }
+        }
+        #[inline(always)]
+        fn sub(self, a: Z2, b: Z2) -> Z2 {
+            unsafe { [_mm512_sub_pd(a[0], b[0]), _mm512_sub_pd(a[1], b[1])] }
+        }
+        #[inline(always)]
+        fn mul(self, a: Z2, b: Z2) -> Z2 {
+            unsafe { [_mm512_mul_pd(a[0], b[0]), _mm512_mul_pd(a[1], b[1])] }
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Z2, b: Z2, c: Z2) -> Z2 {
+            unsafe { [_mm512_fmadd_pd(a[0], b[0], c[0]), _mm512_fmadd_pd(a[1], b[1], c[1])] }
+        }
+        #[inline(always)]
+        fn div(self, a: Z2, b: Z2) -> Z2 {
+            unsafe { [_mm512_div_pd(a[0], b[0]), _mm512_div_pd(a[1], b[1])] }
+        }
+        #[inline(always)]
+        fn sqrt(self, a: Z2) -> Z2 {
+            unsafe { [_mm512_sqrt_pd(a[0]), _mm512_sqrt_pd(a[1])] }
+        }
+        #[inline(always)]
+        fn rsqrt(self, a: Z2) -> Z2 {
+            [rsqrt512(a[0]), rsqrt512(a[1])]
+        }
+        #[inline(always)]
+        fn abs(self, a: Z2) -> Z2 {
+            unsafe { [_mm512_abs_pd(a[0]), _mm512_abs_pd(a[1])] }
+        }
+        #[inline(always)]
+        fn copysign(self, mag: Z2, sign: Z2) -> Z2 {
+            [copysign512(mag[0], sign[0]), copysign512(mag[1], sign[1])]
+        }
+        #[inline(always)]
+        fn gt(self, a: Z2, b: Z2) -> Bits {
+            unsafe { Bits::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a[0], b[0])) | (Bits::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a[1], b[1])) << 8) }
+        }
+        #[inline(always)]
+        fn eq(self, a: Z2, b: Z2) -> Bits {
+            unsafe { Bits::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a[0], b[0])) | (Bits::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a[1], b[1])) << 8) }
+        }
+        #[inline(always)]
+        fn select(self, m: Bits, a: Z2, b: Z2) -> Z2 {
+            unsafe {
+                [
+                    _mm512_mask_blend_pd(m as u8, b[0], a[0]),
+                    _mm512_mask_blend_pd((m >> 8) as u8, b[1], a[1]),
+                ]
+            }
+        }
+        #[inline(always)]
+        fn bits(self, m: Bits) -> Bits {
+            m
+        }
+        #[inline(always)]
+        fn mask(self, bits: Bits) -> Bits {
+            bits
+        }
+    }
+
+    /// AVX2 and FMA: four 4-lane registers per value. Made only by [`Avx2::detect`].
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx2(());
+
+    impl Avx2 {
+        /// The token, if this CPU has AVX2 and FMA.
+        pub(crate) fn detect() -> Option<Self> {
+            (std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
+                .then_some(Avx2(()))
+        }
+    }
+
+    type Y4 = [__m256d; 4];
+
+    // SAFETY (every block below): an `Avx2` exists only if the CPU has AVX2 (which implies
+    // AVX) and FMA, and the loads/stores go through `&Lane` / `&mut Lane` (16 valid f64).
+    impl Simd for Avx2 {
+        type V = Y4;
+        type M = Y4;
+        #[inline(always)]
+        fn splat(self, v: f64) -> Y4 {
+            unsafe { [_mm256_set1_pd(v); 4] }
+        }
+        #[inline(always)]
+        fn load(self, l: &Lane) -> Y4 {
+            let p = l.as_ptr();
+            unsafe {
+                [
+                    _mm256_loadu_pd(p),
+                    _mm256_loadu_pd(p.add(4)),
+                    _mm256_loadu_pd(p.add(8)),
+                    _mm256_loadu_pd(p.add(12)),
+                ]
+            }
+        }
+        #[inline(always)]
+        fn store(self, l: &mut Lane, v: Y4) {
+            for (q, v) in v.iter().enumerate() {
+                unsafe { _mm256_storeu_pd(l.as_mut_ptr().add(4 * q), *v) }
+            }
+        }
+        #[inline(always)]
+        fn add(self, a: Y4, b: Y4) -> Y4 {
+            unsafe { [_mm256_add_pd(a[0], b[0]), _mm256_add_pd(a[1], b[1]), _mm256_add_pd(a[2], b[2]), _mm256_add_pd(a[3], b[3])] }
+        }
+        #[inline(always)]
+        fn sub(self, a: Y4, b: Y4) -> Y4 {
+            unsafe { [_mm256_sub_pd(a[0], b[0]), _mm256_sub_pd(a[1], b[1]), _mm256_sub_pd(a[2], b[2]), _mm256_sub_pd(a[3], b[3])] }
+        }
+        #[inline(always)]
+        fn mul(self, a: Y4, b: Y4) -> Y4 {
+            unsafe { [_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1]), _mm256_mul_pd(a[2], b[2]), _mm256_mul_pd(a[3], b[3])] }
+        }
+        #[inline(always)]
+        fn mul_add(self, a: Y4, b: Y4, c: Y4) -> Y4 {
+            unsafe {
+                [
+                    _mm256_fmadd_pd(a[0], b[0], c[0]),
+                    _mm256_fmadd_pd(a[1], b[1], c[1]),
+                    _mm256_fmadd_pd(a[2], b[2], c[2]),
+                    _mm256_fmadd_pd(a[3], b[3], c[3]),
+                ]
+            }
+        }
+        #[inline(always)]
+        fn div(self, a: Y4, b: Y4) -> Y4 {
+            unsafe { [_mm256_div_pd(a[0], b[0]), _mm256_div_pd(a[1], b[1]), _mm256_div_pd(a[2], b[2]), _mm256_div_pd(a[3], b[3])] }
+        }
+        #[inline(always)]
+        fn sqrt(self, a: Y4) -> Y4 {
+            unsafe { [_mm256_sqrt_pd(a[0]), _mm256_sqrt_pd(a[1]), _mm256_sqrt_pd(a[2]), _mm256_sqrt_pd(a[3])] }
+        }
+        #[inline(always)]
+        fn rsqrt(self, a: Y4) -> Y4 {
+            self.div(self.splat(1.0), self.sqrt(a))
+        }
+        #[inline(always)]
+        fn abs(self, a: Y4) -> Y4 {
+            let bit = self.splat(-0.0);
+            unsafe { [_mm256_andnot_pd(bit[0], a[0]), _mm256_andnot_pd(bit[1], a[1]), _mm256_andnot_pd(bit[2], a[2]), _mm256_andnot_pd(bit[3], a[3])] }
+        }
+        #[inline(always)]
+        fn copysign(self, mag: Y4, sign: Y4) -> Y4 {
+            let bit = self.splat(-0.0);
+            let m = unsafe { [_mm256_andnot_pd(bit[0], mag[0]), _mm256_andnot_pd(bit[1], mag[1]), _mm256_andnot_pd(bit[2], mag[2]), _mm256_andnot_pd(bit[3], mag[3])] };
+            let s = unsafe { [_mm256_and_pd(bit[0], sign[0]), _mm256_and_pd(bit[1], sign[1]), _mm256_and_pd(bit[2], sign[2]), _mm256_and_pd(bit[3], sign[3])] };
+            unsafe { [_mm256_or_pd(m[0], s[0]), _mm256_or_pd(m[1], s[1]), _mm256_or_pd(m[2], s[2]), _mm256_or_pd(m[3], s[3])] }
+        }
+        #[inline(always)]
+        fn gt(self, a: Y4, b: Y4) -> Y4 {
+            unsafe { [_mm256_cmp_pd::<_CMP_GT_OQ>(a[0], b[0]), _mm256_cmp_pd::<_CMP_GT_OQ>(a[1], b[1]), _mm256_cmp_pd::<_CMP_GT_OQ>(a[2], b[2]), _mm256_cmp_pd::<_CMP_GT_OQ>(a[3], b[3])] }
+        }
+        #[inline(always)]
+        fn eq(self, a: Y4, b: Y4) -> Y4 {
+            unsafe { [_mm256_cmp_pd::<_CMP_EQ_OQ>(a[0], b[0]), _mm256_cmp_pd::<_CMP_EQ_OQ>(a[1], b[1]), _mm256_cmp_pd::<_CMP_EQ_OQ>(a[2], b[2]), _mm256_cmp_pd::<_CMP_EQ_OQ>(a[3], b[3])] }
+        }
+        #[inline(always)]
+        fn select(self, m: Y4, a: Y4, b: Y4) -> Y4 {
+            unsafe {
+                [
+                    _mm256_blendv_pd(b[0], a[0], m[0]),
+                    _mm256_blendv_pd(b[1], a[1], m[1]),
+                    _mm256_blendv_pd(b[2], a[2], m[2]),
+                    _mm256_blendv_pd(b[3], a[3], m[3]),
+                ]
+            }
+        }
+        #[inline(always)]
+        fn bits(self, m: Y4) -> Bits {
+            unsafe {
+                (_mm256_movemask_pd(m[0])
+                    | (_mm256_movemask_pd(m[1]) << 4)
+                    | (_mm256_movemask_pd(m[2]) << 8)
+                    | (_mm256_movemask_pd(m[3]) << 12)) as Bits
+            }
+        }
+        #[inline(always)]
+        fn mask(self, bits: Bits) -> Y4 {
+            let lane = |j: usize| if bits >> j & 1 == 1 { -1i64 } else { 0 };
+            let l: [i64; 16] = std::array::from_fn(lane);
+            unsafe {
+                [
+                    _mm256_castsi256_pd(_mm256_setr_epi64x(l[0], l[1], l[2], l[3])),
+                    _mm256_castsi256_pd(_mm256_setr_epi64x(l[4], l[5], l[6], l[7])),
+                    _mm256_castsi256_pd(_mm256_setr_epi64x(l[8], l[9], l[10], l[11])),
+                    _mm256_castsi256_pd(_mm256_setr_epi64x(l[12], l[13], l[14], l[15])),
+                ]
+            }
+        }
+    }
+}
