@@ -121,7 +121,7 @@ impl PtsStream {
             return Err(Error::invalid("the encoder is finished; make a new one"));
         }
         let c = self.channels.len();
-        if frames.len() % c != 0 {
+        if !frames.len().is_multiple_of(c) {
             return Err(Error::invalid(format!(
                 "got {} values, not a whole number of {c}-channel frames",
                 frames.len()
