@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use pts::lcs::{lcs_len, lcs_matrix};
+use pts::lcs::{lcs_len, lcs_len_str, lcs_matrix};
 
 fn random_pts(count: usize, len: usize, alphabet: u32, seed: u64) -> Vec<Vec<u32>> {
     let mut s = seed;
@@ -29,6 +29,14 @@ fn lcs_benches(c: &mut Criterion) {
     group.throughput(Throughput::Elements(1));
     group.bench_function("pair_50x50", |b| {
         b.iter(|| lcs_len(black_box(refs[0]), black_box(refs[1])))
+    });
+    // The `pts.lcs_len(str, str)` case: 50 ASCII letters each.
+    let strs: Vec<String> = seqs
+        .iter()
+        .map(|s| s.iter().map(|&c| char::from(b'a' + c as u8)).collect())
+        .collect();
+    group.bench_function("pair_50x50_str", |b| {
+        b.iter(|| lcs_len_str(black_box(&strs[0]), black_box(&strs[1])))
     });
     group.throughput(Throughput::Elements((refs.len() * refs.len()) as u64));
     group.bench_function("matrix_200x200_len50", |b| {

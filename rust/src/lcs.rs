@@ -139,6 +139,10 @@ pub fn lcs_len_str(a: &str, b: &str) -> usize {
     // An ASCII symbol never matches a byte of a multi-byte UTF-8 character (all ≥ 0x80), and
     // symbols that match nothing leave the bit vector unchanged: b may be walked by bytes.
     if a.is_ascii() {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(n) = x86::lcs_short_ascii(a.as_bytes(), b.as_bytes()) {
+            return n;
+        }
         if let Some(n) = lcs_short_ascii(a.as_bytes(), b.as_bytes()) {
             return n;
         }
@@ -189,6 +193,156 @@ fn lcs_short_ascii(a: &[u8], b: &[u8]) -> Option<usize> {
         (1u64 << a.len()) - 1
     };
     Some((!v & valid).count_ones() as usize)
+}
+
+/// Short ASCII strings with vector compares instead of a table: the match mask of each byte
+/// of `b` is one compare of `a` (held in registers) against the byte broadcast, so a call
+/// builds and clears nothing, and the mask work overlaps the bit-vector dependency chain
+/// (three operations per byte), which is then all that is left: about half the time of the
+/// table route for 50 × 50.
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use std::arch::x86_64::*;
+    use std::sync::atomic::{AtomicU8, Ordering};
+
+    const UNKNOWN: u8 = 0;
+    const NONE: u8 = 1;
+    const AVX2: u8 = 2;
+    const AVX512: u8 = 3;
+
+    /// The CPU's tier, detected once (`is_x86_feature_detected!` per feature costs a load each).
+    static TIER: AtomicU8 = AtomicU8::new(UNKNOWN);
+
+    fn tier() -> u8 {
+        match TIER.load(Ordering::Relaxed) {
+            UNKNOWN => {
+                let t = if is_x86_feature_detected!("avx512bw")
+                    && is_x86_feature_detected!("avx512vl")
+                    && is_x86_feature_detected!("popcnt")
+                {
+                    AVX512
+                } else if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("popcnt") {
+                    AVX2
+                } else {
+                    NONE
+                };
+                TIER.store(t, Ordering::Relaxed);
+                t
+            }
+            t => t,
+        }
+    }
+
+    /// |LCS(a, b)| for an ASCII `a` of 1..=64 bytes (16..=64 without AVX-512), `b` walked by
+    /// bytes (see `lcs_len_str`); `None` where the CPU or a's length does not suit.
+    #[inline]
+    pub(super) fn lcs_short_ascii(a: &[u8], b: &[u8]) -> Option<usize> {
+        if a.is_empty() || a.len() > 64 {
+            return None;
+        }
+        match tier() {
+            // SAFETY: the CPU has AVX-512BW/VL and POPCNT (checked in `tier`).
+            AVX512 => Some(unsafe { lcs_avx512(a, b) }),
+            // SAFETY: the CPU has AVX2 and POPCNT (checked in `tier`).
+            AVX2 if a.len() >= 16 => Some(unsafe { lcs_avx2(a, b) }),
+            _ => None,
+        }
+    }
+
+    /// The common tail: bit i of `v` is 0 where a[..=i] gained an LCS symbol.
+    #[inline(always)]
+    fn zeros(v: u64, n: usize) -> usize {
+        let valid = if n == 64 { !0 } else { (1u64 << n) - 1 };
+        (!v & valid).count_ones() as usize
+    }
+
+    /// `a`: 1..=64 bytes, loaded with byte masks (nothing read beyond it); the masked compares
+    /// leave bits ≥ |a| clear.
+    #[target_feature(enable = "avx512bw,avx512vl,popcnt")]
+    fn lcs_avx512(a: &[u8], b: &[u8]) -> usize {
+        let n = a.len();
+        let k: u64 = if n == 64 { !0 } else { (1u64 << n) - 1 };
+        let (k0, k1) = (k as u32, (k >> 32) as u32);
+        // SAFETY: a masked load touches only the bytes its mask selects: a[..n.min(32)] and
+        // a[32..n] (none when n ≤ 32; `wrapping_add` keeps the unused pointer arithmetic
+        // defined).
+        let (lo, hi) = unsafe {
+            (
+                _mm256_maskz_loadu_epi8(k0, a.as_ptr().cast()),
+                _mm256_maskz_loadu_epi8(k1, a.as_ptr().wrapping_add(32).cast()),
+            )
+        };
+        let mut v = !0u64;
+        for &c in b {
+            let x = _mm256_set1_epi8(c as i8);
+            let m0 = u64::from(_mm256_mask_cmpeq_epi8_mask(k0, lo, x));
+            let m1 = u64::from(_mm256_mask_cmpeq_epi8_mask(k1, hi, x));
+            let m = m0 | (m1 << 32);
+            v = v.wrapping_add(v & m) | (v & !m);
+        }
+        zeros(v, n)
+    }
+
+    /// `a`: 16..=64 bytes, as two overlapping 32- (or 16-) byte loads, its first and last
+    /// bytes; the second's mask is shifted to its offset (overlapping bits agree).
+    #[target_feature(enable = "avx2,popcnt")]
+    fn lcs_avx2(a: &[u8], b: &[u8]) -> usize {
+        let n = a.len();
+        let mut v = !0u64;
+        if n >= 32 {
+            let sh = n - 32;
+            // SAFETY: n ≥ 32, so a[..32] and a[n - 32..] are in bounds.
+            let (lo, hi) = unsafe {
+                (
+                    _mm256_loadu_si256(a.as_ptr().cast()),
+                    _mm256_loadu_si256(a.as_ptr().add(sh).cast()),
+                )
+            };
+            for &c in b {
+                let x = _mm256_set1_epi8(c as i8);
+                let m0 = u64::from(_mm256_movemask_epi8(_mm256_cmpeq_epi8(lo, x)) as u32);
+                let m1 = u64::from(_mm256_movemask_epi8(_mm256_cmpeq_epi8(hi, x)) as u32);
+                let m = m0 | (m1 << sh);
+                v = v.wrapping_add(v & m) | (v & !m);
+            }
+        } else {
+            let sh = n - 16;
+            // SAFETY: 16 ≤ n, so a[..16] and a[n - 16..] are in bounds.
+            let (lo, hi) = unsafe {
+                (
+                    _mm_loadu_si128(a.as_ptr().cast()),
+                    _mm_loadu_si128(a.as_ptr().add(sh).cast()),
+                )
+            };
+            for &c in b {
+                let x = _mm_set1_epi8(c as i8);
+                let m0 = u64::from(_mm_movemask_epi8(_mm_cmpeq_epi8(lo, x)) as u32);
+                let m1 = u64::from(_mm_movemask_epi8(_mm_cmpeq_epi8(hi, x)) as u32);
+                let m = m0 | (m1 << sh);
+                v = v.wrapping_add(v & m) | (v & !m);
+            }
+        }
+        zeros(v, n)
+    }
+
+    #[cfg(test)]
+    pub(super) fn kernels(a: &[u8], b: &[u8]) -> Vec<usize> {
+        let mut out = Vec::new();
+        if a.is_empty() || a.len() > 64 {
+            return out;
+        }
+        let t = tier();
+        if t == AVX512 {
+            // SAFETY: as in `lcs_short_ascii`.
+            out.push(unsafe { lcs_avx512(a, b) });
+        }
+        if t >= AVX2 && is_x86_feature_detected!("avx2") && a.len() >= 16 {
+            // SAFETY: AVX2 and POPCNT: the AVX2 tier, or AVX-512 (which implies them, and
+            // is_x86_feature_detected confirms AVX2).
+            out.push(unsafe { lcs_avx2(a, b) });
+        }
+        out
+    }
 }
 
 /// One longest common subsequence of `a` and `b` (the DP of eq. 3 with a traceback that
@@ -710,6 +864,46 @@ mod tests {
         let il: Vec<u32> = long.chars().map(u32::from).collect();
         let io: Vec<u32> = other.chars().map(u32::from).collect();
         assert_eq!(lcs_len_str(&long, &other), lcs_len(&il, &io));
+    }
+
+    /// Every ASCII length 1..=64 (and past the short paths), alphabets narrow and wide, against
+    /// b with NULs and multi-byte characters: the string path and each vector kernel the CPU
+    /// runs agree with the DP.
+    #[test]
+    fn short_ascii_kernels_equal_the_dp() {
+        let mut seed = 3u64;
+        let extra = ['\u{0}', 'é', '\u{7f}', '€', 'ÿ'];
+        for n in 1..=70usize {
+            for &alpha in &[2u64, 11, 60, 128] {
+                let a: String = (0..n)
+                    .map(|_| {
+                        char::from(
+                            (lcg(&mut seed) % alpha) as u8 + if alpha < 128 { 32 } else { 0 },
+                        )
+                    })
+                    .collect();
+                for m in [0usize, 1, n / 2, n, 2 * n + 3] {
+                    let b: String = (0..m)
+                        .map(|_| match lcg(&mut seed) % 8 {
+                            0 => extra[(lcg(&mut seed) % 5) as usize],
+                            _ => a
+                                .chars()
+                                .nth((lcg(&mut seed) % n as u64) as usize)
+                                .unwrap_or('a'),
+                        })
+                        .collect();
+                    let ia: Vec<u32> = a.chars().map(u32::from).collect();
+                    let ib: Vec<u32> = b.chars().map(u32::from).collect();
+                    let want = dp_len(&ia, &ib);
+                    assert_eq!(lcs_len_str(&a, &b), want, "{a:?} {b:?}");
+                    assert_eq!(lcs_len_str(&b, &a), want, "{b:?} {a:?}");
+                    #[cfg(target_arch = "x86_64")]
+                    for got in x86::kernels(a.as_bytes(), b.as_bytes()) {
+                        assert_eq!(got, want, "{a:?} {b:?}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
