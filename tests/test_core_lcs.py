@@ -91,6 +91,38 @@ def test_strings(a, b):
     check_lcs_result(got, a, b)
 
 
+def test_lcs_len_call_forms():
+    """Two positional strs take the native fast-call entry; every other form is parsed and
+    validated by the full function, with the same results and errors."""
+    import inspect
+    import pickle
+
+    class Sub(str):
+        pass
+
+    want = 2
+    assert pts.lcs_len("ABBA", "BAAB") == want
+    assert pts.lcs_len(a="ABBA", b="BAAB") == want
+    assert pts.lcs_len("ABBA", b="BAAB") == want
+    assert pts.lcs_len(Sub("ABBA"), "BAAB") == want
+    assert pts.lcs_len([0, 1, 1, 0], np.array([1, 0, 0, 1])) == want
+    assert pts.lcs_len("x" * 64, "x" * 200) == 64 and pts.lcs_len("", "") == 0
+    with pytest.raises(TypeError, match="missing 1 required positional argument"):
+        pts.lcs_len("a")
+    with pytest.raises(TypeError, match="takes 2 positional arguments but 3"):
+        pts.lcs_len("a", "b", "c")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'c'"):
+        pts.lcs_len("a", c="b")
+    with pytest.raises(TypeError, match="multiple values for argument 'a'"):
+        pts.lcs_len("a", a="b")
+    for pair in [("\ud800", "a"), ("a", "\ud800")]:
+        with pytest.raises(UnicodeEncodeError):
+            pts.lcs_len(*pair)
+    assert str(inspect.signature(pts.lcs_len)) == "(a, b)"
+    assert pickle.loads(pickle.dumps(pts.lcs_len)) is pts.lcs_len
+    assert "bit-parallel" in (pts.lcs_len.__doc__ or "")
+
+
 @settings(max_examples=60, deadline=None)
 @given(a=small_seqs(3, 30), seqs=st.lists(small_seqs(3, 30), max_size=6),
        more=st.lists(small_seqs(3, 30), max_size=5))
