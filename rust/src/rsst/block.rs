@@ -15,12 +15,21 @@ use faer::{Mat, Par};
 
 use super::eigen::SmallEigen;
 use super::fast::FastSubspace;
-use super::lanes::{hankel_grams, LaneEigen, LANES};
+use super::lanes::{hankel_grams, LaneEigen, LaneView, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
 /// Largest n_r decomposed by [`SmallEigen`]; beyond it faer's blocked algorithms win.
 pub(crate) const SMALL_LIMIT: usize = 64;
+
+/// Largest Gram matrix (min(n_r, n_c)) solved by the lane solver. It computes every
+/// eigenvector; beyond this size [`SmallEigen`]'s leading vectors only (interleaved
+/// [`INTERLEAVED`] at a time) win: measured at 30×30, 68k vs 60k samples/s offline but 15k vs
+/// 42k in a stream (width 1), and up to 16 both routes are faster through lanes.
+pub(crate) const LANE_LIMIT: usize = 16;
+
+/// Blocks whose QL runs [`SmallEigen::solve_many`] interleaves on the route without lanes.
+const INTERLEAVED: usize = 4;
 
 /// Most subspace-iteration steps per block in fast mode.
 const FAST_MAX_STEPS: usize = 2;
@@ -60,7 +69,12 @@ pub(crate) struct BlockSolver {
     lifted: Option<Box<Lifted>>,
     /// Exact mode: the Gram matrices of [`BATCH`] blocks solved together (see lanes.rs);
     /// `small` then solves the rare block a lane fails on.
-    lanes: Option<Box<LaneEigen>>,
+    lanes: Option<Box<LaneEigen<LANES>>>,
+    /// A lone block (the stream, the last block of a series): the same solver at width 1,
+    /// so it gets the bits it would get in a batch (allocated on first use).
+    lone: Option<Box<LaneEigen<1>>>,
+    /// Beyond [`LANE_LIMIT`]: the solvers of [`BlockSolver::decompose_interleaved`].
+    interleaved: Option<Box<[SmallEigen; INTERLEAVED]>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
@@ -82,7 +96,9 @@ impl BlockSolver {
                 s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
                 s.small = Some(SmallEigen::new(p.n_c));
             }
-            s.lanes = Some(Box::new(LaneEigen::new(p.n_r.min(p.n_c))));
+            if p.n_r.min(p.n_c) <= LANE_LIMIT {
+                s.lanes = Some(Box::new(LaneEigen::new(p.n_r.min(p.n_c))));
+            }
         }
         s
     }
@@ -107,6 +123,8 @@ impl BlockSolver {
             buf: MemBuffer::new(req),
             small,
             lanes: None,
+            lone: None,
+            interleaved: None,
             lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
@@ -139,8 +157,13 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        if params.method == Method::Exact && self.lanes.is_some() {
-            return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out));
+        if params.method == Method::Exact {
+            if self.lanes.is_some() {
+                return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out));
+            }
+            if self.lifted.is_some() {
+                return self.decompose_scalar(x, k, Some(id), scale, params, out);
+            }
         }
         self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
@@ -294,19 +317,33 @@ impl BlockSolver {
         small_features(eig, ok, &mut self.sigma_all, self.n_r, scale, params, out)
     }
 
-    /// Decomposes blocks `k … k+BATCH-1` of `x` into `outs`: the same values as BATCH
-    /// [`BlockSolver::decompose`] calls, but (exact mode) with the eigenproblems solved
-    /// together, one per SIMD lane.
+    /// Decomposes blocks `k … k+outs.len()-1` of `x` (at most [`BATCH`]) into `outs`: the
+    /// same values as that many [`BlockSolver::decompose`] calls, but (exact mode) with the
+    /// eigenproblems solved together, one per SIMD lane.
     pub(crate) fn decompose_batch(
         &mut self,
         x: &[f64],
         k: usize,
         scale: f64,
         params: &RsstParams,
-        outs: &mut [BlockFeatures; BATCH],
+        outs: &mut [BlockFeatures],
     ) -> Result<()> {
+        debug_assert!(outs.len() <= BATCH);
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, outs);
+        }
+        if params.method == Method::Exact && self.small.is_some() {
+            for (j, chunk) in outs.chunks_mut(INTERLEAVED).enumerate() {
+                let kj = k + j * INTERLEAVED;
+                if let Ok(chunk) = <&mut [BlockFeatures; INTERLEAVED]>::try_from(&mut *chunk) {
+                    self.decompose_interleaved(x, kj, scale, params, chunk)?;
+                    continue;
+                }
+                for (i, out) in chunk.iter_mut().enumerate() {
+                    self.decompose(x, kj + i, scale, params, out)?;
+                }
+            }
+            return Ok(());
         }
         for (j, out) in outs.iter_mut().enumerate() {
             self.decompose(x, k + j, scale, params, out)?;
@@ -324,16 +361,40 @@ impl BlockSolver {
         params: &RsstParams,
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
-        let Some(lanes) = self.lanes.as_mut() else {
+        let Some(mut batch) = self.lanes.take() else {
             return Err(Error::Numerical("lane solver missing".into()));
         };
         let count = outs.len();
-        let n = lanes.n();
+        let n = batch.n();
         // B·Bᵀ (n_r rows, dots over n_c) or, lifted, BᵀB (n_c rows, dots over n_r).
         let len = if self.lifted.is_some() { self.n_r } else { self.n_c };
-        hankel_grams(&mut lanes.a, n, len, x, k, count);
-        lanes.solve();
-        let lanes: &LaneEigen = lanes;
+        let result = if count == 1 {
+            let mut lone = self.lone.take().unwrap_or_else(|| Box::new(LaneEigen::new(n)));
+            hankel_grams(&mut lone.a, n, len, x, k, 1);
+            lone.solve();
+            let r = self.lane_features(&*lone, x, k, scale, params, outs);
+            self.lone = Some(lone);
+            r
+        } else {
+            hankel_grams(&mut batch.a, n, len, x, k, count);
+            batch.solve();
+            self.lane_features(&*batch, x, k, scale, params, outs)
+        };
+        self.lanes = Some(batch);
+        result
+    }
+
+    /// The features of blocks `k …` from solved lanes 0 … outs.len()-1; a block whose lane
+    /// failed goes through [`BlockSolver::decompose_scalar`].
+    fn lane_features(
+        &mut self,
+        lanes: &dyn LaneView,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures],
+    ) -> Result<()> {
         let mut failed = [false; BATCH];
         for (j, out) in outs.iter_mut().enumerate() {
             if !lanes.ok(j) {
@@ -350,18 +411,20 @@ impl BlockSolver {
         }
         for (j, out) in outs.iter_mut().enumerate() {
             if failed[j] {
-                self.decompose_scalar(x, k + j, scale, params, out)?;
+                self.decompose_scalar(x, k + j, None, scale, params, out)?;
             }
         }
         Ok(())
     }
 
-    /// Block `k` through the one-at-a-time exact solver (Gram matrix built afresh, so the
-    /// result does not depend on the blocks decomposed before).
+    /// Block `k` through the one-at-a-time exact solver. `id`: the block's position in its
+    /// series (the Gram matrix is then shift-updated from the previous block's); `None`
+    /// builds it afresh, so that the result does not depend on the blocks decomposed before.
     fn decompose_scalar(
         &mut self,
         x: &[f64],
         k: usize,
+        id: Option<usize>,
         scale: f64,
         params: &RsstParams,
         out: &mut BlockFeatures,
@@ -370,23 +433,63 @@ impl BlockSolver {
             return Err(Error::Numerical("small solver missing".into()));
         };
         if let Some(lifted) = self.lifted.as_mut() {
-            lifted.last_k = None;
-            lifted.update_gram(x, k, k);
+            if id.is_none() {
+                lifted.last_k = None;
+            }
+            lifted.update_gram(x, k, id.unwrap_or(k));
             eig.a.copy_from_slice(&lifted.gram);
             let ok = eig.solve();
             let solved = Solved::Small(eig, ok);
             return lifted.features(solved, &mut self.sigma_all, x, k, scale, params, out);
         }
-        self.last_k = None;
-        self.update_gram(x, k, k);
+        if id.is_none() {
+            self.last_k = None;
+        }
+        self.update_gram(x, k, id.unwrap_or(k));
         self.decompose_small(scale, params, out)
+    }
+
+    /// [`INTERLEAVED`] consecutive blocks through [`SmallEigen::solve_many`] (their QL runs
+    /// overlap; each gets the arithmetic of a lone solve).
+    fn decompose_interleaved(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures; INTERLEAVED],
+    ) -> Result<()> {
+        let (n_r, n_c) = (self.n_r, self.n_c);
+        let (n, len) = if self.lifted.is_some() { (n_c, n_r) } else { (n_r, n_c) };
+        let batch = self
+            .interleaved
+            .get_or_insert_with(|| Box::new(std::array::from_fn(|_| SmallEigen::new(n))));
+        let (gram, last_k) = match self.lifted.as_mut() {
+            Some(lifted) => (&mut lifted.gram, &mut lifted.last_k),
+            None => (&mut self.hankel_gram, &mut self.last_k),
+        };
+        for (j, eig) in batch.iter_mut().enumerate() {
+            update_gram(gram, last_k, n, len, x, k + j, k + j);
+            eig.a.copy_from_slice(gram);
+        }
+        let ok = SmallEigen::solve_many(batch);
+        for (j, (eig, out)) in batch.iter_mut().zip(outs.iter_mut()).enumerate() {
+            let solved = Solved::Small(eig, ok[j]);
+            match self.lifted.as_mut() {
+                Some(lifted) => {
+                    lifted.features(solved, &mut self.sigma_all, x, k + j, scale, params, out)?
+                }
+                None => solved_features(solved, &mut self.sigma_all, n_r, scale, params, out)?,
+            }
+        }
+        Ok(())
     }
 }
 
 /// A solved eigenproblem of one block: a scalar solver (and whether QL converged) or a lane.
 enum Solved<'a> {
     Small(&'a mut SmallEigen, bool),
-    Lane(&'a LaneEigen, usize),
+    Lane(&'a dyn LaneView, usize),
 }
 
 impl Solved<'_> {

@@ -16,30 +16,31 @@
 //! roots are correctly rounded everywhere). A lane that meets a zero rotation or does not
 //! converge is reported as failed; the caller solves it another way.
 
-/// Matrices solved together (two AVX-512 registers of f64).
+/// Matrices solved together in a batch (two AVX-512 registers of f64). A lone block is
+/// solved with width 1 — the same arithmetic, so the same bits.
 pub(crate) const LANES: usize = 16;
 
 /// One f64 per lane, aligned to a cache line so that no vector load or store straddles two.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
-pub(crate) struct Lane(pub(crate) [f64; LANES]);
+pub(crate) struct Lane<const W: usize>(pub(crate) [f64; W]);
 
-impl Lane {
+impl<const W: usize> Lane<W> {
     /// Every lane `v`.
     pub(crate) const fn splat(v: f64) -> Self {
-        Lane([v; LANES])
+        Lane([v; W])
     }
 }
 
-impl std::ops::Deref for Lane {
-    type Target = [f64; LANES];
-    fn deref(&self) -> &[f64; LANES] {
+impl<const W: usize> std::ops::Deref for Lane<W> {
+    type Target = [f64; W];
+    fn deref(&self) -> &[f64; W] {
         &self.0
     }
 }
 
-impl std::ops::DerefMut for Lane {
-    fn deref_mut(&mut self) -> &mut [f64; LANES] {
+impl<const W: usize> std::ops::DerefMut for Lane<W> {
+    fn deref_mut(&mut self) -> &mut [f64; W] {
         &mut self.0
     }
 }
@@ -55,28 +56,28 @@ const TINY_ROTATION: f64 = 1e-150;
 use super::simd::{Avx2, Avx512};
 use super::simd::{Bits, Portable, Simd};
 
-/// Workspace for [`LANES`] problems of size n × n.
-pub(crate) struct LaneEigen {
+/// Workspace for W problems of size n × n (W ≤ 16).
+pub(crate) struct LaneEigen<const W: usize> {
     n: usize,
     /// The matrices, row-major, full (both triangles): entry (r, c) is `a[r * n + c]`.
     /// Destroyed by [`LaneEigen::solve`].
-    pub(crate) a: Vec<Lane>,
-    d: Vec<Lane>,
-    e: Vec<Lane>,
-    tau: Vec<Lane>,
+    pub(crate) a: Vec<Lane<W>>,
+    d: Vec<Lane<W>>,
+    e: Vec<Lane<W>>,
+    tau: Vec<Lane<W>>,
     /// Householder vectors: reflector k is `hv[k * n + k + 1 .. k * n + n]` (leading 1).
-    hv: Vec<Lane>,
+    hv: Vec<Lane<W>>,
     /// Eigenvector matrices, transposed: entry (r, c) of Z is `z[c * n + r]`.
-    z: Vec<Lane>,
-    w: Vec<Lane>,
+    z: Vec<Lane<W>>,
+    w: Vec<Lane<W>>,
     /// Per lane: eigenvalues descending and the column of Z holding each one's vector.
     values: Vec<f64>,
     columns: Vec<usize>,
     /// Per lane: the solve succeeded.
-    ok: [bool; LANES],
+    ok: [bool; W],
 }
 
-impl LaneEigen {
+impl<const W: usize> LaneEigen<W> {
     /// A workspace for n × n matrices (n ≥ 1).
     pub(crate) fn new(n: usize) -> Self {
         let lanes = |len: usize| vec![Lane::splat(0.0); len];
@@ -89,9 +90,9 @@ impl LaneEigen {
             hv: lanes(n * n),
             z: lanes(n * n),
             w: lanes(n),
-            values: vec![0.0; n * LANES],
-            columns: vec![0; n * LANES],
-            ok: [false; LANES],
+            values: vec![0.0; n * W],
+            columns: vec![0; n * W],
+            ok: [false; W],
         }
     }
 
@@ -100,68 +101,18 @@ impl LaneEigen {
         self.n
     }
 
-    /// Eigenvalues and vectors of the [`LANES`] matrices in `a`. Afterwards `ok(j)` tells
-    /// whether lane j converged, `values(j)` gives its eigenvalues descending (ties in
-    /// index order) and `vector(j, i)` the unit vector of the i-th.
-    pub(crate) fn solve(&mut self) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if let Some(s) = Avx512::detect() {
-                // SAFETY: the token exists only if the CPU has AVX-512F.
-                return unsafe { self.solve_avx512(s) };
-            }
-            if let Some(s) = Avx2::detect() {
-                // SAFETY: the token exists only if the CPU has AVX2 and FMA.
-                return unsafe { self.solve_avx2(s) };
-            }
-        }
-        self.run(Portable)
-    }
-
-    /// [`LaneEigen::run`] compiled for AVX-512F.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    fn solve_avx512(&mut self, s: Avx512) {
-        self.run(s)
-    }
-
-    /// [`LaneEigen::run`] compiled for AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn solve_avx2(&mut self, s: Avx2) {
-        self.run(s)
-    }
-
     #[inline(always)]
-    fn run<S: Simd>(&mut self, s: S) {
+    /// Householder, Q, QL and the per-lane sort with the instruction set of `s`.
+    fn run<S: Simd<W>>(&mut self, s: S) {
         self.tridiagonalize(s);
         self.form_q(s);
         let failed = self.ql(s);
         self.sort(failed);
     }
 
-    /// Lane j converged.
-    pub(crate) fn ok(&self, j: usize) -> bool {
-        self.ok[j]
-    }
-
-    /// Eigenvalues of lane j, descending.
-    pub(crate) fn values(&self, j: usize) -> &[f64] {
-        &self.values[j * self.n..(j + 1) * self.n]
-    }
-
-    /// The unit eigenvector of lane j's i-th largest eigenvalue into `out` (len n).
-    pub(crate) fn vector(&self, j: usize, i: usize, out: &mut [f64]) {
-        let n = self.n;
-        let c = self.columns[j * n + i];
-        for (o, z) in out.iter_mut().zip(&self.z[c * n..(c + 1) * n]) {
-            *o = z[j];
-        }
-    }
-
     /// Householder reduction of `a` to (d, e); reflectors into `hv`, `tau`.
     #[inline(always)]
-    fn tridiagonalize<S: Simd>(&mut self, s: S) {
+    fn tridiagonalize<S: Simd<W>>(&mut self, s: S) {
         let n = self.n;
         let a = &mut self.a;
         let w = &mut self.w;
@@ -230,7 +181,7 @@ impl LaneEigen {
 
     /// Z = Q = H_0 H_1 ⋯ H_{n-3}, accumulated backwards (LAPACK `dorg2l`'s order).
     #[inline(always)]
-    fn form_q<S: Simd>(&mut self, s: S) {
+    fn form_q<S: Simd<W>>(&mut self, s: S) {
         let n = self.n;
         let z = &mut self.z;
         for c in 0..n {
@@ -260,69 +211,84 @@ impl LaneEigen {
     /// Each lane deflates at its own pace (its own l); a sweep covers the union of the
     /// lanes' row ranges. Returns the lanes that failed.
     #[inline(always)]
-    fn ql<S: Simd>(&mut self, s: S) -> [bool; LANES] {
+    fn ql<S: Simd<W>>(&mut self, s: S) -> [bool; W] {
         let n = self.n;
         let (d, e, z) = (&mut self.d, &mut self.e, &mut self.z);
         let (zero, one, two) = (s.splat(0.0), s.splat(1.0), s.splat(2.0));
         let (tiny2, eps, negz) = (s.splat(TINY_ROTATION * TINY_ROTATION), s.splat(f64::EPSILON), s.splat(-0.0));
+        let all: Bits = if W >= 16 { Bits::MAX } else { (1 << W) - 1 };
+        let last = (n - 1) as f64;
         let mut failed: Bits = 0;
-        let mut done: Bits = 0;
-        let mut l_of = [0usize; LANES];
-        let mut sweeps = [0usize; LANES];
+        // Lanes whose rows are all deflated; l_v: each lane's current top row l.
+        let mut done: Bits = if n <= 1 { all } else { 0 };
+        let mut l_v = zero;
+        let mut sweeps = [0usize; W];
         // negligible[i]: bit j set where lane j's e[i] is negligible.
         let mut negligible: [Bits; 64] = [0; 64];
+        let (mut l_buf, mut m_buf) = (Lane::splat(0.0), Lane::splat(0.0));
+        // An off-diagonal is negligible below ε·‖T‖ (‖T‖ ≥ max_i |d_i| + |e_i|; EISPACK
+        // tql2's test): the Householder step already left every eigenvalue an absolute error
+        // of that order, so iterating further on tiny ones (as a relative test does, many
+        // sweeps on graded spectra) buys no accuracy.
+        let mut norm = zero;
+        for i in 0..n {
+            let row = s.add(s.abs(s.load(&d[i])), s.abs(s.load(&e[i])));
+            norm = s.select(s.gt(row, norm), row, norm);
+        }
+        let tol = s.mul(eps, norm);
+        let mut l_of = [0usize; W];
+        let mut m_of = [0usize; W];
         loop {
-            let l_min = (0..LANES)
-                .filter(|&j| (done | failed) >> j & 1 == 0)
-                .map(|j| l_of[j])
-                .min()
-                .unwrap_or(n);
-            for i in l_min..n.saturating_sub(1) {
-                let big = s.gt(
-                    s.abs(s.load(&e[i])),
-                    s.mul(eps, s.add(s.abs(s.load(&d[i])), s.abs(s.load(&d[i + 1])))),
-                );
-                negligible[i] = !s.bits(big);
-            }
-            // Per lane: deflate converged rows; m = first row ≥ l with negligible e[m].
-            let mut m_of = [0usize; LANES];
-            for j in 0..LANES {
-                if (done | failed) >> j & 1 == 1 {
-                    continue;
-                }
-                loop {
-                    let l = l_of[j];
-                    let mut m = l;
-                    while m + 1 < n && negligible[m] >> j & 1 == 0 {
-                        m += 1;
-                    }
-                    if m > l {
-                        m_of[j] = m;
-                        break;
-                    }
-                    sweeps[j] = 0;
-                    l_of[j] += 1;
-                    if l_of[j] >= n {
-                        done |= 1 << j;
-                        break;
-                    }
-                }
-            }
-            let mut live = !(done | failed);
-            for j in 0..LANES {
-                if live >> j & 1 == 1 {
-                    sweeps[j] += 1;
-                    if sweeps[j] > MAX_SWEEPS {
-                        failed |= 1 << j;
-                        live &= !(1 << j);
-                    }
-                }
-            }
+            let mut live = all & !(done | failed);
             if live == 0 {
                 break;
             }
+            s.store(&mut l_buf, l_v);
+            let l_min = each_bit(live).map(|j| l_buf[j] as usize).min().unwrap_or(0);
+            for i in l_min..n - 1 {
+                negligible[i] = !s.bits(s.gt(s.abs(s.load(&e[i])), tol));
+            }
+            // m = the first row ≥ l with a negligible e[m] (row n-1 if none); a lane with
+            // m = l has found an eigenvalue: its l moves down (as often as it must).
+            let mut m_v;
+            loop {
+                m_v = s.splat(last);
+                for i in (l_min..n - 1).rev() {
+                    let at_or_below_l = s.bits(s.gt(s.splat(i as f64 + 0.5), l_v));
+                    m_v = s.select(s.mask(negligible[i] & at_or_below_l), s.splat(i as f64), m_v);
+                }
+                let deflated = live & s.bits(s.eq(m_v, l_v));
+                if deflated == 0 {
+                    break;
+                }
+                l_v = s.select(s.mask(deflated), s.add(l_v, one), l_v);
+                for j in each_bit(deflated) {
+                    sweeps[j] = 0;
+                }
+                let finished = deflated & s.bits(s.gt(l_v, s.splat(last - 0.5)));
+                done |= finished;
+                live &= !finished;
+                if live == 0 {
+                    break;
+                }
+            }
+            for j in each_bit(live) {
+                sweeps[j] += 1;
+                if sweeps[j] > MAX_SWEEPS {
+                    failed |= 1 << j;
+                    live &= !(1 << j);
+                }
+            }
+            if live == 0 {
+                continue;
+            }
+            s.store(&mut l_buf, l_v);
+            s.store(&mut m_buf, m_v);
             let (mut lo_row, mut hi_row) = (n, 0);
-            for j in 0..LANES {
+            for j in 0..W {
+                // Clamped: dead lanes hold stale rows, read (never used) by the gathers.
+                l_of[j] = (l_buf[j] as usize).min(n - 1);
+                m_of[j] = (m_buf[j] as usize).min(n - 1);
                 if live >> j & 1 == 1 {
                     lo_row = lo_row.min(l_of[j]);
                     hi_row = hi_row.max(m_of[j]);
@@ -330,7 +296,7 @@ impl LaneEigen {
             }
             // Wilkinson shift of each live lane from its own rows (others: a harmless 0).
             let act = s.mask(live);
-            let gather = |v: &[Lane], row: &[usize; LANES], add: usize| -> Lane {
+            let gather = |v: &[Lane<W>], row: &[usize; W], add: usize| -> Lane<W> {
                 Lane(std::array::from_fn(|j| v[(row[j] + add).min(n - 1)][j]))
             };
             let dl = s.load(&gather(d, &l_of, 0));
@@ -342,9 +308,9 @@ impl LaneEigen {
             let shifted = s.add(s.sub(dm, dl), s.div(el, s.add(h, s.copysign(r, h))));
             let mut g = s.select(act, shifted, zero);
             let (mut sv, mut cv, mut p) = (one, one, zero);
-            // Row bounds as f64 lanes: "l ≤ i < m" is then two vector compares per row.
-            let l_lo = s.load(&Lane(std::array::from_fn(|j| l_of[j] as f64 - 0.5)));
-            let m_hi = s.load(&Lane(std::array::from_fn(|j| m_of[j] as f64)));
+            // "l ≤ i < m" is two vector compares per row.
+            let l_lo = s.sub(l_v, s.splat(0.5));
+            let m_hi = m_v;
             for i in (lo_row..hi_row).rev() {
                 let row = s.splat(i as f64);
                 let here = live & s.bits(s.gt(row, l_lo)) & s.bits(s.gt(m_hi, row));
@@ -360,10 +326,9 @@ impl LaneEigen {
                 failed |= broken;
                 live &= !broken;
                 let go = s.mask(here & !broken);
-                // r = √r2 and the rotation from one reciprocal square root: the divider
-                // (square roots, divisions) is this loop's bottleneck.
-                let inv = s.rsqrt(s.select(go, r2, one));
-                let r = s.mul(r2, inv);
+                // One division per rotation (the divider is this loop's bottleneck).
+                let r = s.sqrt(r2);
+                let inv = s.div(one, s.select(go, r, one));
                 let sn = s.mul(f, inv);
                 let cn = s.mul(g, inv);
                 let gn = s.sub(di1, p);
@@ -390,7 +355,7 @@ impl LaneEigen {
             let (mut pl, mut gl) = (Lane::splat(0.0), Lane::splat(0.0));
             s.store(&mut pl, p);
             s.store(&mut gl, g);
-            for j in 0..LANES {
+            for j in 0..W {
                 if live >> j & 1 == 1 {
                     let l = l_of[j];
                     d[l][j] -= pl[j];
@@ -404,9 +369,9 @@ impl LaneEigen {
 
     /// Per lane: eigenvalues descending, ties in index order (a stable insertion sort).
     #[inline(always)]
-    fn sort(&mut self, failed: [bool; LANES]) {
+    fn sort(&mut self, failed: [bool; W]) {
         let n = self.n;
-        for j in 0..LANES {
+        for j in 0..W {
             self.ok[j] = !failed[j];
             let vals = &mut self.values[j * n..(j + 1) * n];
             let cols = &mut self.columns[j * n..(j + 1) * n];
@@ -425,19 +390,123 @@ impl LaneEigen {
     }
 }
 
+/// The results of a solved [`LaneEigen`], whatever its width.
+pub(crate) trait LaneView {
+    /// Lane j converged.
+    fn ok(&self, j: usize) -> bool;
+    /// Eigenvalues of lane j, descending.
+    fn values(&self, j: usize) -> &[f64];
+    /// The unit eigenvector of lane j's i-th largest eigenvalue into `out` (len n).
+    fn vector(&self, j: usize, i: usize, out: &mut [f64]);
+}
+
+impl<const W: usize> LaneView for LaneEigen<W> {
+    fn ok(&self, j: usize) -> bool {
+        self.ok[j]
+    }
+
+    fn values(&self, j: usize) -> &[f64] {
+        &self.values[j * self.n..(j + 1) * self.n]
+    }
+
+    fn vector(&self, j: usize, i: usize, out: &mut [f64]) {
+        let n = self.n;
+        let c = self.columns[j * n + i];
+        for (o, z) in out.iter_mut().zip(&self.z[c * n..(c + 1) * n]) {
+            *o = z[j];
+        }
+    }
+
+}
+
+impl LaneEigen<LANES> {
+    /// Eigenvalues and vectors of the [`LANES`] matrices in `a`. Afterwards `ok(j)` tells
+    /// whether lane j converged, `values(j)` gives its eigenvalues descending (ties in
+    /// index order) and `vector(j, i)` the unit vector of the i-th.
+    pub(crate) fn solve(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(s) = Avx512::detect() {
+                // SAFETY: the token exists only if the CPU has AVX-512F.
+                return unsafe { self.solve_avx512(s) };
+            }
+            if let Some(s) = Avx2::detect() {
+                // SAFETY: the token exists only if the CPU has AVX2 and FMA.
+                return unsafe { self.solve_avx2(s) };
+            }
+        }
+        self.run(Portable)
+    }
+
+    /// [`LaneEigen::run`] compiled for AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn solve_avx512(&mut self, s: Avx512) {
+        self.run(s)
+    }
+
+    /// [`LaneEigen::run`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn solve_avx2(&mut self, s: Avx2) {
+        self.run(s)
+    }
+
+}
+
+impl LaneEigen<1> {
+    /// [`LaneEigen::solve`] of one matrix: the same arithmetic as its lane in a batch.
+    pub(crate) fn solve(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU has FMA (checked on the line above).
+                return unsafe { self.solve_fma() };
+            }
+        }
+        self.run(Portable)
+    }
+
+    /// The portable code with hardware fused multiply-adds (`f64::mul_add` is otherwise a
+    /// library call).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    fn solve_fma(&mut self) {
+        self.run(Portable)
+    }
+}
+
+/// The indices of the set bits of `b`, ascending.
+fn each_bit(mut b: Bits) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (b != 0).then(|| {
+            let j = b.trailing_zeros() as usize;
+            b &= b - 1;
+            j
+        })
+    })
+}
+
 /// Fills lanes `0..count` of `g` (n × n, full) with the Gram matrices of `count` consecutive
 /// Hankel blocks of `x`: lane j, entry (a, b) is Σ_{c < len} x[k+j+a+c]·x[k+j+b+c], summed
 /// in order of c (the same sum for every lane, whatever the batch). Lanes ≥ count are zero.
 /// `x` must hold x[k + count - 1 + n - 1 + len - 1].
-pub(crate) fn hankel_grams(g: &mut [Lane], n: usize, len: usize, x: &[f64], k: usize, count: usize) {
-    if count == LANES {
+pub(crate) fn hankel_grams<const W: usize>(
+    g: &mut [Lane<W>],
+    n: usize,
+    len: usize,
+    x: &[f64],
+    k: usize,
+    count: usize,
+) {
+    if count == W {
         for a in 0..n {
             for b in a..n {
                 let mut acc = Lane::splat(0.0);
                 for c in 0..len {
-                    let xa = &x[k + a + c..k + a + c + LANES];
-                    let xb = &x[k + b + c..k + b + c + LANES];
-                    for j in 0..LANES {
+                    let xa = &x[k + a + c..k + a + c + W];
+                    let xb = &x[k + b + c..k + b + c + W];
+                    for j in 0..W {
                         acc[j] += xa[j] * xb[j];
                     }
                 }
@@ -484,7 +553,7 @@ mod tests {
         a
     }
 
-    fn load(eig: &mut LaneEigen, j: usize, m: &[f64]) {
+    fn load<const W: usize>(eig: &mut LaneEigen<W>, j: usize, m: &[f64]) {
         for (slot, v) in eig.a.iter_mut().zip(m) {
             slot[j] = *v;
         }
@@ -494,7 +563,7 @@ mod tests {
     fn eigenpairs_of_every_lane_satisfy_a_v_equals_lambda_v() {
         for n in [1usize, 2, 3, 5, 10, 17, 30] {
             let mats: Vec<Vec<f64>> = (0..LANES).map(|j| sym(n, 7 + j as u64 + 100 * n as u64)).collect();
-            let mut eig = LaneEigen::new(n);
+            let mut eig = LaneEigen::<LANES>::new(n);
             for (j, m) in mats.iter().enumerate() {
                 load(&mut eig, j, m);
             }
@@ -519,32 +588,79 @@ mod tests {
         }
     }
 
+    /// A matrix gets the same bits alone (width 1, as the stream solves it), in lane 0 of an
+    /// otherwise empty batch, and among other matrices.
     #[test]
-    fn a_lane_does_not_depend_on_its_neighbours() {
-        let n = 9;
-        let m = sym(n, 3);
-        let mut alone = LaneEigen::new(n);
-        load(&mut alone, 0, &m);
-        alone.solve();
-        let mut crowd = LaneEigen::new(n);
-        for j in 0..LANES {
-            load(&mut crowd, j, &sym(n, 50 + j as u64));
+    fn a_lane_does_not_depend_on_its_neighbours_or_the_width() {
+        for n in [4usize, 9, 30] {
+            let m = sym(n, 3 + n as u64);
+            let mut alone = LaneEigen::<1>::new(n);
+            load(&mut alone, 0, &m);
+            alone.solve();
+            let mut lonely = LaneEigen::<LANES>::new(n);
+            load(&mut lonely, 0, &m);
+            lonely.solve();
+            let mut crowd = LaneEigen::<LANES>::new(n);
+            for j in 0..LANES {
+                load(&mut crowd, j, &sym(n, 50 + j as u64));
+            }
+            load(&mut crowd, 5, &m);
+            crowd.solve();
+            assert_eq!(alone.values(0), crowd.values(5));
+            assert_eq!(alone.values(0), lonely.values(0));
+            let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for i in 0..n {
+                alone.vector(0, i, &mut a);
+                crowd.vector(5, i, &mut b);
+                lonely.vector(0, i, &mut c);
+                assert_eq!(a, b);
+                assert_eq!(a, c);
+            }
         }
-        load(&mut crowd, 5, &m);
-        crowd.solve();
-        assert_eq!(alone.values(0), crowd.values(5));
+    }
+
+    #[test]
+    fn instruction_sets_agree() {
+        let n = 12;
+        let fill = |eig: &mut LaneEigen<LANES>| {
+            for j in 0..LANES {
+                load(eig, j, &sym(n, 900 + j as u64));
+            }
+        };
+        let mut portable = LaneEigen::<LANES>::new(n);
+        fill(&mut portable);
+        portable.run(Portable);
+        let mut fast = LaneEigen::<LANES>::new(n);
+        fill(&mut fast);
+        fast.solve();
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = super::super::simd::Avx2::detect() {
+            let mut other = LaneEigen::<LANES>::new(n);
+            fill(&mut other);
+            // SAFETY: the token proves AVX2 and FMA.
+            unsafe { other.solve_avx2(avx2) };
+            assert_eq!(other.values, portable.values);
+            assert_eq!(other.z, portable.z);
+        }
         let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
-        for i in 0..n {
-            alone.vector(0, i, &mut a);
-            crowd.vector(5, i, &mut b);
-            assert_eq!(a, b);
+        for j in 0..LANES {
+            assert!(portable.ok(j) && fast.ok(j));
+            for (u, v) in portable.values(j).iter().zip(fast.values(j)) {
+                assert!((u - v).abs() < 1e-13, "{u} vs {v}");
+            }
+            for i in 0..n {
+                portable.vector(j, i, &mut a);
+                fast.vector(j, i, &mut b);
+                let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+                assert!((dot.abs() - 1.0).abs() < 1e-10, "lane {j} vector {i}: {dot}");
+            }
         }
     }
 
     #[test]
     fn diagonal_and_zero_matrices_keep_the_axis_basis() {
         let n = 4;
-        let mut eig = LaneEigen::new(n);
+        let mut eig = LaneEigen::<LANES>::new(n);
         let diag = [2.0, 5.0, 5.0, 1.0];
         for i in 0..n {
             eig.a[i * n + i][0] = diag[i];
@@ -564,8 +680,8 @@ mod tests {
     fn hankel_grams_of_a_full_and_a_partial_batch_agree() {
         let x: Vec<f64> = (0..40).map(|i| ((i * 7919) % 31) as f64 / 31.0 - 0.4).collect();
         let (n, len) = (5, 6);
-        let mut full = vec![Lane::splat(0.0); n * n];
-        let mut part = vec![Lane::splat(0.0); n * n];
+        let mut full = vec![Lane::<LANES>::splat(0.0); n * n];
+        let mut part = vec![Lane::<LANES>::splat(0.0); n * n];
         hankel_grams(&mut full, n, len, &x, 3, LANES);
         hankel_grams(&mut part, n, len, &x, 3, 3);
         for (f, p) in full.iter().zip(&part) {

@@ -111,19 +111,18 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     for t in t_min..=t_max {
         let kf = (t as isize + p.g) as usize;
         while decomposed_upto <= kf.min(k_last) {
+            // Up to BATCH blocks at once (the last batch of the series may be partial).
             let k = decomposed_upto;
-            if k + block::BATCH - 1 <= k_last {
-                let mut batch: [BlockFeatures; block::BATCH] =
-                    std::array::from_fn(|j| std::mem::take(&mut ring[(k + j) % ring_len]));
-                solver.decompose_batch(x, k, scale, p, &mut batch)?;
-                for (j, f) in batch.into_iter().enumerate() {
-                    ring[(k + j) % ring_len] = f;
-                }
-                decomposed_upto += block::BATCH;
-            } else {
-                solver.decompose(x, k, scale, p, &mut ring[k % ring_len])?;
-                decomposed_upto += 1;
+            let count = block::BATCH.min(k_last + 1 - k);
+            let mut batch: [BlockFeatures; block::BATCH] = Default::default();
+            for (j, f) in batch.iter_mut().take(count).enumerate() {
+                *f = std::mem::take(&mut ring[(k + j) % ring_len]);
             }
+            solver.decompose_batch(x, k, scale, p, &mut batch[..count])?;
+            for (j, f) in batch.into_iter().take(count).enumerate() {
+                ring[(k + j) % ring_len] = f;
+            }
+            decomposed_upto += count;
         }
         let kp = t - span;
         out[t] = score_pair(&ring[kp % ring_len], &ring[kf % ring_len], p);

@@ -1,32 +1,32 @@
-//! Sixteen f64 lanes as one value: AVX-512F (two registers), AVX2 (four) or plain arrays.
+//! W f64 lanes as one value: for W = 16 AVX-512F (two registers) or AVX2 (four); plain
+//! arrays for any W.
 //!
 //! The lane solver (lanes.rs) is written once against [`Simd`]; a zero-sized token picks the
-//! instruction set. Every operation but [`Simd::rsqrt`] is a single correctly rounded IEEE
-//! operation (add, sub, mul, div, sqrt, fused multiply-add) or exact bit manipulation, so the
-//! implementations agree to the last bit except where `rsqrt` is involved (AVX-512 refines a
-//! hardware estimate; the others divide) — there they agree to rounding. On one machine the
-//! results are deterministic. The portable one calls `f64::mul_add` (slow on a CPU without
-//! FMA, but the x86-64 CPUs that lack FMA also lack AVX2 and take this path rarely).
+//! instruction set. Every operation is a single correctly rounded IEEE operation (add, sub,
+//! mul, div, sqrt, fused multiply-add) or exact bit manipulation, so the implementations, and
+//! every width W, agree to the last bit: a block solved alone (W = 1, the stream) equals the
+//! same block solved in a batch. The portable code calls `f64::mul_add` (a slow library call
+//! on a CPU without FMA; callers compile it with FMA enabled where the CPU has it).
 //!
 //! LLVM's auto-vectoriser, given `[f64; 8]` loops, vectorised across the wrong dimension
 //! (gathers over rows) and kept square roots and divisions scalar; explicit vectors fix that.
 //! Two AVX-512 registers per value (not one) because the QL rotations are a dependent chain
 //! of square roots and divisions: two independent chains per instruction hide its latency.
 
-use super::lanes::{Lane, LANES};
+use super::lanes::Lane;
 
 /// One bit per lane.
 pub(crate) type Bits = u16;
 
-/// Operations on [`LANES`] f64 at once. The token (`self`) proves the CPU supports them.
-pub(crate) trait Simd: Copy {
-    /// [`LANES`] f64.
+/// Operations on W f64 at once. The token (`self`) proves the CPU supports them.
+pub(crate) trait Simd<const W: usize>: Copy {
+    /// W f64.
     type V: Copy;
-    /// [`LANES`] booleans.
+    /// W booleans.
     type M: Copy;
     fn splat(self, v: f64) -> Self::V;
-    fn load(self, l: &Lane) -> Self::V;
-    fn store(self, l: &mut Lane, v: Self::V);
+    fn load(self, l: &Lane<W>) -> Self::V;
+    fn store(self, l: &mut Lane<W>, v: Self::V);
     fn add(self, a: Self::V, b: Self::V) -> Self::V;
     fn sub(self, a: Self::V, b: Self::V) -> Self::V;
     fn mul(self, a: Self::V, b: Self::V) -> Self::V;
@@ -34,9 +34,6 @@ pub(crate) trait Simd: Copy {
     fn mul_add(self, a: Self::V, b: Self::V, c: Self::V) -> Self::V;
     fn div(self, a: Self::V, b: Self::V) -> Self::V;
     fn sqrt(self, a: Self::V) -> Self::V;
-    /// 1/√a for a > 0, within 2 ulp (exact division of a correctly rounded root, or on
-    /// AVX-512 the 14-bit estimate refined by two Newton steps: no divider, pipelined).
-    fn rsqrt(self, a: Self::V) -> Self::V;
     fn abs(self, a: Self::V) -> Self::V;
     /// |mag| with the sign of `sign`.
     fn copysign(self, mag: Self::V, sign: Self::V) -> Self::V;
@@ -56,67 +53,64 @@ pub(crate) trait Simd: Copy {
 #[derive(Clone, Copy)]
 pub(crate) struct Portable;
 
-impl Simd for Portable {
-    type V = Lane;
+impl<const W: usize> Simd<W> for Portable {
+    type V = Lane<W>;
     type M = Bits;
     #[inline(always)]
-    fn splat(self, v: f64) -> Lane {
+    fn splat(self, v: f64) -> Lane<W> {
         Lane::splat(v)
     }
     #[inline(always)]
-    fn load(self, l: &Lane) -> Lane {
+    fn load(self, l: &Lane<W>) -> Lane<W> {
         *l
     }
     #[inline(always)]
-    fn store(self, l: &mut Lane, v: Lane) {
+    fn store(self, l: &mut Lane<W>, v: Lane<W>) {
         *l = v;
     }
     #[inline(always)]
-    fn add(self, a: Lane, b: Lane) -> Lane {
+    fn add(self, a: Lane<W>, b: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j] + b[j]))
     }
     #[inline(always)]
-    fn sub(self, a: Lane, b: Lane) -> Lane {
+    fn sub(self, a: Lane<W>, b: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j] - b[j]))
     }
     #[inline(always)]
-    fn mul(self, a: Lane, b: Lane) -> Lane {
+    fn mul(self, a: Lane<W>, b: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j] * b[j]))
     }
     #[inline(always)]
-    fn mul_add(self, a: Lane, b: Lane, c: Lane) -> Lane {
+    fn mul_add(self, a: Lane<W>, b: Lane<W>, c: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j].mul_add(b[j], c[j])))
     }
     #[inline(always)]
-    fn div(self, a: Lane, b: Lane) -> Lane {
+    fn div(self, a: Lane<W>, b: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j] / b[j]))
     }
     #[inline(always)]
-    fn sqrt(self, a: Lane) -> Lane {
+    fn sqrt(self, a: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j].sqrt()))
     }
+
     #[inline(always)]
-    fn rsqrt(self, a: Lane) -> Lane {
-        Lane(std::array::from_fn(|j| 1.0 / a[j].sqrt()))
-    }
-    #[inline(always)]
-    fn abs(self, a: Lane) -> Lane {
+    fn abs(self, a: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| a[j].abs()))
     }
     #[inline(always)]
-    fn copysign(self, mag: Lane, sign: Lane) -> Lane {
+    fn copysign(self, mag: Lane<W>, sign: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| mag[j].copysign(sign[j])))
     }
     #[inline(always)]
-    fn gt(self, a: Lane, b: Lane) -> Bits {
-        (0..LANES).fold(0, |m, j| m | (Bits::from(a[j] > b[j]) << j))
+    fn gt(self, a: Lane<W>, b: Lane<W>) -> Bits {
+        (0..W).fold(0, |m, j| m | (Bits::from(a[j] > b[j]) << j))
     }
     #[inline(always)]
-    fn eq(self, a: Lane, b: Lane) -> Bits {
-        (0..LANES).fold(0, |m, j| m | (Bits::from(a[j] == b[j]) << j))
+    fn eq(self, a: Lane<W>, b: Lane<W>) -> Bits {
+        (0..W).fold(0, |m, j| m | (Bits::from(a[j] == b[j]) << j))
     }
     #[inline(always)]
-    fn select(self, m: Bits, a: Lane, b: Lane) -> Lane {
+    fn select(self, m: Bits, a: Lane<W>, b: Lane<W>) -> Lane<W> {
         Lane(std::array::from_fn(|j| if m >> j & 1 == 1 { a[j] } else { b[j] }))
     }
     #[inline(always)]
@@ -135,6 +129,9 @@ pub(crate) use x86::{Avx2, Avx512};
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::{Bits, Lane, Simd};
+
+    /// The width of the x86 implementations.
+    const W: usize = super::super::lanes::LANES;
     use std::arch::x86_64::*;
 
     /// AVX-512F: two registers per value. Made only by [`Avx512::detect`].
@@ -164,26 +161,9 @@ mod x86 {
         }
     }
 
-    /// 1/√a: `vrsqrt14pd` (relative error < 2⁻¹⁴) and two Newton steps y·(3/2 − a/2·y²)
-    /// (error ≈ 2⁻²⁸, then ≈ 2⁻⁵³ plus rounding).
-    #[inline(always)]
-    fn rsqrt512(a: __m512d) -> __m512d {
-        // SAFETY: only called by `Avx512` methods (the CPU has AVX-512F).
-        unsafe {
-            let half_a = _mm512_mul_pd(_mm512_set1_pd(0.5), a);
-            let three_halves = _mm512_set1_pd(1.5);
-            let mut y = _mm512_rsqrt14_pd(a);
-            for _ in 0..2 {
-                let yy = _mm512_mul_pd(y, y);
-                y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_a, yy, three_halves));
-            }
-            y
-        }
-    }
-
     // SAFETY (every block below): an `Avx512` exists only if the CPU has AVX-512F, and the
     // loads/stores go through `&Lane` / `&mut Lane` (16 valid f64).
-    impl Simd for Avx512 {
+    impl Simd<W> for Avx512 {
         type V = Z2;
         type M = Bits;
         #[inline(always)]
@@ -191,11 +171,11 @@ mod x86 {
             unsafe { [_mm512_set1_pd(v); 2] }
         }
         #[inline(always)]
-        fn load(self, l: &Lane) -> Z2 {
+        fn load(self, l: &Lane<W>) -> Z2 {
             unsafe { [_mm512_loadu_pd(l.as_ptr()), _mm512_loadu_pd(l.as_ptr().add(8))] }
         }
         #[inline(always)]
-        fn store(self, l: &mut Lane, v: Z2) {
+        fn store(self, l: &mut Lane<W>, v: Z2) {
             unsafe {
                 _mm512_storeu_pd(l.as_mut_ptr(), v[0]);
                 _mm512_storeu_pd(l.as_mut_ptr().add(8), v[1]);
@@ -225,10 +205,7 @@ mod x86 {
         fn sqrt(self, a: Z2) -> Z2 {
             unsafe { [_mm512_sqrt_pd(a[0]), _mm512_sqrt_pd(a[1])] }
         }
-        #[inline(always)]
-        fn rsqrt(self, a: Z2) -> Z2 {
-            [rsqrt512(a[0]), rsqrt512(a[1])]
-        }
+
         #[inline(always)]
         fn abs(self, a: Z2) -> Z2 {
             unsafe { [_mm512_abs_pd(a[0]), _mm512_abs_pd(a[1])] }
@@ -280,7 +257,7 @@ mod x86 {
 
     // SAFETY (every block below): an `Avx2` exists only if the CPU has AVX2 (which implies
     // AVX) and FMA, and the loads/stores go through `&Lane` / `&mut Lane` (16 valid f64).
-    impl Simd for Avx2 {
+    impl Simd<W> for Avx2 {
         type V = Y4;
         type M = Y4;
         #[inline(always)]
@@ -288,7 +265,7 @@ mod x86 {
             unsafe { [_mm256_set1_pd(v); 4] }
         }
         #[inline(always)]
-        fn load(self, l: &Lane) -> Y4 {
+        fn load(self, l: &Lane<W>) -> Y4 {
             let p = l.as_ptr();
             unsafe {
                 [
@@ -300,7 +277,7 @@ mod x86 {
             }
         }
         #[inline(always)]
-        fn store(self, l: &mut Lane, v: Y4) {
+        fn store(self, l: &mut Lane<W>, v: Y4) {
             for (q, v) in v.iter().enumerate() {
                 unsafe { _mm256_storeu_pd(l.as_mut_ptr().add(4 * q), *v) }
             }
@@ -336,10 +313,7 @@ mod x86 {
         fn sqrt(self, a: Y4) -> Y4 {
             unsafe { [_mm256_sqrt_pd(a[0]), _mm256_sqrt_pd(a[1]), _mm256_sqrt_pd(a[2]), _mm256_sqrt_pd(a[3])] }
         }
-        #[inline(always)]
-        fn rsqrt(self, a: Y4) -> Y4 {
-            self.div(self.splat(1.0), self.sqrt(a))
-        }
+
         #[inline(always)]
         fn abs(self, a: Y4) -> Y4 {
             let bit = self.splat(-0.0);
