@@ -15,18 +15,21 @@ use faer::{Mat, Par};
 
 use super::eigen::SmallEigen;
 use super::fast::FastSubspace;
-use super::lanes::{hankel_grams, LaneEigen, LaneView, LANES};
+use super::lanes::{hankel_grams, LaneEigen, LaneView, Want, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
 /// Largest n_r decomposed by [`SmallEigen`]; beyond it faer's blocked algorithms win.
 pub(crate) const SMALL_LIMIT: usize = 64;
 
-/// Largest Gram matrix (min(n_r, n_c)) solved by the lane solver. It computes every
-/// eigenvector; beyond this size [`SmallEigen`]'s leading vectors only (interleaved
-/// [`INTERLEAVED`] at a time) win: measured at 30×30, 68k vs 60k samples/s offline but 15k vs
-/// 42k in a stream (width 1), and up to 16 both routes are faster through lanes.
-pub(crate) const LANE_LIMIT: usize = 16;
+/// Largest Gram matrix (min(n_r, n_c)) solved by the lane solver.
+pub(crate) const LANE_LIMIT: usize = SMALL_LIMIT;
+
+/// Up to this Gram size the lane solver accumulates every eigenvector ([`Want::All`]);
+/// beyond, it finds the leading l by twisted factorisations ([`Want::Leading`]): at 30×30
+/// accumulation cost 68k samples/s offline and 15k in a stream (width 1), against 60k / 42k
+/// for the scalar solver.
+const ALL_VECTORS_LIMIT: usize = 16;
 
 /// Blocks whose QL runs [`SmallEigen::solve_many`] interleaves on the route without lanes.
 const INTERLEAVED: usize = 4;
@@ -368,16 +371,23 @@ impl BlockSolver {
         let n = batch.n();
         // B·Bᵀ (n_r rows, dots over n_c) or, lifted, BᵀB (n_c rows, dots over n_r).
         let len = if self.lifted.is_some() { self.n_r } else { self.n_c };
+        let rank = self.sigma_all.len();
+        let leading = |values: &[f64]| leading_count(values, rank, scale, params);
+        let want = if n <= ALL_VECTORS_LIMIT {
+            Want::All
+        } else {
+            Want::Leading(&leading)
+        };
         let result = if count == 1 {
             let mut lone = self.lone.take().unwrap_or_else(|| Box::new(LaneEigen::new(n)));
             hankel_grams(&mut lone.a, n, len, x, k, 1);
-            lone.solve();
+            lone.solve(want);
             let r = self.lane_features(&*lone, x, k, scale, params, outs);
             self.lone = Some(lone);
             r
         } else {
             hankel_grams(&mut batch.a, n, len, x, k, count);
-            batch.solve();
+            batch.solve(want);
             self.lane_features(&*batch, x, k, scale, params, outs)
         };
         self.lanes = Some(batch);
@@ -734,6 +744,16 @@ fn solved_features(
         solved.vector(i, done, &mut rest[..n_r]);
     }
     Ok(())
+}
+
+/// The l that [`set_spectrum`] will choose for Gram eigenvalues `values` (descending).
+fn leading_count(values: &[f64], rank: usize, scale: f64, params: &RsstParams) -> usize {
+    let mut sigma = [0.0; SMALL_LIMIT];
+    let sigma = &mut sigma[..rank.min(SMALL_LIMIT)];
+    for (s, &v) in sigma.iter_mut().zip(values) {
+        *s = v.max(0.0).sqrt() * scale;
+    }
+    choose_l(sigma, params.l_rule, params.l_max).min(sigma.len())
 }
 
 /// Dot product with four accumulators (a serial sum is latency-bound).

@@ -75,7 +75,37 @@ pub(crate) struct LaneEigen<const W: usize> {
     columns: Vec<usize>,
     /// Per lane: the solve succeeded.
     ok: [bool; W],
+    /// [`Want::Leading`]: the tridiagonal before QL, and the leading vectors found
+    /// (vector i of every lane is `top[i * n .. (i + 1) * n]`), `count[j]` of them in lane j.
+    td: Vec<Lane<W>>,
+    te: Vec<Lane<W>>,
+    top: Vec<Lane<W>>,
+    count: [usize; W],
+    leading: bool,
+    /// Twisted-factorisation scratch (n each).
+    lp: Vec<Lane<W>>,
+    dp: Vec<Lane<W>>,
+    um: Vec<Lane<W>>,
+    dm: Vec<Lane<W>>,
 }
+
+/// Which eigenvectors a solve computes.
+#[derive(Clone, Copy)]
+pub(crate) enum Want<'a> {
+    /// Every one, by accumulating the QL rotations (cheapest for small n).
+    All,
+    /// The leading `count(values)` of each lane (values descending), each from a twisted
+    /// factorisation of T − λI and the stored reflectors: O(n²) per vector instead of the
+    /// O(n³) of accumulated rotations. A lane whose T splits, or whose wanted eigenvalues
+    /// are not isolated (gap ≤ 1e-4·‖T‖), fails and is solved by the scalar solver.
+    Leading(&'a dyn Fn(&[f64]) -> usize),
+}
+
+/// A wanted eigenvalue counts as isolated when its neighbours are farther than this times ‖T‖
+/// (the scalar solver's threshold): the twisted vector's error angle is then ≲ 2e-12.
+const ISOLATED_GAP: f64 = 1e-4;
+/// A twisted vector is accepted when |γ_r| ≤ this · n · ε‖T‖ · ‖z‖.
+const TWISTED_RESIDUAL: f64 = 64.0;
 
 impl<const W: usize> LaneEigen<W> {
     /// A workspace for n × n matrices (n ≥ 1).
@@ -93,6 +123,15 @@ impl<const W: usize> LaneEigen<W> {
             values: vec![0.0; n * W],
             columns: vec![0; n * W],
             ok: [false; W],
+            td: Vec::new(),
+            te: Vec::new(),
+            top: Vec::new(),
+            count: [0; W],
+            leading: false,
+            lp: Vec::new(),
+            dp: Vec::new(),
+            um: Vec::new(),
+            dm: Vec::new(),
         }
     }
 
@@ -101,13 +140,34 @@ impl<const W: usize> LaneEigen<W> {
         self.n
     }
 
+    /// Householder, QL, the per-lane sort and the wanted vectors with the instructions of `s`.
     #[inline(always)]
-    /// Householder, Q, QL and the per-lane sort with the instruction set of `s`.
-    fn run<S: Simd<W>>(&mut self, s: S) {
+    fn run<S: Simd<W>>(&mut self, s: S, want: Want<'_>) {
         self.tridiagonalize(s);
-        self.form_q(s);
-        let failed = self.ql(s);
-        self.sort(failed);
+        match want {
+            Want::All => {
+                self.leading = false;
+                self.form_q(s);
+                let failed = self.ql::<S, true>(s);
+                self.sort(failed);
+            }
+            Want::Leading(count) => {
+                self.leading = true;
+                self.td.clone_from(&self.d);
+                self.te.clone_from(&self.e);
+                let failed = self.ql::<S, false>(s);
+                self.sort(failed);
+                let n = self.n;
+                for j in 0..W {
+                    self.count[j] = if self.ok[j] {
+                        count(&self.values[j * n..(j + 1) * n]).min(n)
+                    } else {
+                        0
+                    };
+                }
+                self.leading_vectors(s);
+            }
+        }
     }
 
     /// Householder reduction of `a` to (d, e); reflectors into `hv`, `tau`.
@@ -211,7 +271,7 @@ impl<const W: usize> LaneEigen<W> {
     /// Each lane deflates at its own pace (its own l); a sweep covers the union of the
     /// lanes' row ranges. Returns the lanes that failed.
     #[inline(always)]
-    fn ql<S: Simd<W>>(&mut self, s: S) -> [bool; W] {
+    fn ql<S: Simd<W>, const WITH_Z: bool>(&mut self, s: S) -> [bool; W] {
         let n = self.n;
         let (d, e, z) = (&mut self.d, &mut self.e, &mut self.z);
         let (zero, one, two) = (s.splat(0.0), s.splat(1.0), s.splat(2.0));
@@ -343,6 +403,9 @@ impl<const W: usize> LaneEigen<W> {
                 p = s.select(go, pn, p);
                 let zs = s.select(go, sn, zero);
                 let zc = s.select(go, cn, one);
+                if !WITH_Z {
+                    continue;
+                }
                 // Columns i, i+1 of Z (rows i, i+1 of the transposed store).
                 let (lo, hi) = z.split_at_mut((i + 1) * n);
                 let nzs = s.sub(negz, zs);
@@ -365,6 +428,152 @@ impl<const W: usize> LaneEigen<W> {
             }
         }
         std::array::from_fn(|j| failed >> j & 1 == 1)
+    }
+
+    /// The leading `count[j]` eigenvectors of each lane (see [`Want::Leading`]) into `top`;
+    /// lanes where they cannot be trusted are marked failed.
+    #[inline(always)]
+    fn leading_vectors<S: Simd<W>>(&mut self, s: S) {
+        let n = self.n;
+        let (zero, one) = (s.splat(0.0), s.splat(1.0));
+        let (td, te) = (&self.td, &self.te);
+        for buf in [&mut self.lp, &mut self.dp, &mut self.um, &mut self.dm] {
+            buf.resize(n, Lane::splat(0.0));
+        }
+        let kmax = self.count.iter().copied().max().unwrap_or(0);
+        self.top.resize(kmax * n, Lane::splat(0.0));
+        // ‖T‖ (rows' |d| + 2|e|, as the scalar solver) and the split test.
+        let mut norm = s.splat(f64::MIN_POSITIVE);
+        for i in 0..n {
+            let row = s.add(s.abs(s.load(&td[i])), s.mul(s.splat(2.0), s.abs(s.load(&te[i]))));
+            norm = s.select(s.gt(row, norm), row, norm);
+        }
+        let tiny = s.mul(s.splat(f64::EPSILON), norm);
+        let mut failed: Bits = 0;
+        for i in 0..n - 1 {
+            failed |= !s.bits(s.gt(s.abs(s.load(&te[i])), tiny));
+        }
+        let residual_factor = s.splat(TWISTED_RESIDUAL * n as f64);
+        let gap_needed = s.mul(s.splat(ISOLATED_GAP), norm);
+        let vals = &self.values;
+        let value = |j: usize, i: usize| vals[j * n + i];
+        for i in 0..kmax {
+            let need = (0..W).fold(0 as Bits, |b, j| b | (Bits::from(i < self.count[j]) << j)) & !failed;
+            if need == 0 {
+                break;
+            }
+            let lam = s.load(&Lane(std::array::from_fn(|j| value(j, i))));
+            let gap = Lane(std::array::from_fn(|j| {
+                let above = if i > 0 { value(j, i - 1) - value(j, i) } else { f64::INFINITY };
+                let below = if i + 1 < n { value(j, i) - value(j, i + 1) } else { f64::INFINITY };
+                above.min(below)
+            }));
+            failed |= need & !s.bits(s.gt(s.load(&gap), gap_needed));
+            // T − λI = L D⁺ Lᵀ (top down) and U D⁻ Uᵀ (bottom up); a zero pivot becomes ε‖T‖.
+            let guard = |p: S::V| s.select(s.eq(p, zero), tiny, p);
+            let (lp, dp, um, dm) = (&mut self.lp, &mut self.dp, &mut self.um, &mut self.dm);
+            let mut piv = s.sub(s.load(&td[0]), lam);
+            s.store(&mut dp[0], piv);
+            for r in 0..n - 1 {
+                let ter = s.load(&te[r]);
+                let l = s.div(ter, guard(piv));
+                s.store(&mut lp[r], l);
+                piv = s.sub(s.sub(s.load(&td[r + 1]), lam), s.mul(l, ter));
+                s.store(&mut dp[r + 1], piv);
+            }
+            let mut piv = s.sub(s.load(&td[n - 1]), lam);
+            s.store(&mut dm[n - 1], piv);
+            for r in (0..n - 1).rev() {
+                let ter = s.load(&te[r]);
+                let u = s.div(ter, guard(piv));
+                s.store(&mut um[r], u);
+                piv = s.sub(s.sub(s.load(&td[r]), lam), s.mul(u, ter));
+                s.store(&mut dm[r], piv);
+            }
+            // The twist r* = the first row with the smallest |γ_r| = |D⁺_r + D⁻_r − (d_r − λ)|.
+            let (mut best, mut twist) = (s.splat(f64::INFINITY), zero);
+            for r in 0..n {
+                let shifted = s.sub(s.load(&td[r]), lam);
+                let gamma = s.abs(s.sub(s.add(s.load(&dp[r]), s.load(&dm[r])), shifted));
+                let better = s.mask(s.bits(s.gt(best, gamma)));
+                best = s.select(better, gamma, best);
+                twist = s.select(better, s.splat(r as f64), twist);
+            }
+            // z_r* = 1, z_{r+1} = −U_r z_r below the twist, z_r = −L_r z_{r+1} above it.
+            let out = &mut self.top[i * n..(i + 1) * n];
+            let mut prev = zero;
+            for r in 0..n {
+                let rr = s.splat(r as f64);
+                let below = if r > 0 {
+                    s.sub(zero, s.mul(s.load(&um[r - 1]), prev))
+                } else {
+                    zero
+                };
+                let v = s.select(s.eq(rr, twist), one, s.select(s.gt(rr, twist), below, zero));
+                s.store(&mut out[r], v);
+                prev = v;
+            }
+            for r in (0..n - 1).rev() {
+                let above = s.sub(zero, s.mul(s.load(&lp[r]), s.load(&out[r + 1])));
+                let v = s.select(s.gt(twist, s.splat(r as f64)), above, s.load(&out[r]));
+                s.store(&mut out[r], v);
+            }
+            let mut nrm2 = zero;
+            for v in out.iter() {
+                let v = s.load(v);
+                nrm2 = s.mul_add(v, v, nrm2);
+            }
+            let nrm = s.sqrt(nrm2);
+            // Accepted when |γ| ≤ 64·n·ε‖T‖·‖z‖ and ‖z‖ is finite (written so NaN fails).
+            let limit = s.mul(s.mul(residual_factor, tiny), nrm);
+            let small = s.bits(s.gt(limit, best)) | s.bits(s.eq(limit, best));
+            let finite = s.bits(s.gt(s.splat(f64::INFINITY), nrm));
+            failed |= need & !(small & finite);
+            let inv = s.div(one, s.select(s.mask(need & !failed), nrm, one));
+            for v in out.iter_mut() {
+                s.store(v, s.mul(s.load(v), inv));
+            }
+            // z = Q y = H_0 (H_1 (… H_{n-3} y)).
+            for k in (0..n.saturating_sub(2)).rev() {
+                let tau = s.load(&self.tau[k]);
+                let h = &self.hv[k * n + k + 1..k * n + n];
+                let o = &mut out[k + 1..n];
+                let mut acc = zero;
+                for (hv, ov) in h.iter().zip(o.iter()) {
+                    acc = s.mul_add(s.load(hv), s.load(ov), acc);
+                }
+                let nacc = s.sub(s.splat(-0.0), s.mul(tau, acc));
+                for (hv, ov) in h.iter().zip(o.iter_mut()) {
+                    s.store(ov, s.mul_add(nacc, s.load(hv), s.load(ov)));
+                }
+            }
+            // Q is orthogonal only to rounding: one Gram–Schmidt pass against the earlier
+            // vectors keeps ‖Uᵀχ‖ ≤ 1 honest, then normalise.
+            let (done, rest) = self.top.split_at_mut(i * n);
+            let out = &mut rest[..n];
+            for prev in done.chunks_exact(n) {
+                let mut dot = zero;
+                for (p, o) in prev.iter().zip(out.iter()) {
+                    dot = s.mul_add(s.load(p), s.load(o), dot);
+                }
+                let ndot = s.sub(s.splat(-0.0), dot);
+                for (p, o) in prev.iter().zip(out.iter_mut()) {
+                    s.store(o, s.mul_add(ndot, s.load(p), s.load(o)));
+                }
+            }
+            let mut nrm2 = zero;
+            for v in out.iter() {
+                let v = s.load(v);
+                nrm2 = s.mul_add(v, v, nrm2);
+            }
+            let inv = s.div(one, s.select(s.mask(need & !failed), s.sqrt(nrm2), one));
+            for v in out.iter_mut() {
+                s.store(v, s.mul(s.load(v), inv));
+            }
+        }
+        for j in 0..W {
+            self.ok[j] &= failed >> j & 1 == 0 || self.count[j] == 0;
+        }
     }
 
     /// Per lane: eigenvalues descending, ties in index order (a stable insertion sort).
@@ -411,6 +620,13 @@ impl<const W: usize> LaneView for LaneEigen<W> {
 
     fn vector(&self, j: usize, i: usize, out: &mut [f64]) {
         let n = self.n;
+        if self.leading {
+            debug_assert!(i < self.count[j]);
+            for (o, z) in out.iter_mut().zip(&self.top[i * n..(i + 1) * n]) {
+                *o = z[j];
+            }
+            return;
+        }
         let c = self.columns[j * n + i];
         for (o, z) in out.iter_mut().zip(&self.z[c * n..(c + 1) * n]) {
             *o = z[j];
@@ -423,56 +639,56 @@ impl LaneEigen<LANES> {
     /// Eigenvalues and vectors of the [`LANES`] matrices in `a`. Afterwards `ok(j)` tells
     /// whether lane j converged, `values(j)` gives its eigenvalues descending (ties in
     /// index order) and `vector(j, i)` the unit vector of the i-th.
-    pub(crate) fn solve(&mut self) {
+    pub(crate) fn solve(&mut self, want: Want<'_>) {
         #[cfg(target_arch = "x86_64")]
         {
             if let Some(s) = Avx512::detect() {
                 // SAFETY: the token exists only if the CPU has AVX-512F.
-                return unsafe { self.solve_avx512(s) };
+                return unsafe { self.solve_avx512(s, want) };
             }
             if let Some(s) = Avx2::detect() {
                 // SAFETY: the token exists only if the CPU has AVX2 and FMA.
-                return unsafe { self.solve_avx2(s) };
+                return unsafe { self.solve_avx2(s, want) };
             }
         }
-        self.run(Portable)
+        self.run(Portable, want)
     }
 
     /// [`LaneEigen::run`] compiled for AVX-512F.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
-    fn solve_avx512(&mut self, s: Avx512) {
-        self.run(s)
+    fn solve_avx512(&mut self, s: Avx512, want: Want<'_>) {
+        self.run(s, want)
     }
 
     /// [`LaneEigen::run`] compiled for AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn solve_avx2(&mut self, s: Avx2) {
-        self.run(s)
+    fn solve_avx2(&mut self, s: Avx2, want: Want<'_>) {
+        self.run(s, want)
     }
 
 }
 
 impl LaneEigen<1> {
     /// [`LaneEigen::solve`] of one matrix: the same arithmetic as its lane in a batch.
-    pub(crate) fn solve(&mut self) {
+    pub(crate) fn solve(&mut self, want: Want<'_>) {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("fma") {
                 // SAFETY: the CPU has FMA (checked on the line above).
-                return unsafe { self.solve_fma() };
+                return unsafe { self.solve_fma(want) };
             }
         }
-        self.run(Portable)
+        self.run(Portable, want)
     }
 
     /// The portable code with hardware fused multiply-adds (`f64::mul_add` is otherwise a
     /// library call).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma")]
-    fn solve_fma(&mut self) {
-        self.run(Portable)
+    fn solve_fma(&mut self, want: Want<'_>) {
+        self.run(Portable, want)
     }
 }
 
@@ -567,7 +783,7 @@ mod tests {
             for (j, m) in mats.iter().enumerate() {
                 load(&mut eig, j, m);
             }
-            eig.solve();
+            eig.solve(Want::All);
             let mut v = vec![0.0; n];
             for (j, m) in mats.iter().enumerate() {
                 assert!(eig.ok(j));
@@ -596,16 +812,16 @@ mod tests {
             let m = sym(n, 3 + n as u64);
             let mut alone = LaneEigen::<1>::new(n);
             load(&mut alone, 0, &m);
-            alone.solve();
+            alone.solve(Want::All);
             let mut lonely = LaneEigen::<LANES>::new(n);
             load(&mut lonely, 0, &m);
-            lonely.solve();
+            lonely.solve(Want::All);
             let mut crowd = LaneEigen::<LANES>::new(n);
             for j in 0..LANES {
                 load(&mut crowd, j, &sym(n, 50 + j as u64));
             }
             load(&mut crowd, 5, &m);
-            crowd.solve();
+            crowd.solve(Want::All);
             assert_eq!(alone.values(0), crowd.values(5));
             assert_eq!(alone.values(0), lonely.values(0));
             let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -629,16 +845,16 @@ mod tests {
         };
         let mut portable = LaneEigen::<LANES>::new(n);
         fill(&mut portable);
-        portable.run(Portable);
+        portable.run(Portable, Want::All);
         let mut fast = LaneEigen::<LANES>::new(n);
         fill(&mut fast);
-        fast.solve();
+        fast.solve(Want::All);
         #[cfg(target_arch = "x86_64")]
         if let Some(avx2) = super::super::simd::Avx2::detect() {
             let mut other = LaneEigen::<LANES>::new(n);
             fill(&mut other);
             // SAFETY: the token proves AVX2 and FMA.
-            unsafe { other.solve_avx2(avx2) };
+            unsafe { other.solve_avx2(avx2, Want::All) };
             assert_eq!(other.values, portable.values);
             assert_eq!(other.z, portable.z);
         }
@@ -657,6 +873,42 @@ mod tests {
         }
     }
 
+    /// The leading vectors by twisted factorisations are those of the full accumulation (up
+    /// to sign), alone and in a batch alike.
+    #[test]
+    fn leading_vectors_match_the_accumulated_ones() {
+        for n in [17usize, 30] {
+            let mats: Vec<Vec<f64>> = (0..LANES).map(|j| sym(n, 300 + j as u64)).collect();
+            let mut all = LaneEigen::<LANES>::new(n);
+            let mut top = LaneEigen::<LANES>::new(n);
+            for (j, m) in mats.iter().enumerate() {
+                load(&mut all, j, m);
+                load(&mut top, j, m);
+            }
+            all.solve(Want::All);
+            let three = |_: &[f64]| 3;
+            top.solve(Want::Leading(&three));
+            let mut alone = LaneEigen::<1>::new(n);
+            load(&mut alone, 0, &mats[7]);
+            alone.solve(Want::Leading(&three));
+            let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for j in 0..LANES {
+                assert!(top.ok(j), "lane {j}");
+                assert_eq!(top.values(j), all.values(j));
+                for i in 0..3 {
+                    all.vector(j, i, &mut a);
+                    top.vector(j, i, &mut b);
+                    let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+                    assert!((dot.abs() - 1.0).abs() < 1e-10, "n={n} lane={j} i={i}: {dot}");
+                    if j == 7 {
+                        alone.vector(0, i, &mut c);
+                        assert_eq!(b, c);
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn diagonal_and_zero_matrices_keep_the_axis_basis() {
         let n = 4;
@@ -665,7 +917,7 @@ mod tests {
         for i in 0..n {
             eig.a[i * n + i][0] = diag[i];
         }
-        eig.solve();
+        eig.solve(Want::All);
         assert!(eig.ok(0) && eig.ok(1));
         assert_eq!(eig.values(0), &[5.0, 5.0, 2.0, 1.0]);
         let mut v = vec![0.0; n];
