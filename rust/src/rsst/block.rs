@@ -76,6 +76,8 @@ pub(crate) struct BlockSolver {
     /// A lone block (the stream, the last block of a series): the same solver at width 1,
     /// so it gets the bits it would get in a batch (allocated on first use).
     lone: Option<Box<LaneEigen<1>>>,
+    /// Lag-product scratch of [`hankel_grams`].
+    lag: Vec<f64>,
     /// Beyond [`LANE_LIMIT`]: the solvers of [`BlockSolver::decompose_interleaved`].
     interleaved: Option<Box<[SmallEigen; INTERLEAVED]>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
@@ -127,6 +129,7 @@ impl BlockSolver {
             small,
             lanes: None,
             lone: None,
+            lag: Vec::new(),
             interleaved: None,
             lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
@@ -380,13 +383,13 @@ impl BlockSolver {
         };
         let result = if count == 1 {
             let mut lone = self.lone.take().unwrap_or_else(|| Box::new(LaneEigen::new(n)));
-            hankel_grams(&mut lone.a, n, len, x, k, 1);
+            hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
             lone.solve(want);
             let r = self.lane_features(&*lone, x, k, scale, params, outs);
             self.lone = Some(lone);
             r
         } else {
-            hankel_grams(&mut batch.a, n, len, x, k, count);
+            hankel_grams(&mut batch.a, n, len, x, k, count, &mut self.lag);
             batch.solve(want);
             self.lane_features(&*batch, x, k, scale, params, outs)
         };
