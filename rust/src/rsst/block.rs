@@ -373,7 +373,11 @@ impl BlockSolver {
         let count = outs.len();
         let n = batch.n();
         // B·Bᵀ (n_r rows, dots over n_c) or, lifted, BᵀB (n_c rows, dots over n_r).
-        let len = if self.lifted.is_some() { self.n_r } else { self.n_c };
+        let len = if self.lifted.is_some() {
+            self.n_r
+        } else {
+            self.n_c
+        };
         let rank = self.sigma_all.len();
         let leading = |values: &[f64]| leading_count(values, rank, scale, params);
         let want = if n <= ALL_VECTORS_LIMIT {
@@ -382,7 +386,10 @@ impl BlockSolver {
             Want::Leading(&leading)
         };
         let result = if count == 1 {
-            let mut lone = self.lone.take().unwrap_or_else(|| Box::new(LaneEigen::new(n)));
+            let mut lone = self
+                .lone
+                .take()
+                .unwrap_or_else(|| Box::new(LaneEigen::new(n)));
             hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
             lone.solve(want);
             let r = self.lane_features(&*lone, x, k, scale, params, outs);
@@ -473,7 +480,11 @@ impl BlockSolver {
         outs: &mut [BlockFeatures; INTERLEAVED],
     ) -> Result<()> {
         let (n_r, n_c) = (self.n_r, self.n_c);
-        let (n, len) = if self.lifted.is_some() { (n_c, n_r) } else { (n_r, n_c) };
+        let (n, len) = if self.lifted.is_some() {
+            (n_c, n_r)
+        } else {
+            (n_r, n_c)
+        };
         let batch = self
             .interleaved
             .get_or_insert_with(|| Box::new(std::array::from_fn(|_| SmallEigen::new(n))));
@@ -589,7 +600,15 @@ impl Lifted {
         out: &mut BlockFeatures,
     ) -> Result<()> {
         let (n_r, n_c) = (self.n_r, self.n_c);
-        if set_spectrum(solved.values(), solved.ok(), sigma_all, n_r, scale, params, out)? {
+        if set_spectrum(
+            solved.values(),
+            solved.ok(),
+            sigma_all,
+            n_r,
+            scale,
+            params,
+            out,
+        )? {
             return Ok(()); // never read: a degenerate block scores 0
         }
         let l = out.l;
@@ -738,7 +757,15 @@ fn solved_features(
     params: &RsstParams,
     out: &mut BlockFeatures,
 ) -> Result<()> {
-    if set_spectrum(solved.values(), solved.ok(), sigma_all, n_r, scale, params, out)? {
+    if set_spectrum(
+        solved.values(),
+        solved.ok(),
+        sigma_all,
+        n_r,
+        scale,
+        params,
+        out,
+    )? {
         return Ok(()); // never read: a degenerate block scores 0
     }
     let l = out.l;

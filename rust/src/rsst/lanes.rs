@@ -189,7 +189,11 @@ impl<const W: usize> LaneEigen<W> {
             let reduced = s.eq(xnorm2, zero);
             let norm = s.sqrt(s.add(s.mul(alpha, alpha), xnorm2));
             let b = s.select(s.gt(alpha, zero), s.sub(s.splat(-0.0), norm), norm);
-            let tau = s.select(reduced, zero, s.div(s.sub(b, alpha), s.select(reduced, one, b)));
+            let tau = s.select(
+                reduced,
+                zero,
+                s.div(s.sub(b, alpha), s.select(reduced, one, b)),
+            );
             let den = s.select(reduced, one, s.sub(alpha, b));
             let scale = s.select(reduced, zero, s.div(one, den));
             s.store(&mut self.tau[k], tau);
@@ -275,7 +279,11 @@ impl<const W: usize> LaneEigen<W> {
         let n = self.n;
         let (d, e, z) = (&mut self.d, &mut self.e, &mut self.z);
         let (zero, one, two) = (s.splat(0.0), s.splat(1.0), s.splat(2.0));
-        let (tiny2, eps, negz) = (s.splat(TINY_ROTATION * TINY_ROTATION), s.splat(f64::EPSILON), s.splat(-0.0));
+        let (tiny2, eps, negz) = (
+            s.splat(TINY_ROTATION * TINY_ROTATION),
+            s.splat(f64::EPSILON),
+            s.splat(-0.0),
+        );
         let all: Bits = if W >= 16 { Bits::MAX } else { (1 << W) - 1 };
         let last = (n - 1) as f64;
         let mut failed: Bits = 0;
@@ -315,7 +323,11 @@ impl<const W: usize> LaneEigen<W> {
                 m_v = s.splat(last);
                 for i in (l_min..n - 1).rev() {
                     let at_or_below_l = s.bits(s.gt(s.splat(i as f64 + 0.5), l_v));
-                    m_v = s.select(s.mask(negligible[i] & at_or_below_l), s.splat(i as f64), m_v);
+                    m_v = s.select(
+                        s.mask(negligible[i] & at_or_below_l),
+                        s.splat(i as f64),
+                        m_v,
+                    );
                 }
                 let deflated = live & s.bits(s.eq(m_v, l_v));
                 if deflated == 0 {
@@ -445,7 +457,10 @@ impl<const W: usize> LaneEigen<W> {
         // ‖T‖ (rows' |d| + 2|e|, as the scalar solver) and the split test.
         let mut norm = s.splat(f64::MIN_POSITIVE);
         for i in 0..n {
-            let row = s.add(s.abs(s.load(&td[i])), s.mul(s.splat(2.0), s.abs(s.load(&te[i]))));
+            let row = s.add(
+                s.abs(s.load(&td[i])),
+                s.mul(s.splat(2.0), s.abs(s.load(&te[i]))),
+            );
             norm = s.select(s.gt(row, norm), row, norm);
         }
         let tiny = s.mul(s.splat(f64::EPSILON), norm);
@@ -458,14 +473,23 @@ impl<const W: usize> LaneEigen<W> {
         let vals = &self.values;
         let value = |j: usize, i: usize| vals[j * n + i];
         for i in 0..kmax {
-            let need = (0..W).fold(0 as Bits, |b, j| b | (Bits::from(i < self.count[j]) << j)) & !failed;
+            let need =
+                (0..W).fold(0 as Bits, |b, j| b | (Bits::from(i < self.count[j]) << j)) & !failed;
             if need == 0 {
                 break;
             }
             let lam = s.load(&Lane(std::array::from_fn(|j| value(j, i))));
             let gap = Lane(std::array::from_fn(|j| {
-                let above = if i > 0 { value(j, i - 1) - value(j, i) } else { f64::INFINITY };
-                let below = if i + 1 < n { value(j, i) - value(j, i + 1) } else { f64::INFINITY };
+                let above = if i > 0 {
+                    value(j, i - 1) - value(j, i)
+                } else {
+                    f64::INFINITY
+                };
+                let below = if i + 1 < n {
+                    value(j, i) - value(j, i + 1)
+                } else {
+                    f64::INFINITY
+                };
                 above.min(below)
             }));
             failed |= need & !s.bits(s.gt(s.load(&gap), gap_needed));
@@ -632,7 +656,6 @@ impl<const W: usize> LaneView for LaneEigen<W> {
             *o = z[j];
         }
     }
-
 }
 
 impl LaneEigen<LANES> {
@@ -667,7 +690,6 @@ impl LaneEigen<LANES> {
     fn solve_avx2(&mut self, s: Avx2, want: Want<'_>) {
         self.run(s, want)
     }
-
 }
 
 impl LaneEigen<1> {
@@ -770,7 +792,9 @@ mod tests {
     fn sym(n: usize, seed: u64) -> Vec<f64> {
         let mut s = seed;
         let mut next = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         let mut a = vec![0.0; n * n];
@@ -793,7 +817,9 @@ mod tests {
     #[test]
     fn eigenpairs_of_every_lane_satisfy_a_v_equals_lambda_v() {
         for n in [1usize, 2, 3, 5, 10, 17, 30] {
-            let mats: Vec<Vec<f64>> = (0..LANES).map(|j| sym(n, 7 + j as u64 + 100 * n as u64)).collect();
+            let mats: Vec<Vec<f64>> = (0..LANES)
+                .map(|j| sym(n, 7 + j as u64 + 100 * n as u64))
+                .collect();
             let mut eig = LaneEigen::<LANES>::new(n);
             for (j, m) in mats.iter().enumerate() {
                 load(&mut eig, j, m);
@@ -883,7 +909,10 @@ mod tests {
                 portable.vector(j, i, &mut a);
                 fast.vector(j, i, &mut b);
                 let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
-                assert!((dot.abs() - 1.0).abs() < 1e-10, "lane {j} vector {i}: {dot}");
+                assert!(
+                    (dot.abs() - 1.0).abs() < 1e-10,
+                    "lane {j} vector {i}: {dot}"
+                );
             }
         }
     }
@@ -914,7 +943,10 @@ mod tests {
                     all.vector(j, i, &mut a);
                     top.vector(j, i, &mut b);
                     let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
-                    assert!((dot.abs() - 1.0).abs() < 1e-10, "n={n} lane={j} i={i}: {dot}");
+                    assert!(
+                        (dot.abs() - 1.0).abs() < 1e-10,
+                        "n={n} lane={j} i={i}: {dot}"
+                    );
                     if j == 7 {
                         alone.vector(0, i, &mut c);
                         assert_eq!(b, c);
@@ -945,7 +977,9 @@ mod tests {
 
     #[test]
     fn hankel_grams_of_a_full_and_a_partial_batch_agree() {
-        let x: Vec<f64> = (0..40).map(|i| ((i * 7919) % 31) as f64 / 31.0 - 0.4).collect();
+        let x: Vec<f64> = (0..40)
+            .map(|i| ((i * 7919) % 31) as f64 / 31.0 - 0.4)
+            .collect();
         let (n, len) = (5, 6);
         let mut full = vec![Lane::<LANES>::splat(0.0); n * n];
         let mut part = vec![Lane::<LANES>::splat(0.0); n * n];

@@ -11,8 +11,8 @@ mod eigen;
 mod fast;
 mod filter;
 mod lanes;
-mod simd;
 mod params;
+mod simd;
 mod stream;
 
 pub use stream::RsstStream;

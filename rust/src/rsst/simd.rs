@@ -111,7 +111,13 @@ impl<const W: usize> Simd<W> for Portable {
     }
     #[inline(always)]
     fn select(self, m: Bits, a: Lane<W>, b: Lane<W>) -> Lane<W> {
-        Lane(std::array::from_fn(|j| if m >> j & 1 == 1 { a[j] } else { b[j] }))
+        Lane(std::array::from_fn(|j| {
+            if m >> j & 1 == 1 {
+                a[j]
+            } else {
+                b[j]
+            }
+        }))
     }
     #[inline(always)]
     fn bits(self, m: Bits) -> Bits {
@@ -172,7 +178,12 @@ mod x86 {
         }
         #[inline(always)]
         fn load(self, l: &Lane<W>) -> Z2 {
-            unsafe { [_mm512_loadu_pd(l.as_ptr()), _mm512_loadu_pd(l.as_ptr().add(8))] }
+            unsafe {
+                [
+                    _mm512_loadu_pd(l.as_ptr()),
+                    _mm512_loadu_pd(l.as_ptr().add(8)),
+                ]
+            }
         }
         #[inline(always)]
         fn store(self, l: &mut Lane<W>, v: Z2) {
@@ -195,7 +206,12 @@ mod x86 {
         }
         #[inline(always)]
         fn mul_add(self, a: Z2, b: Z2, c: Z2) -> Z2 {
-            unsafe { [_mm512_fmadd_pd(a[0], b[0], c[0]), _mm512_fmadd_pd(a[1], b[1], c[1])] }
+            unsafe {
+                [
+                    _mm512_fmadd_pd(a[0], b[0], c[0]),
+                    _mm512_fmadd_pd(a[1], b[1], c[1]),
+                ]
+            }
         }
         #[inline(always)]
         fn div(self, a: Z2, b: Z2) -> Z2 {
@@ -216,11 +232,17 @@ mod x86 {
         }
         #[inline(always)]
         fn gt(self, a: Z2, b: Z2) -> Bits {
-            unsafe { Bits::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a[0], b[0])) | (Bits::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a[1], b[1])) << 8) }
+            unsafe {
+                Bits::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a[0], b[0]))
+                    | (Bits::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(a[1], b[1])) << 8)
+            }
         }
         #[inline(always)]
         fn eq(self, a: Z2, b: Z2) -> Bits {
-            unsafe { Bits::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a[0], b[0])) | (Bits::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a[1], b[1])) << 8) }
+            unsafe {
+                Bits::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a[0], b[0]))
+                    | (Bits::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a[1], b[1])) << 8)
+            }
         }
         #[inline(always)]
         fn select(self, m: Bits, a: Z2, b: Z2) -> Z2 {
@@ -248,8 +270,9 @@ mod x86 {
     impl Avx2 {
         /// The token, if this CPU has AVX2 and FMA.
         pub(crate) fn detect() -> Option<Self> {
-            (std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
-                .then_some(Avx2(()))
+            (std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma"))
+            .then_some(Avx2(()))
         }
     }
 
@@ -284,15 +307,36 @@ mod x86 {
         }
         #[inline(always)]
         fn add(self, a: Y4, b: Y4) -> Y4 {
-            unsafe { [_mm256_add_pd(a[0], b[0]), _mm256_add_pd(a[1], b[1]), _mm256_add_pd(a[2], b[2]), _mm256_add_pd(a[3], b[3])] }
+            unsafe {
+                [
+                    _mm256_add_pd(a[0], b[0]),
+                    _mm256_add_pd(a[1], b[1]),
+                    _mm256_add_pd(a[2], b[2]),
+                    _mm256_add_pd(a[3], b[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn sub(self, a: Y4, b: Y4) -> Y4 {
-            unsafe { [_mm256_sub_pd(a[0], b[0]), _mm256_sub_pd(a[1], b[1]), _mm256_sub_pd(a[2], b[2]), _mm256_sub_pd(a[3], b[3])] }
+            unsafe {
+                [
+                    _mm256_sub_pd(a[0], b[0]),
+                    _mm256_sub_pd(a[1], b[1]),
+                    _mm256_sub_pd(a[2], b[2]),
+                    _mm256_sub_pd(a[3], b[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn mul(self, a: Y4, b: Y4) -> Y4 {
-            unsafe { [_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1]), _mm256_mul_pd(a[2], b[2]), _mm256_mul_pd(a[3], b[3])] }
+            unsafe {
+                [
+                    _mm256_mul_pd(a[0], b[0]),
+                    _mm256_mul_pd(a[1], b[1]),
+                    _mm256_mul_pd(a[2], b[2]),
+                    _mm256_mul_pd(a[3], b[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn mul_add(self, a: Y4, b: Y4, c: Y4) -> Y4 {
@@ -307,32 +351,88 @@ mod x86 {
         }
         #[inline(always)]
         fn div(self, a: Y4, b: Y4) -> Y4 {
-            unsafe { [_mm256_div_pd(a[0], b[0]), _mm256_div_pd(a[1], b[1]), _mm256_div_pd(a[2], b[2]), _mm256_div_pd(a[3], b[3])] }
+            unsafe {
+                [
+                    _mm256_div_pd(a[0], b[0]),
+                    _mm256_div_pd(a[1], b[1]),
+                    _mm256_div_pd(a[2], b[2]),
+                    _mm256_div_pd(a[3], b[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn sqrt(self, a: Y4) -> Y4 {
-            unsafe { [_mm256_sqrt_pd(a[0]), _mm256_sqrt_pd(a[1]), _mm256_sqrt_pd(a[2]), _mm256_sqrt_pd(a[3])] }
+            unsafe {
+                [
+                    _mm256_sqrt_pd(a[0]),
+                    _mm256_sqrt_pd(a[1]),
+                    _mm256_sqrt_pd(a[2]),
+                    _mm256_sqrt_pd(a[3]),
+                ]
+            }
         }
 
         #[inline(always)]
         fn abs(self, a: Y4) -> Y4 {
             let bit = self.splat(-0.0);
-            unsafe { [_mm256_andnot_pd(bit[0], a[0]), _mm256_andnot_pd(bit[1], a[1]), _mm256_andnot_pd(bit[2], a[2]), _mm256_andnot_pd(bit[3], a[3])] }
+            unsafe {
+                [
+                    _mm256_andnot_pd(bit[0], a[0]),
+                    _mm256_andnot_pd(bit[1], a[1]),
+                    _mm256_andnot_pd(bit[2], a[2]),
+                    _mm256_andnot_pd(bit[3], a[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn copysign(self, mag: Y4, sign: Y4) -> Y4 {
             let bit = self.splat(-0.0);
-            let m = unsafe { [_mm256_andnot_pd(bit[0], mag[0]), _mm256_andnot_pd(bit[1], mag[1]), _mm256_andnot_pd(bit[2], mag[2]), _mm256_andnot_pd(bit[3], mag[3])] };
-            let s = unsafe { [_mm256_and_pd(bit[0], sign[0]), _mm256_and_pd(bit[1], sign[1]), _mm256_and_pd(bit[2], sign[2]), _mm256_and_pd(bit[3], sign[3])] };
-            unsafe { [_mm256_or_pd(m[0], s[0]), _mm256_or_pd(m[1], s[1]), _mm256_or_pd(m[2], s[2]), _mm256_or_pd(m[3], s[3])] }
+            let m = unsafe {
+                [
+                    _mm256_andnot_pd(bit[0], mag[0]),
+                    _mm256_andnot_pd(bit[1], mag[1]),
+                    _mm256_andnot_pd(bit[2], mag[2]),
+                    _mm256_andnot_pd(bit[3], mag[3]),
+                ]
+            };
+            let s = unsafe {
+                [
+                    _mm256_and_pd(bit[0], sign[0]),
+                    _mm256_and_pd(bit[1], sign[1]),
+                    _mm256_and_pd(bit[2], sign[2]),
+                    _mm256_and_pd(bit[3], sign[3]),
+                ]
+            };
+            unsafe {
+                [
+                    _mm256_or_pd(m[0], s[0]),
+                    _mm256_or_pd(m[1], s[1]),
+                    _mm256_or_pd(m[2], s[2]),
+                    _mm256_or_pd(m[3], s[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn gt(self, a: Y4, b: Y4) -> Y4 {
-            unsafe { [_mm256_cmp_pd::<_CMP_GT_OQ>(a[0], b[0]), _mm256_cmp_pd::<_CMP_GT_OQ>(a[1], b[1]), _mm256_cmp_pd::<_CMP_GT_OQ>(a[2], b[2]), _mm256_cmp_pd::<_CMP_GT_OQ>(a[3], b[3])] }
+            unsafe {
+                [
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(a[0], b[0]),
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(a[1], b[1]),
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(a[2], b[2]),
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(a[3], b[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn eq(self, a: Y4, b: Y4) -> Y4 {
-            unsafe { [_mm256_cmp_pd::<_CMP_EQ_OQ>(a[0], b[0]), _mm256_cmp_pd::<_CMP_EQ_OQ>(a[1], b[1]), _mm256_cmp_pd::<_CMP_EQ_OQ>(a[2], b[2]), _mm256_cmp_pd::<_CMP_EQ_OQ>(a[3], b[3])] }
+            unsafe {
+                [
+                    _mm256_cmp_pd::<_CMP_EQ_OQ>(a[0], b[0]),
+                    _mm256_cmp_pd::<_CMP_EQ_OQ>(a[1], b[1]),
+                    _mm256_cmp_pd::<_CMP_EQ_OQ>(a[2], b[2]),
+                    _mm256_cmp_pd::<_CMP_EQ_OQ>(a[3], b[3]),
+                ]
+            }
         }
         #[inline(always)]
         fn select(self, m: Y4, a: Y4, b: Y4) -> Y4 {
