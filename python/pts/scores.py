@@ -115,7 +115,10 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
         method: ``"exact"`` (an eigendecomposition per block, the definition) or ``"fast"``
             (approximate: the previous block's leading subspace refined by one warm-started
             subspace-iteration step; the l rule runs on the top ``fast_rank`` values plus a flat
-            tail carrying the rest of the trace). ``fast`` pays off for large windows.
+            tail carrying the rest of the trace). Exact mode solves blocks up to 64×64 sixteen
+            at a time in SIMD lanes and is faster than ``fast`` at every size measured (30×30:
+            ≈ 4×, docs/speed.md); ``fast`` is kept for windows beyond 64, where exact mode
+            decomposes each block on its own.
         fast_rank: basis size of ``method="fast"`` (default 8, at most min(n_r, n_c)).
 
     Returns:
