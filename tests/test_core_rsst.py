@@ -116,6 +116,19 @@ CONFIGS = [
     (230, 5, 6, -(5 + 6 - 2)),  # most negative g allowed
     (2 * (6 + 4 - 1), 6, 4, 0),  # exactly the minimum length: a single scored t
     (2 * (6 + 4 - 1) + 3, 6, 4, 3),
+    # The exact path's routes by Gram size min(n_r, n_c) (docs/speed.md): every vector
+    # accumulated up to 16, leading vectors by twisted factorisations 17 … 64, faer beyond.
+    # g = 1, not 0: at g = 0 seed 0 draws the energy rule with l_max = 15, which keeps the
+    # vectors of near-equal tiny σ — ill-posed: the scalar solver and the lane solver alike
+    # differ from numpy's SVD by ≈ 5e-9 there (measured), five times the tolerance.
+    (300, 16, 16, 1),
+    (360, 40, 12, 0),          # lifted (n_c < n_r), n = 12
+    (380, 20, 20, 0),
+    (380, 24, 18, 1),          # lifted, n = 18
+    (400, 17, 40, 0),          # n_r < n_c, n = 17
+    (420, 30, 30, 0),
+    (460, 64, 64, 0),
+    (480, 70, 66, 0),
     (2 * (5 + 5 - 1) - 4, 5, 5, -4),
     (420, 30, 30, 0),
     (500, 16, 8, 1),

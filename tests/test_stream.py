@@ -19,10 +19,13 @@ def regime_signal(n: int, seed: int, period: int = 70) -> np.ndarray:
 @pytest.mark.parametrize("noise_filter", ["signal", "score", "none"])
 @pytest.mark.parametrize("normalize", ["local", "none"])
 @pytest.mark.parametrize("chunk", [1, 17, 1000])
-def test_rsst_stream_equals_offline_bit_for_bit(noise_filter: str, normalize: str, chunk: int) -> None:
+@pytest.mark.parametrize("n_r,n_c", [(8, 6), (24, 20)])  # both lane routes (docs/speed.md)
+def test_rsst_stream_equals_offline_bit_for_bit(
+    noise_filter: str, normalize: str, chunk: int, n_r: int, n_c: int
+) -> None:
     x = 40.0 * regime_signal(300, seed=1)
-    want = pts.rsst(x, 8, 6, noise_filter=noise_filter, normalize=normalize)
-    s = pts.RsstStream(8, 6, noise_filter=noise_filter, normalize=normalize)
+    want = pts.rsst(x, n_r, n_c, noise_filter=noise_filter, normalize=normalize)
+    s = pts.RsstStream(n_r, n_c, noise_filter=noise_filter, normalize=normalize)
     parts = []
     for i in range(0, x.size, chunk):
         parts.append(s.push(x[i : i + chunk]))
