@@ -16,7 +16,7 @@ import pts
 
 RNG = np.random.default_rng(0)
 CALLS = {
-    "rsst": lambda: pts.rsst(RNG.normal(size=20_000), 10, 10),
+    "rsst": lambda: pts.rsst(RNG.normal(size=200_000), 10, 10),  # ≈ 0.25 s with 16-lane blocks
     "dtw": lambda: pts.dtw(RNG.normal(size=6_000), RNG.normal(size=6_000)),
     "lcs_matrix": lambda: pts.lcs_matrix([RNG.integers(0, 6, 2_000) for _ in range(30)]),
 }
