@@ -304,6 +304,36 @@ impl<const W: usize> LaneEigen<W> {
             norm = s.select(s.gt(row, norm), row, norm);
         }
         let tol = s.mul(eps, norm);
+        // Orientation (LAPACK dsteqr's choice): QL deflates at the top, so an unreduced lane
+        // whose first diagonal entry is the larger one is reversed — T' = P T P, Z' = Z P —
+        // which saves about a fifth of the rotations on these spectra. A lane that already
+        // splits keeps its order (and so, for repeated eigenvalues, LAPACK's basis).
+        let mut unreduced = all;
+        for i in 0..n.saturating_sub(1) {
+            unreduced &= s.bits(s.gt(s.abs(s.load(&e[i])), tol));
+        }
+        let flip = unreduced & s.bits(s.gt(s.abs(s.load(&d[0])), s.abs(s.load(&d[n - 1]))));
+        if flip != 0 && n >= 2 {
+            let m = s.mask(flip);
+            let swap = |v: &mut [Lane<W>], a: usize, b: usize| {
+                let (x, y) = (s.load(&v[a]), s.load(&v[b]));
+                s.store(&mut v[a], s.select(m, y, x));
+                s.store(&mut v[b], s.select(m, x, y));
+            };
+            for i in 0..n / 2 {
+                swap(d, i, n - 1 - i);
+            }
+            for i in 0..(n - 1) / 2 {
+                swap(e, i, n - 2 - i);
+            }
+            if WITH_Z {
+                for c in 0..n / 2 {
+                    for r in 0..n {
+                        swap(z, c * n + r, (n - 1 - c) * n + r);
+                    }
+                }
+            }
+        }
         let mut l_of = [0usize; W];
         let mut m_of = [0usize; W];
         loop {
