@@ -117,7 +117,9 @@ CONFIGS = [
     (2 * (6 + 4 - 1), 6, 4, 0),  # exactly the minimum length: a single scored t
     (2 * (6 + 4 - 1) + 3, 6, 4, 3),
     # The exact path's routes by Gram size min(n_r, n_c) (docs/speed.md): every vector
-    # accumulated up to 16, leading vectors by twisted factorisations 17 … 64, faer beyond.
+    # accumulated up to 8, leading vectors by twisted factorisations 9 … 64, faer beyond.
+    (250, 8, 8, 0),
+    (250, 9, 9, 0),
     # g = 1, not 0: at g = 0 seed 0 draws the energy rule with l_max = 15, which keeps the
     # vectors of near-equal tiny σ — ill-posed: the scalar solver and the lane solver alike
     # differ from numpy's SVD by ≈ 5e-9 there (measured), five times the tolerance.

@@ -26,10 +26,11 @@ pub(crate) const SMALL_LIMIT: usize = 64;
 pub(crate) const LANE_LIMIT: usize = SMALL_LIMIT;
 
 /// Up to this Gram size the lane solver accumulates every eigenvector ([`Want::All`]);
-/// beyond, it finds the leading l by twisted factorisations ([`Want::Leading`]): at 30×30
-/// accumulation cost 68k samples/s offline and 15k in a stream (width 1), against 60k / 42k
-/// for the scalar solver.
-const ALL_VECTORS_LIMIT: usize = 16;
+/// beyond, it finds the leading l by twisted factorisations ([`Want::Leading`]). Measured
+/// (criterion, 100k samples): 10×10 126.5 ms accumulating vs 104.8 ms leading; 30×30
+/// accumulating was slower than the scalar solver in a stream (15k vs 42k samples/s). At
+/// 4 … 8 the two are within noise, and accumulation needs no fallback for clusters.
+const ALL_VECTORS_LIMIT: usize = 8;
 
 /// Blocks whose QL runs [`SmallEigen::solve_many`] interleaves on the route without lanes.
 const INTERLEAVED: usize = 4;
