@@ -22,18 +22,12 @@ use crate::error::{Error, Result};
 /// Largest n_r decomposed by [`SmallEigen`]; beyond it faer's blocked algorithms win.
 pub(crate) const SMALL_LIMIT: usize = 64;
 
-/// Largest Gram matrix (min(n_r, n_c)) solved by the lane solver.
-pub(crate) const LANE_LIMIT: usize = SMALL_LIMIT;
-
 /// Up to this Gram size the lane solver accumulates every eigenvector ([`Want::All`]);
 /// beyond, it finds the leading l by twisted factorisations ([`Want::Leading`]). Measured
 /// (criterion, 100k samples): 10×10 126.5 ms accumulating vs 104.8 ms leading; 30×30
 /// accumulating was slower than the scalar solver in a stream (15k vs 42k samples/s). At
 /// 4 … 8 the two are within noise, and accumulation needs no fallback for clusters.
 const ALL_VECTORS_LIMIT: usize = 8;
-
-/// Blocks whose QL runs [`SmallEigen::solve_many`] interleaves on the route without lanes.
-const INTERLEAVED: usize = 4;
 
 /// Most subspace-iteration steps per block in fast mode.
 const FAST_MAX_STEPS: usize = 2;
@@ -79,8 +73,6 @@ pub(crate) struct BlockSolver {
     lone: Option<Box<LaneEigen<1>>>,
     /// Lag-product scratch of [`hankel_grams`].
     lag: Vec<f64>,
-    /// Beyond [`LANE_LIMIT`]: the solvers of [`BlockSolver::decompose_interleaved`].
-    interleaved: Option<Box<[SmallEigen; INTERLEAVED]>>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
     hankel_gram: Vec<f64>,
     last_k: Option<usize>,
@@ -102,9 +94,7 @@ impl BlockSolver {
                 s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
                 s.small = Some(SmallEigen::new(p.n_c));
             }
-            if p.n_r.min(p.n_c) <= LANE_LIMIT {
-                s.lanes = Some(Box::new(LaneEigen::new(p.n_r.min(p.n_c))));
-            }
+            s.lanes = Some(Box::new(LaneEigen::new(p.n_r.min(p.n_c))));
         }
         s
     }
@@ -131,7 +121,6 @@ impl BlockSolver {
             lanes: None,
             lone: None,
             lag: Vec::new(),
-            interleaved: None,
             lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
             last_k: None,
@@ -335,25 +324,26 @@ impl BlockSolver {
         params: &RsstParams,
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
+        self.decompose_batch_at(x, k, k, scale, params, outs)
+    }
+
+    /// [`BlockSolver::decompose_batch`] of the blocks at `x[k..]` whose positions in their
+    /// series are `id`, `id + 1`, … (the stream passes them as their own buffer: k = 0).
+    pub(crate) fn decompose_batch_at(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        id: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures],
+    ) -> Result<()> {
         debug_assert!(outs.len() <= BATCH);
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, outs);
         }
-        if params.method == Method::Exact && self.small.is_some() {
-            for (j, chunk) in outs.chunks_mut(INTERLEAVED).enumerate() {
-                let kj = k + j * INTERLEAVED;
-                if let Ok(chunk) = <&mut [BlockFeatures; INTERLEAVED]>::try_from(&mut *chunk) {
-                    self.decompose_interleaved(x, kj, scale, params, chunk)?;
-                    continue;
-                }
-                for (i, out) in chunk.iter_mut().enumerate() {
-                    self.decompose(x, kj + i, scale, params, out)?;
-                }
-            }
-            return Ok(());
-        }
         for (j, out) in outs.iter_mut().enumerate() {
-            self.decompose(x, k + j, scale, params, out)?;
+            self.decompose_at(x, k + j, id + j, scale, params, out)?;
         }
         Ok(())
     }
@@ -468,46 +458,6 @@ impl BlockSolver {
         }
         self.update_gram(x, k, id.unwrap_or(k));
         self.decompose_small(scale, params, out)
-    }
-
-    /// [`INTERLEAVED`] consecutive blocks through [`SmallEigen::solve_many`] (their QL runs
-    /// overlap; each gets the arithmetic of a lone solve).
-    fn decompose_interleaved(
-        &mut self,
-        x: &[f64],
-        k: usize,
-        scale: f64,
-        params: &RsstParams,
-        outs: &mut [BlockFeatures; INTERLEAVED],
-    ) -> Result<()> {
-        let (n_r, n_c) = (self.n_r, self.n_c);
-        let (n, len) = if self.lifted.is_some() {
-            (n_c, n_r)
-        } else {
-            (n_r, n_c)
-        };
-        let batch = self
-            .interleaved
-            .get_or_insert_with(|| Box::new(std::array::from_fn(|_| SmallEigen::new(n))));
-        let (gram, last_k) = match self.lifted.as_mut() {
-            Some(lifted) => (&mut lifted.gram, &mut lifted.last_k),
-            None => (&mut self.hankel_gram, &mut self.last_k),
-        };
-        for (j, eig) in batch.iter_mut().enumerate() {
-            update_gram(gram, last_k, n, len, x, k + j, k + j);
-            eig.a.copy_from_slice(gram);
-        }
-        let ok = SmallEigen::solve_many(batch);
-        for (j, (eig, out)) in batch.iter_mut().zip(outs.iter_mut()).enumerate() {
-            let solved = Solved::Small(eig, ok[j]);
-            match self.lifted.as_mut() {
-                Some(lifted) => {
-                    lifted.features(solved, &mut self.sigma_all, x, k + j, scale, params, out)?
-                }
-                None => solved_features(solved, &mut self.sigma_all, n_r, scale, params, out)?,
-            }
-        }
-        Ok(())
     }
 }
 

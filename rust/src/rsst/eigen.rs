@@ -89,52 +89,6 @@ impl SmallEigen {
         self.eigenvalues()
     }
 
-    /// [`SmallEigen::solve`] of K matrices of the same size at once: returns each result.
-    /// When no tridiagonal splits (the usual case) their QL runs are interleaved rotation by
-    /// rotation, so the K latency-bound chains overlap; each matrix gets exactly the
-    /// arithmetic of a lone [`SmallEigen::solve`], so the results are identical.
-    pub(crate) fn solve_many<const K: usize>(eigs: &mut [SmallEigen; K]) -> [bool; K] {
-        for s in eigs.iter_mut() {
-            s.tridiagonalize();
-        }
-        let n = eigs[0].n;
-        if n < 2 || eigs.iter().any(|s| s.n != n || !s.unreduced()) {
-            return std::array::from_fn(|j| eigs[j].eigenvalues());
-        }
-        for s in eigs.iter_mut() {
-            s.ty.clear();
-            s.owner.clear();
-            s.scratch_d.copy_from_slice(&s.d);
-            s.scratch_e.copy_from_slice(&s.e);
-            orient(&mut s.scratch_d, &mut s.scratch_e);
-        }
-        let ok: [bool; K] = {
-            let mut it = eigs.iter_mut();
-            let mut lanes: [Ql<'_>; K] = std::array::from_fn(|_| {
-                let s = it.next().expect("K solvers");
-                Ql::new(&mut s.scratch_d, &mut s.scratch_e)
-            });
-            ql_lanes(&mut lanes);
-            std::array::from_fn(|j| lanes[j].ok())
-        };
-        for (s, &ok) in eigs.iter_mut().zip(&ok) {
-            if ok {
-                for i in 0..n {
-                    let v = s.scratch_d[i];
-                    s.owner.push((v, 0, n));
-                }
-                s.finish_values();
-            }
-        }
-        ok
-    }
-
-    /// True if no off-diagonal of T is negligible (the split test of `eigenvalues`).
-    fn unreduced(&self) -> bool {
-        let n = self.n;
-        (0..n - 1).all(|i| !self.negligible(i))
-    }
-
     fn negligible(&self, i: usize) -> bool {
         self.e[i].abs() <= f64::EPSILON * (self.d[i].abs() + self.d[i + 1].abs())
     }

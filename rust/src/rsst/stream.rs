@@ -11,7 +11,7 @@
 
 use std::collections::VecDeque;
 
-use super::block::{BlockFeatures, BlockSolver};
+use super::block::{BlockFeatures, BlockSolver, BATCH};
 use super::filter::{log_filtered_at, ratio};
 use super::params::{NoiseFilter, Normalize, RsstParams};
 use super::score_pair;
@@ -82,7 +82,7 @@ impl RsstStream {
             ));
         }
         let dist = (p.block_span() as isize + p.g) as usize;
-        let ring_bytes = (dist + 1)
+        let ring_bytes = (dist + BATCH)
             .saturating_mul(p.n_r)
             .saturating_mul(p.n_r.min(p.n_c))
             .saturating_mul(8);
@@ -94,7 +94,9 @@ impl RsstStream {
             )));
         }
         Ok(RsstStream {
-            ring: vec![BlockFeatures::default(); dist + 1],
+            // A (past, future) pair spans dist + 1 blocks; a batch decomposes up to BATCH - 1
+            // beyond the newest one needed.
+            ring: vec![BlockFeatures::default(); dist + BATCH],
             solver: BlockSolver::for_params(&p),
             p,
             x: Tail::default(),
@@ -154,8 +156,8 @@ impl RsstStream {
         let mut out = Vec::new();
         for &v in samples {
             self.x.push(v);
-            self.advance(false, &mut out)?;
         }
+        self.advance(false, &mut out)?;
         Ok(out)
     }
 
@@ -170,20 +172,53 @@ impl RsstStream {
         Ok(out)
     }
 
+    /// Runs the stages as far as the samples allow: blocks are decomposed up to [`BATCH`]
+    /// at a time (a push of many samples completes many), each batch followed by the stages
+    /// that consume it, so the ring never holds more than a batch beyond what is needed.
     fn advance(&mut self, at_end: bool, out: &mut Vec<f64>) -> Result<()> {
+        let span = self.p.block_span();
+        loop {
+            let decomposed = self.decompose_completed()?;
+            // The data has ended only for scores whose future block can no longer come.
+            let no_more_blocks = self.blocks + span > self.x.end();
+            self.score(at_end && no_more_blocks, out)?;
+            if decomposed == 0 {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Stage 0: decomposes up to [`BATCH`] completed blocks as one batch (the lane solver
+    /// gives each the bits it would get alone, so batching changes nothing in the values).
+    fn decompose_completed(&mut self) -> Result<usize> {
+        let span = self.p.block_span();
+        let k = self.blocks;
+        let count = BATCH.min((self.x.end() + 1).saturating_sub(k + span));
+        if count == 0 {
+            return Ok(0);
+        }
+        // Blocks k … k+count-1 as their own buffer.
+        self.x.copy_into(k, k + count - 1 + span, &mut self.seg);
+        let ring_len = self.ring.len();
+        let mut batch: [BlockFeatures; BATCH] = Default::default();
+        for (j, f) in batch.iter_mut().take(count).enumerate() {
+            *f = std::mem::take(&mut self.ring[(k + j) % ring_len]);
+        }
+        // `k` tells a shift-updating solver (fast mode, faer) that block k follows k − 1.
+        self.solver
+            .decompose_batch_at(&self.seg, 0, k, 1.0, &self.p, &mut batch[..count])?;
+        for (j, f) in batch.into_iter().take(count).enumerate() {
+            self.ring[(k + j) % ring_len] = f;
+        }
+        self.blocks += count;
+        Ok(count)
+    }
+
+    /// Stages 1–3 as far as the decomposed blocks allow.
+    fn score(&mut self, at_end: bool, out: &mut Vec<f64>) -> Result<()> {
         let p = self.p.clone();
         let span = p.block_span();
         let n = self.x.end();
-        // Stage 0: decompose every block that has completed.
-        while self.blocks + span <= n {
-            let k = self.blocks;
-            self.x.copy_into(k, k + span, &mut self.seg);
-            let ring_len = self.ring.len();
-            // The block alone, as its own buffer; `k` tells the solver it follows block k − 1.
-            self.solver
-                .decompose_at(&self.seg, 0, k, 1.0, &p, &mut self.ring[k % ring_len])?;
-            self.blocks += 1;
-        }
         // Stage 1: x̂(t) is final once its future block exists (or the data has ended).
         let dist = (span as isize + p.g) as usize;
         while self.next_xhat < n {
