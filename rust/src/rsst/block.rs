@@ -4,9 +4,12 @@
 //! eigendecomposition of its Gram matrix `B·Bᵀ` (λ = σ², same vectors as the thin SVD to ~1e-12;
 //! signs never matter). Workspaces are allocated once per scan and reused for every block.
 //!
-//! Small blocks (n_r ≤ [`SMALL_LIMIT`], every size RSST is used at) go through
-//! [`SmallEigen`], which computes all eigenvalues but only the l leading vectors; larger ones
-//! through faer's full self-adjoint eigendecomposition.
+//! Exact mode, small blocks (n_r ≤ [`SMALL_LIMIT`], every size RSST is used at): [`BATCH`]
+//! Gram matrices at once through the SIMD-lane solver (lanes.rs; every vector up to
+//! [`ALL_VECTORS_LIMIT`], the l leading ones beyond), with [`SmallEigen`] for the rare block a
+//! lane fails on; blocks with n_c < n_r through the smaller BᵀB ([`Lifted`]). Larger blocks, and
+//! fast mode's exact start, through faer or [`SmallEigen`] one at a time. docs/speed.md has
+//! the measurements behind each choice.
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
