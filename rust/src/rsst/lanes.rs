@@ -315,21 +315,16 @@ impl<const W: usize> LaneEigen<W> {
         let flip = unreduced & s.bits(s.gt(s.abs(s.load(&d[0])), s.abs(s.load(&d[n - 1]))));
         if flip != 0 && n >= 2 {
             let m = s.mask(flip);
-            let swap = |v: &mut [Lane<W>], a: usize, b: usize| {
-                let (x, y) = (s.load(&v[a]), s.load(&v[b]));
-                s.store(&mut v[a], s.select(m, y, x));
-                s.store(&mut v[b], s.select(m, x, y));
-            };
             for i in 0..n / 2 {
-                swap(d, i, n - 1 - i);
+                masked_swap(s, m, d, i, n - 1 - i);
             }
             for i in 0..(n - 1) / 2 {
-                swap(e, i, n - 2 - i);
+                masked_swap(s, m, e, i, n - 2 - i);
             }
             if WITH_Z {
                 for c in 0..n / 2 {
                     for r in 0..n {
-                        swap(z, c * n + r, (n - 1 - c) * n + r);
+                        masked_swap(s, m, z, c * n + r, (n - 1 - c) * n + r);
                     }
                 }
             }
@@ -398,9 +393,6 @@ impl<const W: usize> LaneEigen<W> {
             }
             // Wilkinson shift of each live lane from its own rows (others: a harmless 0).
             let act = s.mask(live);
-            let gather = |v: &[Lane<W>], row: &[usize; W], add: usize| -> Lane<W> {
-                Lane(std::array::from_fn(|j| v[(row[j] + add).min(n - 1)][j]))
-            };
             let dl = s.load(&gather(d, &l_of, 0));
             let dl1 = s.load(&gather(d, &l_of, 1));
             let el = s.select(act, s.load(&gather(e, &l_of, 0)), one);
@@ -501,36 +493,38 @@ impl<const W: usize> LaneEigen<W> {
         let residual_factor = s.splat(TWISTED_RESIDUAL * n as f64);
         let gap_needed = s.mul(s.splat(ISOLATED_GAP), norm);
         let vals = &self.values;
-        let value = |j: usize, i: usize| vals[j * n + i];
+
         for i in 0..kmax {
             let need =
                 (0..W).fold(0 as Bits, |b, j| b | (Bits::from(i < self.count[j]) << j)) & !failed;
             if need == 0 {
                 break;
             }
-            let lam = s.load(&Lane(std::array::from_fn(|j| value(j, i))));
-            let gap = Lane(std::array::from_fn(|j| {
+            let (mut lam_l, mut gap) = (Lane::splat(0.0), Lane::splat(0.0));
+            for j in 0..W {
+                let v = &vals[j * n..(j + 1) * n];
+                lam_l[j] = v[i];
                 let above = if i > 0 {
-                    value(j, i - 1) - value(j, i)
+                    v[i - 1] - v[i]
                 } else {
                     f64::INFINITY
                 };
                 let below = if i + 1 < n {
-                    value(j, i) - value(j, i + 1)
+                    v[i] - v[i + 1]
                 } else {
                     f64::INFINITY
                 };
-                above.min(below)
-            }));
+                gap[j] = above.min(below);
+            }
+            let lam = s.load(&lam_l);
             failed |= need & !s.bits(s.gt(s.load(&gap), gap_needed));
             // T − λI = L D⁺ Lᵀ (top down) and U D⁻ Uᵀ (bottom up); a zero pivot becomes ε‖T‖.
-            let guard = |p: S::V| s.select(s.eq(p, zero), tiny, p);
             let (lp, dp, um, dm) = (&mut self.lp, &mut self.dp, &mut self.um, &mut self.dm);
             let mut piv = s.sub(s.load(&td[0]), lam);
             s.store(&mut dp[0], piv);
             for r in 0..n - 1 {
                 let ter = s.load(&te[r]);
-                let l = s.div(ter, guard(piv));
+                let l = s.div(ter, s.select(s.eq(piv, zero), tiny, piv));
                 s.store(&mut lp[r], l);
                 piv = s.sub(s.sub(s.load(&td[r + 1]), lam), s.mul(l, ter));
                 s.store(&mut dp[r + 1], piv);
@@ -539,7 +533,7 @@ impl<const W: usize> LaneEigen<W> {
             s.store(&mut dm[n - 1], piv);
             for r in (0..n - 1).rev() {
                 let ter = s.load(&te[r]);
-                let u = s.div(ter, guard(piv));
+                let u = s.div(ter, s.select(s.eq(piv, zero), tiny, piv));
                 s.store(&mut um[r], u);
                 piv = s.sub(s.sub(s.load(&td[r]), lam), s.mul(u, ter));
                 s.store(&mut dm[r], piv);
@@ -742,6 +736,26 @@ impl LaneEigen<1> {
     fn solve_fma(&mut self, want: Want<'_>) {
         self.run(Portable, want)
     }
+}
+
+/// Swaps `v[a]` and `v[b]` in the lanes of `m`. (Helpers, not closures: a closure is not
+/// forced inline, and an intrinsic in it would stay a call.)
+#[inline(always)]
+fn masked_swap<const W: usize, S: Simd<W>>(s: S, m: S::M, v: &mut [Lane<W>], a: usize, b: usize) {
+    let (x, y) = (s.load(&v[a]), s.load(&v[b]));
+    s.store(&mut v[a], s.select(m, y, x));
+    s.store(&mut v[b], s.select(m, x, y));
+}
+
+/// Lane j of `v[row[j] + add]` (rows clamped to the array), for every j.
+#[inline(always)]
+fn gather<const W: usize>(v: &[Lane<W>], row: &[usize; W], add: usize) -> Lane<W> {
+    let last = v.len() - 1;
+    let mut out = Lane::splat(0.0);
+    for j in 0..W {
+        out[j] = v[(row[j] + add).min(last)][j];
+    }
+    out
 }
 
 /// The indices of the set bits of `b`, ascending.
