@@ -5,7 +5,7 @@
 //! signs never matter). Workspaces are allocated once per scan and reused for every block.
 //!
 //! Exact mode, small blocks (n_r ≤ [`SMALL_LIMIT`], every size RSST is used at): [`BATCH`]
-//! Gram matrices at once through the SIMD-lane solver (lanes.rs; every vector up to
+//! Gram matrices at once through the SIMD-lane solver (lanes/; every vector up to
 //! [`ALL_VECTORS_LIMIT`], the l leading ones beyond), with [`SmallEigen`] for the rare block a
 //! lane fails on; blocks with n_c < n_r through the smaller BᵀB ([`Lifted`]). Larger blocks, and
 //! fast mode's exact start, through faer or [`SmallEigen`] one at a time. docs/speed.md has
@@ -68,7 +68,7 @@ pub(crate) struct BlockSolver {
     small: Option<SmallEigen>,
     /// The n_c × n_c route for blocks with fewer columns than rows (see [`Lifted`]).
     lifted: Option<Box<Lifted>>,
-    /// Exact mode: the Gram matrices of [`BATCH`] blocks solved together (see lanes.rs);
+    /// Exact mode: the Gram matrices of [`BATCH`] blocks solved together (see lanes/);
     /// `small` then solves the rare block a lane fails on.
     lanes: Option<Box<LaneEigen<LANES>>>,
     /// A lone block (the stream, the last block of a series): the same solver at width 1,

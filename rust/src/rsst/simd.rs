@@ -1,7 +1,7 @@
 //! W f64 lanes as one value: for W = 16 AVX-512F (two registers) or AVX2 (four); plain
 //! arrays for any W.
 //!
-//! The lane solver (lanes.rs) is written once against [`Simd`]; a zero-sized token picks the
+//! The lane solver (lanes/) is written once against [`Simd`]; a zero-sized token picks the
 //! instruction set. Every operation is a single correctly rounded IEEE operation (add, sub,
 //! mul, div, sqrt, fused multiply-add) or exact bit manipulation, so the implementations, and
 //! every width W, agree to the last bit: a block solved alone (W = 1, the stream) equals the

@@ -1,0 +1,491 @@
+//! [`LANES`] symmetric eigenproblems of one size solved together, one per SIMD lane.
+//!
+//! A scan decomposes thousands of 4×4 … 64×64 Gram matrices. One at a time, each step of a
+//! small eigensolver is a short dependent chain (a square root, a division, a few flops):
+//! latency, not arithmetic, bounds it. Here lane j of every array belongs to matrix j, so
+//! each step is one vector instruction for [`LANES`] matrices (two AVX-512 registers, four
+//! AVX2 ones; `simd.rs`), and the control flow is shared:
+//! 1. Householder reduction to tridiagonal form T = Qᵀ G Q (`householder.rs`),
+//! 2. implicit QL with Wilkinson shifts in lockstep (`ql.rs`): every lane sweeps the union of
+//!    the lanes' active rows; a lane not active at a row gets the identity rotation, which
+//!    leaves its numbers untouched,
+//! 3. the vectors: every one by accumulating the QL rotations into Q ([`Want::All`]), or the
+//!    leading ones by twisted factorisations (`twisted.rs`, [`Want::Leading`]).
+//!
+//! Each lane therefore gets exactly the arithmetic it would get alone — the result of a
+//! matrix depends neither on its neighbours, nor on the batch, nor on the width W (a lone
+//! block is solved at W = 1), nor on the instruction set: every operation is correctly
+//! rounded (fused multiply-adds included). A lane that meets a zero rotation, does not
+//! converge or (leading vectors) has a split T or clustered wanted eigenvalues is reported as
+//! failed; the caller solves it another way. `gram.rs` builds the batch's Gram matrices.
+
+mod gram;
+mod householder;
+mod ql;
+mod twisted;
+
+pub(crate) use gram::hankel_grams;
+
+/// Matrices solved together in a batch (two AVX-512 registers of f64). A lone block is
+/// solved with width 1 — the same arithmetic, so the same bits.
+pub(crate) const LANES: usize = 16;
+
+/// One f64 per lane, aligned to a cache line so that no vector load or store straddles two.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
+pub(crate) struct Lane<const W: usize>(pub(crate) [f64; W]);
+
+impl<const W: usize> Lane<W> {
+    /// Every lane `v`.
+    pub(crate) const fn splat(v: f64) -> Self {
+        Lane([v; W])
+    }
+}
+
+impl<const W: usize> std::ops::Deref for Lane<W> {
+    type Target = [f64; W];
+    fn deref(&self) -> &[f64; W] {
+        &self.0
+    }
+}
+
+impl<const W: usize> std::ops::DerefMut for Lane<W> {
+    fn deref_mut(&mut self) -> &mut [f64; W] {
+        &mut self.0
+    }
+}
+
+/// QL sweeps allowed per eigenvalue before a lane counts as failed (EISPACK's 30).
+const MAX_SWEEPS: usize = 30;
+
+/// Below this, the norm of a rotation's (f, g) counts as zero (the lane is failed): the
+/// inputs are scaled to max|x| ∈ [1, 2), so such values only arise from exact cancellation.
+const TINY_ROTATION: f64 = 1e-150;
+
+#[cfg(target_arch = "x86_64")]
+use super::simd::{Avx2, Avx512};
+use super::simd::{Bits, Portable, Simd};
+
+/// Workspace for W problems of size n × n (W ≤ 16).
+pub(crate) struct LaneEigen<const W: usize> {
+    n: usize,
+    /// The matrices, row-major, full (both triangles): entry (r, c) is `a[r * n + c]`.
+    /// Destroyed by [`LaneEigen::solve`].
+    pub(crate) a: Vec<Lane<W>>,
+    d: Vec<Lane<W>>,
+    e: Vec<Lane<W>>,
+    tau: Vec<Lane<W>>,
+    /// Householder vectors: reflector k is `hv[k * n + k + 1 .. k * n + n]` (leading 1).
+    hv: Vec<Lane<W>>,
+    /// Eigenvector matrices, transposed: entry (r, c) of Z is `z[c * n + r]`.
+    z: Vec<Lane<W>>,
+    w: Vec<Lane<W>>,
+    /// Per lane: eigenvalues descending and the column of Z holding each one's vector.
+    values: Vec<f64>,
+    columns: Vec<usize>,
+    /// Per lane: the solve succeeded.
+    ok: [bool; W],
+    /// [`Want::Leading`]: the tridiagonal before QL, and the leading vectors found
+    /// (vector i of every lane is `top[i * n .. (i + 1) * n]`), `count[j]` of them in lane j.
+    td: Vec<Lane<W>>,
+    te: Vec<Lane<W>>,
+    top: Vec<Lane<W>>,
+    count: [usize; W],
+    leading: bool,
+    /// Twisted-factorisation scratch (n each).
+    lp: Vec<Lane<W>>,
+    dp: Vec<Lane<W>>,
+    um: Vec<Lane<W>>,
+    dm: Vec<Lane<W>>,
+}
+
+/// Which eigenvectors a solve computes.
+#[derive(Clone, Copy)]
+pub(crate) enum Want<'a> {
+    /// Every one, by accumulating the QL rotations (cheapest for small n).
+    All,
+    /// The leading `count(values)` of each lane (values descending), each from a twisted
+    /// factorisation of T − λI and the stored reflectors: O(n²) per vector instead of the
+    /// O(n³) of accumulated rotations. A lane whose T splits, or whose wanted eigenvalues
+    /// are not isolated (gap ≤ 1e-4·‖T‖), fails and is solved by the scalar solver.
+    Leading(&'a dyn Fn(&[f64]) -> usize),
+}
+
+impl<const W: usize> LaneEigen<W> {
+    /// A workspace for n × n matrices (n ≥ 1).
+    pub(crate) fn new(n: usize) -> Self {
+        let lanes = |len: usize| vec![Lane::splat(0.0); len];
+        LaneEigen {
+            n,
+            a: lanes(n * n),
+            d: lanes(n),
+            e: lanes(n),
+            tau: lanes(n),
+            hv: lanes(n * n),
+            z: lanes(n * n),
+            w: lanes(n),
+            values: vec![0.0; n * W],
+            columns: vec![0; n * W],
+            ok: [false; W],
+            td: Vec::new(),
+            te: Vec::new(),
+            top: Vec::new(),
+            count: [0; W],
+            leading: false,
+            lp: Vec::new(),
+            dp: Vec::new(),
+            um: Vec::new(),
+            dm: Vec::new(),
+        }
+    }
+
+    /// Matrix size n.
+    pub(crate) fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Householder, QL, the per-lane sort and the wanted vectors with the instructions of `s`.
+    #[inline(always)]
+    fn run<S: Simd<W>>(&mut self, s: S, want: Want<'_>) {
+        self.tridiagonalize(s);
+        match want {
+            Want::All => {
+                self.leading = false;
+                self.form_q(s);
+                let failed = self.ql::<S, true>(s);
+                self.sort(failed);
+            }
+            Want::Leading(count) => {
+                self.leading = true;
+                self.td.clone_from(&self.d);
+                self.te.clone_from(&self.e);
+                let failed = self.ql::<S, false>(s);
+                self.sort(failed);
+                let n = self.n;
+                for j in 0..W {
+                    self.count[j] = if self.ok[j] {
+                        count(&self.values[j * n..(j + 1) * n]).min(n)
+                    } else {
+                        0
+                    };
+                }
+                self.leading_vectors(s);
+            }
+        }
+    }
+
+    /// Per lane: eigenvalues descending, ties in index order (a stable insertion sort).
+    #[inline(always)]
+    fn sort(&mut self, failed: [bool; W]) {
+        let n = self.n;
+        for j in 0..W {
+            self.ok[j] = !failed[j];
+            let vals = &mut self.values[j * n..(j + 1) * n];
+            let cols = &mut self.columns[j * n..(j + 1) * n];
+            for i in 0..n {
+                let v = self.d[i][j];
+                let mut p = i;
+                while p > 0 && vals[p - 1] < v {
+                    vals[p] = vals[p - 1];
+                    cols[p] = cols[p - 1];
+                    p -= 1;
+                }
+                vals[p] = v;
+                cols[p] = i;
+            }
+        }
+    }
+}
+
+/// The results of a solved [`LaneEigen`], whatever its width.
+pub(crate) trait LaneView {
+    /// Lane j converged.
+    fn ok(&self, j: usize) -> bool;
+    /// Eigenvalues of lane j, descending.
+    fn values(&self, j: usize) -> &[f64];
+    /// The unit eigenvector of lane j's i-th largest eigenvalue into `out` (len n).
+    fn vector(&self, j: usize, i: usize, out: &mut [f64]);
+}
+
+impl<const W: usize> LaneView for LaneEigen<W> {
+    fn ok(&self, j: usize) -> bool {
+        self.ok[j]
+    }
+
+    fn values(&self, j: usize) -> &[f64] {
+        &self.values[j * self.n..(j + 1) * self.n]
+    }
+
+    fn vector(&self, j: usize, i: usize, out: &mut [f64]) {
+        let n = self.n;
+        if self.leading {
+            debug_assert!(i < self.count[j]);
+            for (o, z) in out.iter_mut().zip(&self.top[i * n..(i + 1) * n]) {
+                *o = z[j];
+            }
+            return;
+        }
+        let c = self.columns[j * n + i];
+        for (o, z) in out.iter_mut().zip(&self.z[c * n..(c + 1) * n]) {
+            *o = z[j];
+        }
+    }
+}
+
+impl LaneEigen<LANES> {
+    /// Eigenvalues and vectors of the [`LANES`] matrices in `a`. Afterwards `ok(j)` tells
+    /// whether lane j converged, `values(j)` gives its eigenvalues descending (ties in
+    /// index order) and `vector(j, i)` the unit vector of the i-th.
+    pub(crate) fn solve(&mut self, want: Want<'_>) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(s) = Avx512::detect() {
+                // SAFETY: the token exists only if the CPU has AVX-512F.
+                return unsafe { self.solve_avx512(s, want) };
+            }
+            if let Some(s) = Avx2::detect() {
+                // SAFETY: the token exists only if the CPU has AVX2 and FMA.
+                return unsafe { self.solve_avx2(s, want) };
+            }
+        }
+        self.run(Portable, want)
+    }
+
+    /// [`LaneEigen::run`] compiled for AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn solve_avx512(&mut self, s: Avx512, want: Want<'_>) {
+        self.run(s, want)
+    }
+
+    /// [`LaneEigen::run`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn solve_avx2(&mut self, s: Avx2, want: Want<'_>) {
+        self.run(s, want)
+    }
+}
+
+impl LaneEigen<1> {
+    /// [`LaneEigen::solve`] of one matrix: the same arithmetic as its lane in a batch.
+    pub(crate) fn solve(&mut self, want: Want<'_>) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU has FMA (checked on the line above).
+                return unsafe { self.solve_fma(want) };
+            }
+        }
+        self.run(Portable, want)
+    }
+
+    /// The portable code with hardware fused multiply-adds (`f64::mul_add` is otherwise a
+    /// library call).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    fn solve_fma(&mut self, want: Want<'_>) {
+        self.run(Portable, want)
+    }
+}
+
+/// The indices of the set bits of `b`, ascending.
+fn each_bit(mut b: Bits) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (b != 0).then(|| {
+            let j = b.trailing_zeros() as usize;
+            b &= b - 1;
+            j
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sym(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                let v = next();
+                a[i * n + j] = v;
+                a[j * n + i] = v;
+            }
+        }
+        a
+    }
+
+    fn load<const W: usize>(eig: &mut LaneEigen<W>, j: usize, m: &[f64]) {
+        for (slot, v) in eig.a.iter_mut().zip(m) {
+            slot[j] = *v;
+        }
+    }
+
+    #[test]
+    fn eigenpairs_of_every_lane_satisfy_a_v_equals_lambda_v() {
+        for n in [1usize, 2, 3, 5, 10, 17, 30] {
+            let mats: Vec<Vec<f64>> = (0..LANES)
+                .map(|j| sym(n, 7 + j as u64 + 100 * n as u64))
+                .collect();
+            let mut eig = LaneEigen::<LANES>::new(n);
+            for (j, m) in mats.iter().enumerate() {
+                load(&mut eig, j, m);
+            }
+            eig.solve(Want::All);
+            let mut v = vec![0.0; n];
+            for (j, m) in mats.iter().enumerate() {
+                assert!(eig.ok(j));
+                let vals = eig.values(j);
+                assert!(vals.windows(2).all(|w| w[0] >= w[1]));
+                let trace: f64 = (0..n).map(|i| m[i * n + i]).sum();
+                assert!((vals.iter().sum::<f64>() - trace).abs() < 1e-12 * n as f64);
+                for i in 0..n {
+                    eig.vector(j, i, &mut v);
+                    let norm: f64 = v.iter().map(|x| x * x).sum();
+                    assert!((norm - 1.0).abs() < 1e-13);
+                    for r in 0..n {
+                        let av: f64 = (0..n).map(|c| m[r * n + c] * v[c]).sum();
+                        assert!((av - vals[i] * v[r]).abs() < 1e-13, "n={n} lane={j} i={i}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// A matrix gets the same bits alone (width 1, as the stream solves it), in lane 0 of an
+    /// otherwise empty batch, and among other matrices.
+    #[test]
+    fn a_lane_does_not_depend_on_its_neighbours_or_the_width() {
+        for n in [4usize, 9, 30] {
+            let m = sym(n, 3 + n as u64);
+            let mut alone = LaneEigen::<1>::new(n);
+            load(&mut alone, 0, &m);
+            alone.solve(Want::All);
+            let mut lonely = LaneEigen::<LANES>::new(n);
+            load(&mut lonely, 0, &m);
+            lonely.solve(Want::All);
+            let mut crowd = LaneEigen::<LANES>::new(n);
+            for j in 0..LANES {
+                load(&mut crowd, j, &sym(n, 50 + j as u64));
+            }
+            load(&mut crowd, 5, &m);
+            crowd.solve(Want::All);
+            assert_eq!(alone.values(0), crowd.values(5));
+            assert_eq!(alone.values(0), lonely.values(0));
+            let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for i in 0..n {
+                alone.vector(0, i, &mut a);
+                crowd.vector(5, i, &mut b);
+                lonely.vector(0, i, &mut c);
+                assert_eq!(a, b);
+                assert_eq!(a, c);
+            }
+        }
+    }
+
+    #[test]
+    fn instruction_sets_agree() {
+        let n = 12;
+        let fill = |eig: &mut LaneEigen<LANES>| {
+            for j in 0..LANES {
+                load(eig, j, &sym(n, 900 + j as u64));
+            }
+        };
+        let mut portable = LaneEigen::<LANES>::new(n);
+        fill(&mut portable);
+        portable.run(Portable, Want::All);
+        let mut fast = LaneEigen::<LANES>::new(n);
+        fill(&mut fast);
+        fast.solve(Want::All);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = super::super::simd::Avx2::detect() {
+            let mut other = LaneEigen::<LANES>::new(n);
+            fill(&mut other);
+            // SAFETY: the token proves AVX2 and FMA.
+            unsafe { other.solve_avx2(avx2, Want::All) };
+            assert_eq!(other.values, portable.values);
+            assert_eq!(other.z, portable.z);
+        }
+        let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..LANES {
+            assert!(portable.ok(j) && fast.ok(j));
+            for (u, v) in portable.values(j).iter().zip(fast.values(j)) {
+                assert!((u - v).abs() < 1e-13, "{u} vs {v}");
+            }
+            for i in 0..n {
+                portable.vector(j, i, &mut a);
+                fast.vector(j, i, &mut b);
+                let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+                assert!(
+                    (dot.abs() - 1.0).abs() < 1e-10,
+                    "lane {j} vector {i}: {dot}"
+                );
+            }
+        }
+    }
+
+    /// The leading vectors by twisted factorisations are those of the full accumulation (up
+    /// to sign), alone and in a batch alike.
+    #[test]
+    fn leading_vectors_match_the_accumulated_ones() {
+        for n in [17usize, 30] {
+            let mats: Vec<Vec<f64>> = (0..LANES).map(|j| sym(n, 300 + j as u64)).collect();
+            let mut all = LaneEigen::<LANES>::new(n);
+            let mut top = LaneEigen::<LANES>::new(n);
+            for (j, m) in mats.iter().enumerate() {
+                load(&mut all, j, m);
+                load(&mut top, j, m);
+            }
+            all.solve(Want::All);
+            let three = |_: &[f64]| 3;
+            top.solve(Want::Leading(&three));
+            let mut alone = LaneEigen::<1>::new(n);
+            load(&mut alone, 0, &mats[7]);
+            alone.solve(Want::Leading(&three));
+            let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for j in 0..LANES {
+                assert!(top.ok(j), "lane {j}");
+                assert_eq!(top.values(j), all.values(j));
+                for i in 0..3 {
+                    all.vector(j, i, &mut a);
+                    top.vector(j, i, &mut b);
+                    let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+                    assert!(
+                        (dot.abs() - 1.0).abs() < 1e-10,
+                        "n={n} lane={j} i={i}: {dot}"
+                    );
+                    if j == 7 {
+                        alone.vector(0, i, &mut c);
+                        assert_eq!(b, c);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn diagonal_and_zero_matrices_keep_the_axis_basis() {
+        let n = 4;
+        let mut eig = LaneEigen::<LANES>::new(n);
+        let diag = [2.0, 5.0, 5.0, 1.0];
+        for i in 0..n {
+            eig.a[i * n + i][0] = diag[i];
+        }
+        eig.solve(Want::All);
+        assert!(eig.ok(0) && eig.ok(1));
+        assert_eq!(eig.values(0), &[5.0, 5.0, 2.0, 1.0]);
+        let mut v = vec![0.0; n];
+        eig.vector(0, 0, &mut v);
+        assert_eq!(v, [0.0, 1.0, 0.0, 0.0]);
+        eig.vector(0, 1, &mut v);
+        assert_eq!(v, [0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(eig.values(1), &[0.0; 4]);
+    }
+}

@@ -1,0 +1,220 @@
+//! Implicit QL with Wilkinson shifts in lockstep (EISPACK `tql2`): each lane deflates at its
+//! own pace; a lane not active at a row gets the identity rotation.
+
+use super::super::simd::{Bits, Simd};
+use super::{each_bit, Lane, LaneEigen, MAX_SWEEPS, TINY_ROTATION};
+
+impl<const W: usize> LaneEigen<W> {
+    /// Implicit QL on (d, e) with rotations accumulated into Z, all lanes in lockstep.
+    /// Each lane deflates at its own pace (its own l); a sweep covers the union of the
+    /// lanes' row ranges. Returns the lanes that failed.
+    #[inline(always)]
+    pub(super) fn ql<S: Simd<W>, const WITH_Z: bool>(&mut self, s: S) -> [bool; W] {
+        let n = self.n;
+        let (d, e, z) = (&mut self.d, &mut self.e, &mut self.z);
+        let (zero, one, two) = (s.splat(0.0), s.splat(1.0), s.splat(2.0));
+        let (tiny2, eps, negz) = (
+            s.splat(TINY_ROTATION * TINY_ROTATION),
+            s.splat(f64::EPSILON),
+            s.splat(-0.0),
+        );
+        let all: Bits = if W >= 16 { Bits::MAX } else { (1 << W) - 1 };
+        let last = (n - 1) as f64;
+        let mut failed: Bits = 0;
+        // Lanes whose rows are all deflated; l_v: each lane's current top row l.
+        let mut done: Bits = if n <= 1 { all } else { 0 };
+        let mut l_v = zero;
+        let mut sweeps = [0usize; W];
+        // negligible[i]: bit j set where lane j's e[i] is negligible.
+        let mut negligible: [Bits; 64] = [0; 64];
+        let (mut l_buf, mut m_buf) = (Lane::splat(0.0), Lane::splat(0.0));
+        // An off-diagonal is negligible below ε·‖T‖ (‖T‖ ≥ max_i |d_i| + |e_i|; EISPACK
+        // tql2's test): the Householder step already left every eigenvalue an absolute error
+        // of that order, so iterating further on tiny ones (as a relative test does, many
+        // sweeps on graded spectra) buys no accuracy.
+        let mut norm = zero;
+        for i in 0..n {
+            let row = s.add(s.abs(s.load(&d[i])), s.abs(s.load(&e[i])));
+            norm = s.select(s.gt(row, norm), row, norm);
+        }
+        let tol = s.mul(eps, norm);
+        // Orientation (LAPACK dsteqr's choice): QL deflates at the top, so an unreduced lane
+        // whose first diagonal entry is the larger one is reversed — T' = P T P, Z' = Z P —
+        // which saves about a fifth of the rotations on these spectra. A lane that already
+        // splits keeps its order (and so, for repeated eigenvalues, LAPACK's basis).
+        let mut unreduced = all;
+        for i in 0..n.saturating_sub(1) {
+            unreduced &= s.bits(s.gt(s.abs(s.load(&e[i])), tol));
+        }
+        let flip = unreduced & s.bits(s.gt(s.abs(s.load(&d[0])), s.abs(s.load(&d[n - 1]))));
+        if flip != 0 && n >= 2 {
+            let m = s.mask(flip);
+            for i in 0..n / 2 {
+                masked_swap(s, m, d, i, n - 1 - i);
+            }
+            for i in 0..(n - 1) / 2 {
+                masked_swap(s, m, e, i, n - 2 - i);
+            }
+            if WITH_Z {
+                for c in 0..n / 2 {
+                    for r in 0..n {
+                        masked_swap(s, m, z, c * n + r, (n - 1 - c) * n + r);
+                    }
+                }
+            }
+        }
+        let mut l_of = [0usize; W];
+        let mut m_of = [0usize; W];
+        loop {
+            let mut live = all & !(done | failed);
+            if live == 0 {
+                break;
+            }
+            s.store(&mut l_buf, l_v);
+            let l_min = each_bit(live).map(|j| l_buf[j] as usize).min().unwrap_or(0);
+            for i in l_min..n - 1 {
+                negligible[i] = !s.bits(s.gt(s.abs(s.load(&e[i])), tol));
+            }
+            // m = the first row ≥ l with a negligible e[m] (row n-1 if none); a lane with
+            // m = l has found an eigenvalue: its l moves down (as often as it must).
+            let mut m_v;
+            loop {
+                m_v = s.splat(last);
+                for i in (l_min..n - 1).rev() {
+                    let at_or_below_l = s.bits(s.gt(s.splat(i as f64 + 0.5), l_v));
+                    m_v = s.select(
+                        s.mask(negligible[i] & at_or_below_l),
+                        s.splat(i as f64),
+                        m_v,
+                    );
+                }
+                let deflated = live & s.bits(s.eq(m_v, l_v));
+                if deflated == 0 {
+                    break;
+                }
+                l_v = s.select(s.mask(deflated), s.add(l_v, one), l_v);
+                for j in each_bit(deflated) {
+                    sweeps[j] = 0;
+                }
+                let finished = deflated & s.bits(s.gt(l_v, s.splat(last - 0.5)));
+                done |= finished;
+                live &= !finished;
+                if live == 0 {
+                    break;
+                }
+            }
+            for j in each_bit(live) {
+                sweeps[j] += 1;
+                if sweeps[j] > MAX_SWEEPS {
+                    failed |= 1 << j;
+                    live &= !(1 << j);
+                }
+            }
+            if live == 0 {
+                continue;
+            }
+            s.store(&mut l_buf, l_v);
+            s.store(&mut m_buf, m_v);
+            let (mut lo_row, mut hi_row) = (n, 0);
+            for j in 0..W {
+                // Clamped: dead lanes hold stale rows, read (never used) by the gathers.
+                l_of[j] = (l_buf[j] as usize).min(n - 1);
+                m_of[j] = (m_buf[j] as usize).min(n - 1);
+                if live >> j & 1 == 1 {
+                    lo_row = lo_row.min(l_of[j]);
+                    hi_row = hi_row.max(m_of[j]);
+                }
+            }
+            // Wilkinson shift of each live lane from its own rows (others: a harmless 0).
+            let act = s.mask(live);
+            let dl = s.load(&gather(d, &l_of, 0));
+            let dl1 = s.load(&gather(d, &l_of, 1));
+            let el = s.select(act, s.load(&gather(e, &l_of, 0)), one);
+            let dm = s.load(&gather(d, &m_of, 0));
+            let h = s.div(s.sub(dl1, dl), s.mul(two, el));
+            let r = s.sqrt(s.add(s.mul(h, h), one));
+            let shifted = s.add(s.sub(dm, dl), s.div(el, s.add(h, s.copysign(r, h))));
+            let mut g = s.select(act, shifted, zero);
+            let (mut sv, mut cv, mut p) = (one, one, zero);
+            // "l ≤ i < m" is two vector compares per row.
+            let l_lo = s.sub(l_v, s.splat(0.5));
+            let m_hi = m_v;
+            for i in (lo_row..hi_row).rev() {
+                let row = s.splat(i as f64);
+                let here = live & s.bits(s.gt(row, l_lo)) & s.bits(s.gt(m_hi, row));
+                if here == 0 {
+                    continue;
+                }
+                let (di, di1, ei) = (s.load(&d[i]), s.load(&d[i + 1]), s.load(&e[i]));
+                let f = s.mul(sv, ei);
+                let b = s.mul(cv, ei);
+                let r2 = s.mul_add(f, f, s.mul(g, g));
+                // A (near) zero rotation: this lane is solved another way.
+                let broken = here & !s.bits(s.gt(r2, tiny2));
+                failed |= broken;
+                live &= !broken;
+                let go = s.mask(here & !broken);
+                // One division per rotation (the divider is this loop's bottleneck).
+                let r = s.sqrt(r2);
+                let inv = s.div(one, s.select(go, r, one));
+                let sn = s.mul(f, inv);
+                let cn = s.mul(g, inv);
+                let gn = s.sub(di1, p);
+                let rn = s.add(s.mul(s.sub(di, gn), sn), s.mul(s.mul(two, cn), b));
+                let pn = s.mul(sn, rn);
+                let ei1 = s.load(&e[i + 1]);
+                s.store(&mut e[i + 1], s.select(go, r, ei1));
+                s.store(&mut d[i + 1], s.select(go, s.add(gn, pn), di1));
+                g = s.select(go, s.sub(s.mul(cn, rn), b), g);
+                sv = s.select(go, sn, sv);
+                cv = s.select(go, cn, cv);
+                p = s.select(go, pn, p);
+                let zs = s.select(go, sn, zero);
+                let zc = s.select(go, cn, one);
+                if !WITH_Z {
+                    continue;
+                }
+                // Columns i, i+1 of Z (rows i, i+1 of the transposed store).
+                let (lo, hi) = z.split_at_mut((i + 1) * n);
+                let nzs = s.sub(negz, zs);
+                for (za, zb) in lo[i * n..].iter_mut().zip(hi[..n].iter_mut()) {
+                    let (x, y) = (s.load(za), s.load(zb));
+                    s.store(zb, s.mul_add(zs, x, s.mul(zc, y)));
+                    s.store(za, s.mul_add(zc, x, s.mul(nzs, y)));
+                }
+            }
+            let (mut pl, mut gl) = (Lane::splat(0.0), Lane::splat(0.0));
+            s.store(&mut pl, p);
+            s.store(&mut gl, g);
+            for j in 0..W {
+                if live >> j & 1 == 1 {
+                    let l = l_of[j];
+                    d[l][j] -= pl[j];
+                    e[l][j] = gl[j];
+                    e[m_of[j]][j] = 0.0;
+                }
+            }
+        }
+        std::array::from_fn(|j| failed >> j & 1 == 1)
+    }
+}
+
+/// Swaps `v[a]` and `v[b]` in the lanes of `m`. (Helpers, not closures: a closure is not
+/// forced inline, and an intrinsic in it would stay a call.)
+#[inline(always)]
+fn masked_swap<const W: usize, S: Simd<W>>(s: S, m: S::M, v: &mut [Lane<W>], a: usize, b: usize) {
+    let (x, y) = (s.load(&v[a]), s.load(&v[b]));
+    s.store(&mut v[a], s.select(m, y, x));
+    s.store(&mut v[b], s.select(m, x, y));
+}
+
+/// Lane j of `v[row[j] + add]` (rows clamped to the array), for every j.
+#[inline(always)]
+fn gather<const W: usize>(v: &[Lane<W>], row: &[usize; W], add: usize) -> Lane<W> {
+    let last = v.len() - 1;
+    let mut out = Lane::splat(0.0);
+    for j in 0..W {
+        out[j] = v[(row[j] + add).min(last)][j];
+    }
+    out
+}
