@@ -156,13 +156,9 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        if params.method == Method::Exact {
-            if self.lanes.is_some() {
-                return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out));
-            }
-            if self.lifted.is_some() {
-                return self.decompose_scalar(x, k, Some(id), scale, params, out);
-            }
+        // `for_params` gives every exact small solver lanes (and a lifted one always has them).
+        if params.method == Method::Exact && self.lanes.is_some() {
+            return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out));
         }
         self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
@@ -425,41 +421,35 @@ impl BlockSolver {
         }
         for (j, out) in outs.iter_mut().enumerate() {
             if failed[j] {
-                self.decompose_scalar(x, k + j, None, scale, params, out)?;
+                self.decompose_scalar(x, k + j, scale, params, out)?;
             }
         }
         Ok(())
     }
 
-    /// Block `k` through the one-at-a-time exact solver. `id`: the block's position in its
-    /// series (the Gram matrix is then shift-updated from the previous block's); `None`
-    /// builds it afresh, so that the result does not depend on the blocks decomposed before.
+    /// Block `k` through the one-at-a-time exact solver, its Gram matrix built afresh (so the
+    /// result does not depend on the blocks decomposed before): a lane's fallback.
     fn decompose_scalar(
         &mut self,
         x: &[f64],
         k: usize,
-        id: Option<usize>,
         scale: f64,
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
+        let (n_r, n_c) = (self.n_r, self.n_c);
         let Some(eig) = self.small.as_mut() else {
             return Err(Error::Numerical("small solver missing".into()));
         };
         if let Some(lifted) = self.lifted.as_mut() {
-            if id.is_none() {
-                lifted.last_k = None;
-            }
-            lifted.update_gram(x, k, id.unwrap_or(k));
+            update_gram(&mut lifted.gram, &mut None, n_c, n_r, x, k, k);
             eig.a.copy_from_slice(&lifted.gram);
             let ok = eig.solve();
             let solved = Solved::Small(eig, ok);
             return lifted.features(solved, &mut self.sigma_all, x, k, scale, params, out);
         }
-        if id.is_none() {
-            self.last_k = None;
-        }
-        self.update_gram(x, k, id.unwrap_or(k));
+        self.last_k = None;
+        self.update_gram(x, k, k);
         self.decompose_small(scale, params, out)
     }
 }
@@ -508,7 +498,6 @@ struct Lifted {
     n_r: usize,
     n_c: usize,
     gram: Vec<f64>,
-    last_k: Option<usize>,
     /// Right vectors of the block being finished (n_c each).
     v: Vec<f64>,
     /// B·Bᵀ solver for the rare block whose kept σ fall below [`LIFT_MIN_RATIO`].
@@ -522,23 +511,10 @@ impl Lifted {
             n_r,
             n_c,
             gram: vec![0.0; n_c * n_c],
-            last_k: None,
             v: Vec::with_capacity(n_c * n_c),
             direct: SmallEigen::new(n_r),
             direct_sigma: vec![0.0; n_c],
         }
-    }
-
-    fn update_gram(&mut self, x: &[f64], k: usize, id: usize) {
-        update_gram(
-            &mut self.gram,
-            &mut self.last_k,
-            self.n_c,
-            self.n_r,
-            x,
-            k,
-            id,
-        );
     }
 
     /// The features of block `k` of `x` from its solved n_c × n_c problem.

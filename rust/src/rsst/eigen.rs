@@ -439,117 +439,32 @@ fn orient(d: &mut [f64], e: &mut [f64]) {
 /// Eigenvalues of the symmetric tridiagonal (d, e[..n-1]) by implicit QL (EISPACK `tql1`,
 /// as in JAMA). Overwrites `d` with the eigenvalues (unordered) and destroys `e`.
 fn tql1(d: &mut [f64], e: &mut [f64]) -> bool {
-    if d.len() <= 1 {
+    let n = d.len();
+    if n <= 1 {
         return true;
     }
-    let mut lanes = [Ql::new(d, e)];
-    ql_lanes(&mut lanes);
-    lanes[0].ok()
-}
-
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum QlState {
-    /// Between sweeps: the next step is control logic (deflation test, shift).
-    Idle,
-    /// Inside a QL sweep: rotations at rows i-1, i for i = m … l+1 remain.
-    Sweep,
-    Done,
-    Failed,
-}
-
-/// One implicit-QL run (EISPACK `tql1`) on its own (d, e), advanced one rotation at a time so
-/// that several independent runs can be interleaved and their latency chains overlap.
-struct Ql<'a> {
-    d: &'a mut [f64],
-    e: &'a mut [f64],
-    l: usize,
-    m: usize,
-    /// A new l starts (tst1 and m still to be found).
-    fresh: bool,
-    iter: u32,
-    f: f64,
-    tst1: f64,
-    i: usize,
-    c: f64,
-    c2: f64,
-    c3: f64,
-    s: f64,
-    s2: f64,
-    p: f64,
-    el1: f64,
-    dl1: f64,
-    state: QlState,
-}
-
-impl<'a> Ql<'a> {
-    fn new(d: &'a mut [f64], e: &'a mut [f64]) -> Self {
-        let n = d.len();
-        e[n - 1] = 0.0; // e[i] couples d[i] and d[i+1]
-        Ql {
-            d,
-            e,
-            l: 0,
-            m: 0,
-            fresh: true,
-            iter: 0,
-            f: 0.0,
-            tst1: 0.0,
-            i: 0,
-            c: 1.0,
-            c2: 1.0,
-            c3: 1.0,
-            s: 0.0,
-            s2: 0.0,
-            p: 0.0,
-            el1: 0.0,
-            dl1: 0.0,
-            state: QlState::Idle,
+    e[n - 1] = 0.0; // e[i] couples d[i] and d[i+1]
+    let eps = f64::EPSILON;
+    let (mut f, mut tst1) = (0.0_f64, 0.0_f64);
+    for l in 0..n {
+        tst1 = tst1.max(d[l].abs() + e[l].abs());
+        let mut m = l;
+        while m < n && e[m].abs() > eps * tst1 {
+            m += 1;
         }
-    }
-
-    fn ok(&self) -> bool {
-        self.state == QlState::Done
-    }
-
-    /// Rotations left in the current sweep.
-    fn remaining(&self) -> usize {
-        self.i - self.l
-    }
-
-    /// Control logic up to the start of the next sweep (or the end).
-    fn advance(&mut self) {
-        let n = self.d.len();
-        let eps = f64::EPSILON;
-        while self.state == QlState::Idle {
-            let l = self.l;
-            if l == n {
-                self.state = QlState::Done;
-                return;
+        // m = l: d[l] is already an eigenvalue; otherwise iterate until e[l] is negligible.
+        let mut iter = 0;
+        if m == l {
+            d[l] += f;
+            e[l] = 0.0;
+            continue;
+        }
+        loop {
+            iter += 1;
+            if iter > 60 {
+                return false;
             }
-            if self.fresh {
-                self.tst1 = self.tst1.max(self.d[l].abs() + self.e[l].abs());
-                let mut m = l;
-                while m < n {
-                    if self.e[m].abs() <= eps * self.tst1 {
-                        break;
-                    }
-                    m += 1;
-                }
-                self.m = m;
-                self.iter = 0;
-                self.fresh = false;
-            }
-            let m = self.m;
-            if m == l {
-                self.next_l();
-                continue;
-            }
-            self.iter += 1;
-            if self.iter > 60 {
-                self.state = QlState::Failed;
-                return;
-            }
-            let (d, e) = (&mut *self.d, &mut *self.e);
+            // Shift from the leading 2×2, then one sweep of rotations from row m up to l.
             let g = d[l];
             let mut p = (d[l + 1] - g) / (2.0 * e[l]);
             let mut r = (p * p + 1.0).sqrt();
@@ -558,131 +473,41 @@ impl<'a> Ql<'a> {
             }
             d[l] = e[l] / (p + r);
             d[l + 1] = e[l] * (p + r);
-            self.dl1 = d[l + 1];
+            let dl1 = d[l + 1];
             let h = g - d[l];
             for di in d[l + 2..n].iter_mut() {
                 *di -= h;
             }
-            self.f += h;
+            f += h;
             p = d[m];
-            self.p = p;
-            self.c = 1.0;
-            self.c2 = 1.0;
-            self.c3 = 1.0;
-            self.el1 = e[l + 1];
-            self.s = 0.0;
-            self.s2 = 0.0;
-            self.i = m;
-            self.state = QlState::Sweep;
-        }
-    }
-
-    /// Deflates d[l] and moves to the next l.
-    fn next_l(&mut self) {
-        let l = self.l;
-        self.d[l] += self.f;
-        self.e[l] = 0.0;
-        self.l += 1;
-        self.fresh = true;
-    }
-
-    /// The end of a sweep: the new e[l], d[l] and the convergence test.
-    fn finish_sweep(&mut self) {
-        let l = self.l;
-        let p = -self.s * self.s2 * self.c3 * self.el1 * self.e[l] / self.dl1;
-        self.e[l] = self.s * p;
-        self.d[l] = self.c * p;
-        self.state = QlState::Idle;
-        if self.e[l].abs() <= f64::EPSILON * self.tst1 {
-            self.next_l();
-        }
-    }
-}
-
-/// Runs K QL runs to completion, interleaving the rotations of those inside a sweep.
-fn ql_lanes<const K: usize>(lanes: &mut [Ql<'_>; K]) {
-    loop {
-        let mut active = 0;
-        let mut k = usize::MAX;
-        for lane in lanes.iter_mut() {
-            lane.advance();
-            if lane.state == QlState::Sweep {
-                active += 1;
-                k = k.min(lane.remaining());
+            let (mut c, mut c2, mut c3) = (1.0, 1.0, 1.0);
+            let el1 = e[l + 1];
+            let (mut s, mut s2) = (0.0, 0.0);
+            for i in (l..m).rev() {
+                c3 = c2;
+                c2 = c;
+                s2 = s;
+                let (ei, di) = (e[i], d[i]);
+                let g = c * ei;
+                let h = c * p;
+                let rr = (p * p + ei * ei).sqrt();
+                e[i + 1] = s * rr;
+                s = ei / rr;
+                c = p / rr;
+                p = c * di - s * g;
+                d[i + 1] = h + s * (c * g + s * di);
+            }
+            p = -s * s2 * c3 * el1 * e[l] / dl1;
+            e[l] = s * p;
+            d[l] = c * p;
+            if e[l].abs() <= eps * tst1 {
+                break;
             }
         }
-        if active == 0 {
-            return;
-        }
-        if active == K {
-            sweep_lanes(lanes, k);
-        } else {
-            for lane in lanes.iter_mut().filter(|l| l.state == QlState::Sweep) {
-                sweep_lanes(std::array::from_mut(lane), k);
-            }
-        }
-        for lane in lanes.iter_mut() {
-            if lane.state == QlState::Sweep && lane.i == lane.l {
-                lane.finish_sweep();
-            }
-        }
+        d[l] += f;
+        e[l] = 0.0;
     }
-}
-
-/// The rotation state of one lane, copied out of [`Ql`] so that it lives in registers.
-#[derive(Clone, Copy)]
-struct Rot {
-    i: usize,
-    c: f64,
-    c2: f64,
-    c3: f64,
-    s: f64,
-    s2: f64,
-    p: f64,
-}
-
-/// `k` rotations of every lane, lane after lane within each step (the chains overlap).
-#[inline(always)]
-fn sweep_lanes<const K: usize>(lanes: &mut [Ql<'_>; K], k: usize) {
-    let mut st: [Rot; K] = std::array::from_fn(|j| {
-        let q = &lanes[j];
-        Rot {
-            i: q.i,
-            c: q.c,
-            c2: q.c2,
-            c3: q.c3,
-            s: q.s,
-            s2: q.s2,
-            p: q.p,
-        }
-    });
-    for _ in 0..k {
-        for (r, q) in st.iter_mut().zip(lanes.iter_mut()) {
-            let i = r.i - 1;
-            r.c3 = r.c2;
-            r.c2 = r.c;
-            r.s2 = r.s;
-            let (ei, di) = (q.e[i], q.d[i]);
-            let g = r.c * ei;
-            let h = r.c * r.p;
-            let rr = (r.p * r.p + ei * ei).sqrt();
-            q.e[i + 1] = r.s * rr;
-            r.s = ei / rr;
-            r.c = r.p / rr;
-            r.p = r.c * di - r.s * g;
-            q.d[i + 1] = h + r.s * (r.c * g + r.s * di);
-            r.i = i;
-        }
-    }
-    for (r, q) in st.iter().zip(lanes.iter_mut()) {
-        q.i = r.i;
-        q.c = r.c;
-        q.c2 = r.c2;
-        q.c3 = r.c3;
-        q.s = r.s;
-        q.s2 = r.s2;
-        q.p = r.p;
-    }
+    true
 }
 
 #[cfg(test)]
