@@ -6,31 +6,48 @@
 
 use super::params::{NoiseFilter, Normalize, RsstParams, Spread};
 
-/// ln|μ_f − μ_p| and ln|s_f − s_p| of two windows, computed on the windows divided by their
-/// largest magnitude so that no square overflows (−inf where the difference is 0).
-fn log_contrast(past: &[f64], future: &[f64], spread: Spread) -> (f64, f64) {
+/// |μ_f − μ_p| and |s_f − s_p| (or |v_f − v_p|) of two windows scaled by 2^-k, with k the
+/// exponent of their largest magnitude (so the scaled values lie below 2 and no square
+/// overflows; scaling by a power of two is exact, subnormal windows included). `None` for
+/// all-zero windows.
+fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64, f64, i32)> {
     let scale = past
         .iter()
         .chain(future)
         .fold(0.0_f64, |m, v| m.max(v.abs()));
     if scale == 0.0 {
-        return (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        return None;
     }
+    // Subnormal windows are first lifted by 2^600 (exact), then scale = 1.m · 2^k.
+    let (lift, k_lift) = if scale.is_normal() { (1.0, 0) } else { (2f64.powi(600), 600) };
+    let k = (((scale * lift).to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let inv = f64::from_bits(((1023 - k) as u64) << 52);
     let stats = |w: &[f64]| {
         let n = w.len() as f64;
-        let mean = w.iter().map(|v| v / scale).sum::<f64>() / n;
-        let var = w.iter().map(|v| (v / scale - mean).powi(2)).sum::<f64>() / n;
+        let mean = w.iter().map(|v| v * lift * inv).sum::<f64>() / n;
+        let var = w.iter().map(|v| (v * lift * inv - mean).powi(2)).sum::<f64>() / n;
         (mean, var)
     };
     let (mp, vp) = stats(past);
     let (mf, vf) = stats(future);
-    let ln_scale = scale.ln();
-    let ln_dmu = (mf - mp).abs().ln() + ln_scale;
-    let ln_ds = match spread {
-        Spread::Std => (vf.sqrt() - vp.sqrt()).abs().ln() + ln_scale,
-        Spread::Var => (vf - vp).abs().ln() + 2.0 * ln_scale,
+    let ds = match spread {
+        Spread::Std => (vf.sqrt() - vp.sqrt()).abs(),
+        Spread::Var => (vf - vp).abs(),
     };
-    (ln_dmu, ln_ds)
+    Some(((mf - mp).abs(), ds, k - k_lift))
+}
+
+/// ln|μ_f − μ_p| and ln|s_f − s_p| of two windows (−inf where the difference is 0).
+fn log_contrast(past: &[f64], future: &[f64], spread: Spread) -> (f64, f64) {
+    let Some((dmu, ds, k)) = scaled_contrast(past, future, spread) else {
+        return (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    };
+    let ln_scale = k as f64 * std::f64::consts::LN_2;
+    let spread_scale = match spread {
+        Spread::Std => ln_scale,
+        Spread::Var => 2.0 * ln_scale,
+    };
+    (dmu.ln() + ln_scale, ds.ln() + spread_scale)
 }
 
 /// `e·ln v`, with the convention v^0 = 1 (also for v = 0).
@@ -42,8 +59,32 @@ fn pow_log(e: f64, ln_v: f64) -> f64 {
     }
 }
 
+/// `e` as a small whole exponent (0 … 3), where `v^e` is a few exact-enough multiplications.
+fn small_whole(e: f64) -> Option<i32> {
+    (e.fract() == 0.0 && (0.0..=3.0).contains(&e)).then_some(e as i32)
+}
+
 /// ln x̃ at one t from x̂(t) > 0 and the filter's past and future windows; −inf for x̃ = 0.
+///
+/// With whole exponents (the defaults are 1 and 1) the factor x̂·|Δμ|^e_μ·|Δs|^e_σ of the
+/// scaled windows is formed directly and takes one logarithm; only where that product leaves
+/// the normal range (or for fractional exponents) are the three logarithms summed.
 pub(crate) fn log_filtered_at(xhat_t: f64, past: &[f64], future: &[f64], p: &RsstParams) -> f64 {
+    if let (Some(a), Some(b), Some((dmu, ds, k))) = (
+        small_whole(p.e_mu),
+        small_whole(p.e_sigma),
+        scaled_contrast(past, future, p.spread),
+    ) {
+        let prod = xhat_t * dmu.powi(a) * ds.powi(b);
+        if prod.is_normal() {
+            let spread_k = match p.spread {
+                Spread::Std => k,
+                Spread::Var => 2 * k,
+            };
+            let k_total = a * k + b * spread_k;
+            return prod.ln() + k_total as f64 * std::f64::consts::LN_2;
+        }
+    }
     let (ln_dmu, ln_ds) = log_contrast(past, future, p.spread);
     let v = xhat_t.ln() + pow_log(p.e_mu, ln_dmu) + pow_log(p.e_sigma, ln_ds);
     if v.is_nan() {
@@ -183,6 +224,57 @@ mod tests {
         let bigf: Vec<f64> = future.iter().map(|v| v * 1e200).collect();
         let (c, _) = log_contrast(&big, &bigf, Spread::Var);
         assert!((c - (4.5f64.ln() + 200.0 * 10f64.ln())).abs() < 1e-9);
+    }
+
+    /// ln|Δμ| and ln|Δs| by the plain formula (for windows of moderate magnitude).
+    fn log_contrast_unscaled(past: &[f64], future: &[f64], spread: Spread) -> (f64, f64) {
+        let stats = |w: &[f64]| {
+            let n = w.len() as f64;
+            let mean = w.iter().sum::<f64>() / n;
+            let var = w.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+            (mean, var)
+        };
+        let (mp, vp) = stats(past);
+        let (mf, vf) = stats(future);
+        let ds = match spread {
+            Spread::Std => (vf.sqrt() - vp.sqrt()).abs(),
+            Spread::Var => (vf - vp).abs(),
+        };
+        ((mf - mp).abs().ln(), ds.ln())
+    }
+
+    /// The one-logarithm path equals the sum of three logarithms, at ordinary, huge and tiny
+    /// magnitudes, for every spread and whole exponent (and falls back where it must).
+    #[test]
+    fn one_logarithm_path_matches_three_logarithms() {
+        let past = [1.0, 2.0, 4.0, 3.0];
+        let future = [6.0, 9.0, 5.0, 8.5];
+        for scale in [1.0, 3.7e-3, 1e200, 1e-200, 1e-310] {
+            let (pa, fu): (Vec<f64>, Vec<f64>) = (
+                past.iter().map(|v| v * scale).collect(),
+                future.iter().map(|v| v * scale).collect(),
+            );
+            for spread in [Spread::Std, Spread::Var] {
+                for (e_mu, e_sigma) in [(1.0, 1.0), (0.0, 1.0), (2.0, 0.0), (3.0, 3.0), (1.5, 0.0)] {
+                    let mut p = RsstParams::new(4, 4);
+                    p.spread = spread;
+                    p.e_mu = e_mu;
+                    p.e_sigma = e_sigma;
+                    let got = log_filtered_at(0.3, &pa, &fu, &p);
+                    // At scale 1 by the plain formula, then ln|Δμ| and ln|Δs| grow by ln(scale)
+                    // (ln|Δv| by 2·ln(scale)).
+                    let (a, b) = log_contrast_unscaled(&past, &future, spread);
+                    let ls = scale.ln();
+                    let b = b + if matches!(spread, Spread::Var) { 2.0 * ls } else { ls };
+                    let want = 0.3f64.ln() + pow_log(e_mu, a + ls) + pow_log(e_sigma, b);
+                    let tol = 1e-9 * want.abs().max(1.0);
+                    assert!((got - want).abs() < tol, "scale {scale} e ({e_mu}, {e_sigma}): {got} vs {want}");
+                }
+            }
+        }
+        let p = RsstParams::new(4, 4);
+        assert_eq!(log_filtered_at(0.5, &[1.0; 4], &[1.0; 4], &p), f64::NEG_INFINITY);
+        assert_eq!(log_filtered_at(0.5, &[0.0; 4], &[0.0; 4], &p), f64::NEG_INFINITY);
     }
 
     #[test]
