@@ -476,6 +476,14 @@ impl Solved<'_> {
         }
     }
 
+    /// The l rule's answer where the solver already ran it (lanes computing leading vectors).
+    fn known_l(&self) -> Option<usize> {
+        match self {
+            Solved::Small(..) => None,
+            Solved::Lane(lanes, j) => lanes.count(*j),
+        }
+    }
+
     /// The unit vector of the i-th largest eigenvalue into `out`; `previous` holds vectors
     /// 0 … i-1 (the scalar solver orthogonalises against them).
     fn vector(&mut self, i: usize, previous: &[f64], out: &mut [f64]) {
@@ -533,6 +541,7 @@ impl Lifted {
         if set_spectrum(
             solved.values(),
             solved.ok(),
+            solved.known_l(),
             sigma_all,
             n_r,
             scale,
@@ -637,11 +646,14 @@ fn update_gram(
 
 /// The features of a block from its solved small eigenproblem (`ok`: QL converged).
 /// The singular values of a block from its Gram eigenvalues (`values`, descending, scaled back by
-/// `scale`), the l rule, and `out`'s σ, l, degenerate flag and (sized) vector buffer of `n_rows`
-/// rows. Ok(true): the block is degenerate (it scores 0, no vectors are needed).
+/// `scale`), the l rule (unless `known_l` already holds its answer for these values), and
+/// `out`'s σ, l, degenerate flag and (sized) vector buffer of `n_rows` rows. Ok(true): the
+/// block is degenerate (it scores 0, no vectors are needed).
+#[allow(clippy::too_many_arguments)]
 fn set_spectrum(
     values: &[f64],
     ok: bool,
+    known_l: Option<usize>,
     sigma_all: &mut [f64],
     n_rows: usize,
     scale: f64,
@@ -658,7 +670,13 @@ fn set_spectrum(
         *s = v.max(0.0).sqrt() * scale;
     }
     out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
-    let l = choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len());
+    let l = known_l.unwrap_or_else(|| {
+        choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len())
+    });
+    debug_assert_eq!(
+        l,
+        choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len())
+    );
     out.l = l;
     out.sigma.clear();
     out.sigma.extend_from_slice(&sigma_all[..l]);
@@ -690,6 +708,7 @@ fn solved_features(
     if set_spectrum(
         solved.values(),
         solved.ok(),
+        solved.known_l(),
         sigma_all,
         n_r,
         scale,

@@ -85,6 +85,9 @@ pub(crate) struct LaneEigen<const W: usize> {
     columns: Vec<usize>,
     /// Per lane: the solve succeeded.
     ok: [bool; W],
+    /// The sort's comparators ([`sorting_network`]) and its index scratch (n).
+    network: Vec<(u8, u8)>,
+    order: Vec<Lane<W>>,
     /// [`Want::Leading`]: the tridiagonal before QL, and the leading vectors found
     /// (vector i of every lane is `top[i * n .. (i + 1) * n]`), `count[j]` of them in lane j.
     td: Vec<Lane<W>>,
@@ -127,6 +130,8 @@ impl<const W: usize> LaneEigen<W> {
             values: vec![0.0; n * W],
             columns: vec![0; n * W],
             ok: [false; W],
+            network: sorting_network(n),
+            order: lanes(n),
             td: Vec::new(),
             te: Vec::new(),
             top: Vec::new(),
@@ -153,14 +158,14 @@ impl<const W: usize> LaneEigen<W> {
                 self.leading = false;
                 self.form_q(s);
                 let failed = self.ql::<S, true>(s);
-                self.sort(failed);
+                self.sort(s, failed);
             }
             Want::Leading(count) => {
                 self.leading = true;
                 self.td.clone_from(&self.d);
                 self.te.clone_from(&self.e);
                 let failed = self.ql::<S, false>(s);
-                self.sort(failed);
+                self.sort(s, failed);
                 let n = self.n;
                 for j in 0..W {
                     self.count[j] = if self.ok[j] {
@@ -174,27 +179,66 @@ impl<const W: usize> LaneEigen<W> {
         }
     }
 
-    /// Per lane: eigenvalues descending, ties in index order (a stable insertion sort).
+    /// Per lane: eigenvalues descending, ties in index order — the order of a stable sort,
+    /// here by a sorting network on (value, index) pairs, every lane at once.
     #[inline(always)]
-    fn sort(&mut self, failed: [bool; W]) {
+    fn sort<S: Simd<W>>(&mut self, s: S, failed: [bool; W]) {
         let n = self.n;
-        for j in 0..W {
-            self.ok[j] = !failed[j];
-            let vals = &mut self.values[j * n..(j + 1) * n];
-            let cols = &mut self.columns[j * n..(j + 1) * n];
-            for i in 0..n {
-                let v = self.d[i][j];
-                let mut p = i;
-                while p > 0 && vals[p - 1] < v {
-                    vals[p] = vals[p - 1];
-                    cols[p] = cols[p - 1];
-                    p -= 1;
-                }
-                vals[p] = v;
-                cols[p] = i;
+        self.ok = std::array::from_fn(|j| !failed[j]);
+        let (d, order) = (&mut self.d, &mut self.order);
+        for (i, o) in order.iter_mut().enumerate() {
+            *o = Lane::splat(i as f64);
+        }
+        for &(a, b) in &self.network {
+            let (a, b) = (usize::from(a), usize::from(b));
+            let (va, vb) = (s.load(&d[a]), s.load(&d[b]));
+            let (ia, ib) = (s.load(&order[a]), s.load(&order[b]));
+            // (value, index) pairs are distinct, so the network's result is the stable one.
+            let swap = s.bits(s.gt(vb, va)) | (s.bits(s.eq(vb, va)) & s.bits(s.gt(ia, ib)));
+            if swap == 0 {
+                continue;
+            }
+            let m = s.mask(swap);
+            s.store(&mut d[a], s.select(m, vb, va));
+            s.store(&mut d[b], s.select(m, va, vb));
+            s.store(&mut order[a], s.select(m, ib, ia));
+            s.store(&mut order[b], s.select(m, ia, ib));
+        }
+        for i in 0..n {
+            for j in 0..W {
+                self.values[j * n + i] = d[i][j];
+                self.columns[j * n + i] = order[i][j] as usize;
             }
         }
     }
+}
+
+/// The comparators (a, b), a < b, of Batcher's odd–even merge sort for the next power of two
+/// ≥ n, keeping those with both ends below n. Sorting descending, the missing elements
+/// would be −∞ at the end, which no comparator moves, so the kept ones sort n elements.
+fn sorting_network(n: usize) -> Vec<(u8, u8)> {
+    debug_assert!(n <= 256);
+    let size = n.next_power_of_two();
+    let mut out = Vec::new();
+    let mut p = 1;
+    while p < size {
+        let mut k = p;
+        while k >= 1 {
+            let mut j = k % p;
+            while j + k < size {
+                for i in 0..k.min(size - j - k) {
+                    let (a, b) = (i + j, i + j + k);
+                    if a / (2 * p) == b / (2 * p) && b < n {
+                        out.push((a as u8, b as u8));
+                    }
+                }
+                j += 2 * k;
+            }
+            k /= 2;
+        }
+        p *= 2;
+    }
+    out
 }
 
 /// The results of a solved [`LaneEigen`], whatever its width.
@@ -205,6 +249,9 @@ pub(crate) trait LaneView {
     fn values(&self, j: usize) -> &[f64];
     /// The unit eigenvector of lane j's i-th largest eigenvalue into `out` (len n).
     fn vector(&self, j: usize, i: usize, out: &mut [f64]);
+    /// [`Want::Leading`]: the count lane j's vectors were computed for (the l rule's
+    /// answer, so the caller need not run it again); `None` when every vector is there.
+    fn count(&self, j: usize) -> Option<usize>;
 }
 
 impl<const W: usize> LaneView for LaneEigen<W> {
@@ -229,6 +276,10 @@ impl<const W: usize> LaneView for LaneEigen<W> {
         for (o, z) in out.iter_mut().zip(&self.z[c * n..(c + 1) * n]) {
             *o = z[j];
         }
+    }
+
+    fn count(&self, j: usize) -> Option<usize> {
+        self.leading.then_some(self.count[j])
     }
 }
 
@@ -465,6 +516,40 @@ mod tests {
                         alone.vector(0, i, &mut c);
                         assert_eq!(b, c);
                     }
+                }
+            }
+        }
+    }
+
+    /// The network sorts every input of sizes 1 … 64 (random, with ties and repeats) into the
+    /// order of a stable descending sort.
+    #[test]
+    fn the_sorting_network_gives_the_stable_order() {
+        let mut state = 11u64;
+        for n in 1..=64usize {
+            for trial in 0..20 {
+                let mut eig = LaneEigen::<LANES>::new(n);
+                let mut want: Vec<Vec<(f64, usize)>> = Vec::new();
+                for j in 0..LANES {
+                    let mut col = Vec::new();
+                    for i in 0..n {
+                        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                        // Few distinct values on odd trials: many ties.
+                        let levels = if trial % 2 == 1 { 3 } else { 1 << 20 };
+                        let v = ((state >> 33) % levels) as f64 - 1.0;
+                        eig.d[i][j] = v;
+                        col.push((v, i));
+                    }
+                    let mut stable = col.clone();
+                    stable.sort_by(|x, y| y.0.partial_cmp(&x.0).expect("finite"));
+                    want.push(stable);
+                }
+                eig.sort(Portable, [false; LANES]);
+                for (j, w) in want.iter().enumerate() {
+                    let vals: Vec<f64> = w.iter().map(|p| p.0).collect();
+                    let cols: Vec<usize> = w.iter().map(|p| p.1).collect();
+                    assert_eq!(eig.values(j), &vals[..], "n={n} lane={j}");
+                    assert_eq!(&eig.columns[j * n..(j + 1) * n], &cols[..], "n={n} lane={j}");
                 }
             }
         }
