@@ -503,7 +503,10 @@ mod tests {
             let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             for j in 0..LANES {
                 assert!(top.ok(j), "lane {j}");
-                assert_eq!(top.values(j), all.values(j));
+                // Root-free QL (values only) and QL with rotations: the same values to rounding.
+                for (u, v) in top.values(j).iter().zip(all.values(j)) {
+                    assert!((u - v).abs() < 1e-13, "n={n} lane={j}: {u} vs {v}");
+                }
                 for i in 0..3 {
                     all.vector(j, i, &mut a);
                     top.vector(j, i, &mut b);

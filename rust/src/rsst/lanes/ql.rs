@@ -1,13 +1,17 @@
-//! Implicit QL with Wilkinson shifts in lockstep (EISPACK `tql2`): each lane deflates at its
-//! own pace; a lane not active at a row gets the identity rotation.
+//! Implicit QL with Wilkinson shifts in lockstep: each lane deflates at its own pace; a lane not
+//! active at a row gets the identity rotation. With vectors, the rotations of EISPACK `tql2`
+//! (a square root and a division per rotation); eigenvalues only, the root-free
+//! Pal–Walker–Kahan variant of LAPACK `dsterf` on the squared off-diagonals (two divisions
+//! that do not wait for each other: a shorter dependent chain per rotation).
 
 use super::super::simd::{Bits, Simd};
 use super::{each_bit, Lane, LaneEigen, MAX_SWEEPS, TINY_ROTATION};
 
 impl<const W: usize> LaneEigen<W> {
-    /// Implicit QL on (d, e) with rotations accumulated into Z, all lanes in lockstep.
-    /// Each lane deflates at its own pace (its own l); a sweep covers the union of the
-    /// lanes' row ranges. Returns the lanes that failed.
+    /// Implicit QL on (d, e), all lanes in lockstep: with `WITH_Z` the rotations are
+    /// accumulated into Z, without it only the eigenvalues are found (root-free; e is left
+    /// holding squares). Each lane deflates at its own pace (its own l); a sweep covers the
+    /// union of the lanes' row ranges. Returns the lanes that failed.
     #[inline(always)]
     pub(super) fn ql<S: Simd<W>, const WITH_Z: bool>(&mut self, s: S) -> [bool; W] {
         let n = self.n;
@@ -63,6 +67,14 @@ impl<const W: usize> LaneEigen<W> {
                 }
             }
         }
+        // Root-free: the squared off-diagonals, compared with tol².
+        let tol2 = s.mul(tol, tol);
+        if !WITH_Z {
+            for ei in e.iter_mut().take(n - 1) {
+                let v = s.load(ei);
+                s.store(ei, s.mul(v, v));
+            }
+        }
         let mut l_of = [0usize; W];
         let mut m_of = [0usize; W];
         loop {
@@ -73,7 +85,11 @@ impl<const W: usize> LaneEigen<W> {
             s.store(&mut l_buf, l_v);
             let l_min = each_bit(live).map(|j| l_buf[j] as usize).min().unwrap_or(0);
             for i in l_min..n - 1 {
-                negligible[i] = !s.bits(s.gt(s.abs(s.load(&e[i])), tol));
+                negligible[i] = if WITH_Z {
+                    !s.bits(s.gt(s.abs(s.load(&e[i])), tol))
+                } else {
+                    !s.bits(s.gt(s.load(&e[i]), tol2))
+                };
             }
             // m = the first row ≥ l with a negligible e[m] (row n-1 if none); a lane with
             // m = l has found an eigenvalue: its l moves down (as often as it must).
@@ -130,12 +146,20 @@ impl<const W: usize> LaneEigen<W> {
             let dl = s.load(&gather(d, &l_of, 0));
             let dl1 = s.load(&gather(d, &l_of, 1));
             let el = s.select(act, s.load(&gather(e, &l_of, 0)), one);
+            let el = if WITH_Z { el } else { s.sqrt(el) };
             let dm = s.load(&gather(d, &m_of, 0));
             let h = s.div(s.sub(dl1, dl), s.mul(two, el));
             let r = s.sqrt(s.add(s.mul(h, h), one));
-            let shifted = s.add(s.sub(dm, dl), s.div(el, s.add(h, s.copysign(r, h))));
+            let offset = s.div(el, s.add(h, s.copysign(r, h)));
+            let shifted = s.add(s.sub(dm, dl), offset);
             let mut g = s.select(act, shifted, zero);
             let (mut sv, mut cv, mut p) = (one, one, zero);
+            // Root-free state (dsterf): σ the shift, γ = g, p = γ², c and s squared.
+            let sigma = s.sub(dl, offset);
+            if !WITH_Z {
+                p = s.mul(g, g);
+                sv = zero;
+            }
             // "l ≤ i < m" is two vector compares per row.
             let l_lo = s.sub(l_v, s.splat(0.5));
             let m_hi = m_v;
@@ -143,6 +167,38 @@ impl<const W: usize> LaneEigen<W> {
                 let row = s.splat(i as f64);
                 let here = live & s.bits(s.gt(row, l_lo)) & s.bits(s.gt(m_hi, row));
                 if here == 0 {
+                    continue;
+                }
+                if !WITH_Z {
+                    // dsterf's rotation on squares: r = p + e², c = p/r, s = e²/r,
+                    // γ' = c(α − σ) − s·γ, d[i+1] = γ + (α − γ'), p' = γ'²/c (= γ'²·r/p,
+                    // whose division does not wait for 1/r), or c_old·e² where c = 0.
+                    let (alpha, di1, bb) = (s.load(&d[i]), s.load(&d[i + 1]), s.load(&e[i]));
+                    let r = s.add(p, bb);
+                    let broken = here & !s.bits(s.gt(r, tiny2));
+                    failed |= broken;
+                    live &= !broken;
+                    let go_bits = here & !broken;
+                    let go = s.mask(go_bits);
+                    let r_safe = s.select(go, r, one);
+                    let p_nonzero = s.mask(go_bits & !s.bits(s.eq(p, zero)));
+                    let inv = s.div(one, r_safe);
+                    let r_over_p = s.div(r_safe, s.select(p_nonzero, p, one));
+                    let cn = s.mul(p, inv);
+                    let sn = s.mul(bb, inv);
+                    let gn = s.sub(s.mul(cn, s.sub(alpha, sigma)), s.mul(sn, g));
+                    let ei1 = s.load(&e[i + 1]);
+                    s.store(&mut e[i + 1], s.select(go, s.mul(sv, r), ei1));
+                    s.store(&mut d[i + 1], s.select(go, s.add(g, s.sub(alpha, gn)), di1));
+                    let pn = s.select(
+                        s.mask(go_bits & !s.bits(s.eq(cn, zero))),
+                        s.mul(s.mul(gn, gn), r_over_p),
+                        s.mul(cv, bb),
+                    );
+                    g = s.select(go, gn, g);
+                    sv = s.select(go, sn, sv);
+                    cv = s.select(go, cn, cv);
+                    p = s.select(go, pn, p);
                     continue;
                 }
                 let (di, di1, ei) = (s.load(&d[i]), s.load(&d[i + 1]), s.load(&e[i]));
@@ -184,13 +240,24 @@ impl<const W: usize> LaneEigen<W> {
                 }
             }
             let (mut pl, mut gl) = (Lane::splat(0.0), Lane::splat(0.0));
-            s.store(&mut pl, p);
-            s.store(&mut gl, g);
+            if WITH_Z {
+                s.store(&mut pl, p);
+                s.store(&mut gl, g);
+            } else {
+                // e[l] = s·p, d[l] = σ + γ.
+                s.store(&mut pl, s.mul(sv, p));
+                s.store(&mut gl, s.add(sigma, g));
+            }
             for j in 0..W {
                 if live >> j & 1 == 1 {
                     let l = l_of[j];
-                    d[l][j] -= pl[j];
-                    e[l][j] = gl[j];
+                    if WITH_Z {
+                        d[l][j] -= pl[j];
+                        e[l][j] = gl[j];
+                    } else {
+                        e[l][j] = pl[j];
+                        d[l][j] = gl[j];
+                    }
                     e[m_of[j]][j] = 0.0;
                 }
             }
