@@ -23,6 +23,17 @@ def test_fast_mode_tracks_a_single_leading_vector_closely() -> None:
     np.testing.assert_array_equal(pts.find_transitions(fast, w=10), pts.find_transitions(exact, w=10))
 
 
+@pytest.mark.parametrize("m, rank", [(30, 4), (30, 8), (12, 6)])
+def test_fast_mode_stays_close_to_exact_under_the_default_rule(m: int, rank: int) -> None:
+    # The bar: max |fast - exact| <= 0.02 and the same transitions. Blocks the fast
+    # step cannot vouch for (l undecided, residuals too large) are solved exactly.
+    x = regime_signal(3000, seed=1)
+    exact = pts.rsst(x, m, m)
+    fast = pts.rsst(x, m, m, method="fast", fast_rank=rank)
+    assert np.abs(fast - exact).max() <= 0.02
+    np.testing.assert_array_equal(pts.find_transitions(fast, w=m), pts.find_transitions(exact, w=m))
+
+
 def test_fast_mode_output_is_a_valid_score() -> None:
     x = regime_signal(2000, seed=3)
     y = pts.rsst(x, 30, 30, method="fast", fast_rank=6)

@@ -113,12 +113,14 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
         normalize: ``"global"`` (÷ max, output in [0, 1]), ``"local"`` (÷ running max over
             ±(n_r + n_c) samples) or ``"none"``.
         method: ``"exact"`` (an eigendecomposition per block, the definition) or ``"fast"``
-            (approximate: the previous block's leading subspace refined by one warm-started
-            subspace-iteration step; the l rule runs on the top ``fast_rank`` values plus a flat
-            tail carrying the rest of the trace). Exact mode solves blocks up to 64×64 sixteen
-            at a time in SIMD lanes and is faster than ``fast`` at every size measured (30×30:
-            ≈ 4×, docs/speed.md); ``fast`` is kept for windows beyond 64, where exact mode
-            decomposes each block on its own.
+            (the previous block's leading ``fast_rank``-dimensional subspace refined by a
+            warm-started power and Rayleigh–Ritz step per block; a block is kept only where its
+            Ritz residuals and the l rule's bounds (from the trace and Frobenius norm) vouch
+            for it, and is solved exactly otherwise, so scores stay within ≈ 1e-3 of exact
+            mode). It pays only where few vectors are kept: under the tangent rule a
+            noise-dominated block keeps more vectors than the basis holds and goes exact, and
+            exact mode (16 blocks at a time in SIMD lanes up to 64×64) is then the faster of the
+            two (docs/speed.md).
         fast_rank: basis size of ``method="fast"`` (default 8, at most min(n_r, n_c)).
 
     Returns:

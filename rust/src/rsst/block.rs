@@ -17,7 +17,7 @@ use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigen
 use faer::{Mat, Par};
 
 use super::eigen::SmallEigen;
-use super::fast::FastSubspace;
+use super::fast::{FastSubspace, Verdict};
 use super::lanes::{hankel_grams, LaneEigen, LaneView, Want, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
@@ -32,10 +32,8 @@ pub(crate) const SMALL_LIMIT: usize = 64;
 /// 4 … 8 the two are within noise, and accumulation needs no fallback for clusters.
 const ALL_VECTORS_LIMIT: usize = 8;
 
-/// Most subspace-iteration steps per block in fast mode.
+/// Most subspace-iteration steps per block in fast mode before the block is solved exactly.
 const FAST_MAX_STEPS: usize = 2;
-/// Fast mode stops refining when the leading Ritz values move less than this (relative to λ₀).
-const FAST_TOL: f64 = 1e-6;
 
 /// Blocks decomposed together by [`BlockSolver::decompose_batch`]: one per SIMD lane.
 pub(crate) const BATCH: usize = LANES;
@@ -92,7 +90,8 @@ impl BlockSolver {
     /// through their n_c × n_c Gram matrix BᵀB in exact mode ([`Lifted`]).
     pub(crate) fn for_params(p: &RsstParams) -> Self {
         let mut s = Self::new(p.n_r, p.n_c);
-        if p.method == Method::Exact && p.n_r <= SMALL_LIMIT {
+        // Fast mode solves the blocks it cannot vouch for exactly, by the same route.
+        if p.n_r <= SMALL_LIMIT {
             if p.n_c < p.n_r {
                 s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
                 s.small = Some(SmallEigen::new(p.n_c));
@@ -162,9 +161,19 @@ impl BlockSolver {
         }
         self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
-            return self.decompose_fast(rank, scale, params, out);
+            return self.decompose_fast(x, k, rank, scale, params, out);
         }
-        if self.small.is_some() {
+        self.decompose_gram(scale, params, out)
+    }
+
+    /// The exact decomposition of the block whose Gram matrix is `self.hankel_gram`.
+    fn decompose_gram(
+        &mut self,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        if self.small.is_some() && self.lifted.is_none() {
             return self.decompose_small(scale, params, out);
         }
         let n_r = self.n_r;
@@ -206,9 +215,13 @@ impl BlockSolver {
 }
 
 impl BlockSolver {
-    /// Fast mode: refine the previous block's basis (the first block is solved exactly).
+    /// Fast mode: a Rayleigh–Ritz step in the basis carried over from the previous block (the
+    /// first block seeds it exactly); a block whose l or vectors the step cannot vouch for
+    /// gets one more step, then the exact solver (see fast.rs).
     fn decompose_fast(
         &mut self,
+        x: &[f64],
+        k: usize,
         rank: usize,
         scale: f64,
         params: &RsstParams,
@@ -218,61 +231,39 @@ impl BlockSolver {
         let fast = self
             .fast
             .get_or_insert_with(|| FastSubspace::new(n_r, rank.min(r)));
-        let q = fast.rank();
-        if !fast.started() {
-            let eig = self.small.get_or_insert_with(|| SmallEigen::new(n_r));
-            eig.a.copy_from_slice(&self.hankel_gram);
-            if !eig.solve() {
-                return Err(Error::Numerical(
-                    "tridiagonal QL did not converge on a Hankel block".into(),
-                ));
-            }
-            let mut seed = vec![0.0; n_r * q];
-            for i in 0..q {
-                let (done, rest) = seed.split_at_mut(i * n_r);
-                eig.vector(i, done, &mut rest[..n_r]);
-            }
-            fast.seed(&seed);
-        }
-        // Refine until the Ritz values settle: one step where the signal is stationary, a few
-        // where it changes (a warm start from the previous block is then far off).
-        let mut prev = [f64::NAN; 2];
-        for _ in 0..FAST_MAX_STEPS {
-            if !fast.refine(&self.hankel_gram) {
-                return Err(Error::Numerical(
-                    "Rayleigh-Ritz step did not converge".into(),
-                ));
-            }
-            let top = fast.theta[0].max(f64::MIN_POSITIVE);
-            let now = [fast.theta[0], fast.theta[(q - 1).min(1)]];
-            let settled = now
-                .iter()
-                .zip(&prev)
-                .all(|(a, b)| (a - b).abs() <= FAST_TOL * top);
-            prev = now;
-            if settled {
-                break;
-            }
-        }
-        // σ over the whole rank: the top q from the Ritz values; the tail as a geometric
-        // sequence matching the two moments the Gram matrix gives for free, Σλ (trace) and
-        // Σλ² (squared Frobenius norm), minus the top q (fast.rs).
         let g = &self.hankel_gram;
         let trace: f64 = (0..n_r).map(|i| g[i * n_r + i]).sum();
         let frob2: f64 = g.iter().map(|v| v * v).sum();
-        let top1: f64 = fast.theta.iter().map(|l| l.max(0.0)).sum();
-        let top2: f64 = fast.theta.iter().map(|l| l.max(0.0).powi(2)).sum();
-        let cap = fast.theta[q - 1].max(0.0);
-        for (s, t) in self.sigma_all.iter_mut().zip(&fast.theta) {
-            *s = t.max(0.0).sqrt();
+        let mut certified = None;
+        if r >= 2 {
+            for _ in 0..FAST_MAX_STEPS {
+                if !fast.started() && !fast.seed(g) {
+                    break;
+                }
+                if !fast.step(g) {
+                    continue; // reseeded on the next pass
+                }
+                match fast.certify(
+                    params.l_rule,
+                    params.l_max,
+                    trace,
+                    frob2,
+                    r,
+                    &mut self.sigma_all,
+                ) {
+                    Verdict::Certified(l) => {
+                        certified = Some(l);
+                        break;
+                    }
+                    Verdict::Unsure => {}
+                    // The rule keeps more vectors than the basis holds: no step can help.
+                    Verdict::BeyondBasis => break,
+                }
+            }
         }
-        super::fast::geometric_tail(
-            (trace - top1).max(0.0),
-            (frob2 - top2).max(0.0),
-            cap,
-            &mut self.sigma_all[q..],
-        );
-        let l = choose_l(&self.sigma_all, params.l_rule, params.l_max).min(q);
+        let Some(l) = certified else {
+            return self.decompose_exactly(x, k, scale, params, out);
+        };
         out.degenerate = self.sigma_all[0] * scale < DEGENERATE_SIGMA;
         out.l = l;
         out.sigma.clear();
@@ -283,6 +274,25 @@ impl BlockSolver {
             out.u.extend_from_slice(fast.vector(i));
         }
         Ok(())
+    }
+
+    /// Block `k` by the exact mode's route (same bits as an exact scan): fast mode's fallback.
+    fn decompose_exactly(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        let exact = RsstParams {
+            method: Method::Exact,
+            ..params.clone()
+        };
+        if self.lanes.is_some() {
+            return self.decompose_lanes(x, k, scale, &exact, std::slice::from_mut(out));
+        }
+        self.decompose_gram(scale, &exact, out)
     }
 
     /// Brings `self.hankel_gram` to block `k` of `x` (see [`update_gram`]).

@@ -1,77 +1,95 @@
-//! RSST `fast` mode: approximate leading subspaces by warm-started subspace iteration.
+//! RSST `fast` mode: leading subspaces by warm-started subspace iteration, checked per block.
 //!
 //! Consecutive Hankel blocks differ by one sample at each end, so the leading eigenvectors of
 //! their Gram matrices G_k barely move. Instead of a full eigendecomposition per block, the
-//! previous block's top-q basis Q is refined by one power step and a Rayleigh–Ritz projection:
-//! `Q ← orth(G_k Q)`, `H = Qᵀ G_k Q = S Θ Sᵀ`, `Q ← Q S`: ≈ 2·n²·q flop instead of ≈ 9·n³.
+//! basis Q carried over from the previous block gets one Rayleigh–Ritz step on G_k
+//! (`W = G_k Q`, `H = Qᵀ W = S Θ Sᵀ`, Ritz vectors `Y = Q S` with `G_k Y = W S`) and one power
+//! step for the next block (`Q ← orth(G_k Y)`): ≈ 2·n²·q flop instead of ≈ 12·n³.
 //!
-//! Only the top q eigenvalues are known, but the number of vectors to keep (rsst.md's tangent
-//! rule, l = #{σ_k ≥ mean σ}) needs Σσ over all r: the trace and the squared Frobenius norm
-//! give the tail's Σλ and Σλ² exactly, and the tail is modelled as the geometric sequence with
-//! those two moments (exact for flat and for geometric spectra; see [`geometric_tail`]).
-//! Every l rule then runs on that spectrum; l ≤ q.
+//! What a block's score needs is then checked, not assumed ([`FastSubspace::certify`]):
+//! - each kept Ritz vector's residual ‖G y − θ y‖ is small against its gap to the other Ritz
+//!   values (so its angle to the true eigenvector is below [`ANGLE_TOL`]);
+//! - the l rule gives one answer over every spectrum consistent with what is known: the q
+//!   Ritz values, and the tail's Σλ (the trace) and Σλ² (the squared Frobenius norm), which
+//!   bound the tail's Σσ between Σλ^{3/2}/(Σλ²)^{1/2} (Hölder) and (m·Σλ)^{1/2}
+//!   (Cauchy–Schwarz; m tail values, each at most the last Ritz value).
 //!
-//! Measured (closing notes): with a fixed l the scores match the exact mode to < 1e-3; with
-//! the tangent rule the l estimate is the weak point at large windows unless q is large. Scores are approximate; the benches and tests measure how
-//! far they are from the exact mode.
+//! A block that fails either check takes another iteration and then, if still unsure, the
+//! exact solver (block.rs): the scores stay close to the exact mode's, and where the signal
+//! changes fast (regime changes, where the scores peak) they are the exact mode's.
 
 use super::eigen::SmallEigen;
+use super::params::LRule;
+
+/// A kept Ritz vector is trusted when residual / gap (a bound on the sine of its angle to the
+/// true eigenvector) is below this: the score error it causes is of the same order.
+pub(crate) const ANGLE_TOL: f64 = 2e-3;
+
+/// The tangent rule's comparison slack (rsst.md: σ_k ≥ mean σ·(1 − 1e-12)).
+const TANGENT_SLACK: f64 = 1e-12;
+
+/// What [`FastSubspace::certify`] makes of the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    /// The l rule's answer is pinned down and its vectors are accurate.
+    Certified(usize),
+    /// Not yet: another step may settle it.
+    Unsure,
+    /// The rule keeps at least as many vectors as the basis holds (noise-dominated blocks
+    /// under the tangent rule): only the exact solver can answer.
+    BeyondBasis,
+}
 
 /// Warm-started subspace-iteration state for one scan.
 pub(crate) struct FastSubspace {
     n: usize,
     q: usize,
-    /// Current basis, column-major n × q (vector i at [i*n..]); valid once `started`.
+    /// Basis for the next block, column-major n × q (vector i at [i*n..]); orthonormal.
     basis: Vec<f64>,
-    work: Vec<f64>,
-    small: SmallEigen,
-    /// Ritz vectors of the q × q projection, column-major (reused every step).
+    /// G·Q, the Ritz vectors Y and G·Y (n × q each).
+    w: Vec<f64>,
+    y: Vec<f64>,
+    gy: Vec<f64>,
+    /// The q × q projection H (row-major), its eigenvectors (column-major, by Jacobi) and a
+    /// permutation that orders them by descending eigenvalue.
+    h: Vec<f64>,
+    hv: Vec<f64>,
+    order: Vec<usize>,
+    /// Ritz vectors of the q × q projection, column-major, descending (reused every step).
     ritz: Vec<f64>,
-    /// Ritz values, descending.
+    /// Ritz values, descending, and each Ritz pair's residual norm.
     pub(crate) theta: Vec<f64>,
+    resid: Vec<f64>,
+    /// Full n × n solver for seeding.
+    seeder: SmallEigen,
     started: bool,
 }
 
 impl FastSubspace {
-    /// State for n × n Gram matrices, keeping q ≤ n vectors.
+    /// State for n × n Gram matrices, keeping q vectors (2 ≤ q ≤ n where n ≥ 2).
     pub(crate) fn new(n: usize, q: usize) -> Self {
-        let q = q.clamp(1, n);
+        let q = q.clamp(2.min(n), n);
         FastSubspace {
             n,
             q,
             basis: vec![0.0; n * q],
-            work: vec![0.0; n * q],
-            small: SmallEigen::new(q),
+            w: vec![0.0; n * q],
+            y: vec![0.0; n * q],
+            gy: vec![0.0; n * q],
+            h: vec![0.0; q * q],
+            hv: vec![0.0; q * q],
+            order: (0..q).collect(),
             ritz: vec![0.0; q * q],
             theta: vec![0.0; q],
+            resid: vec![0.0; q],
+            seeder: SmallEigen::new(n),
             started: false,
         }
     }
 
-    /// The basis size q.
-    pub(crate) fn rank(&self) -> usize {
-        self.q
-    }
-
-    /// Vector i of the current basis.
+    /// Ritz vector i of the last step.
     pub(crate) fn vector(&self, i: usize) -> &[f64] {
-        &self.basis[i * self.n..(i + 1) * self.n]
-    }
-
-    /// Seeds the basis with exact vectors (the first block of a scan).
-    pub(crate) fn seed(&mut self, vectors: &[f64]) {
-        let k = (vectors.len() / self.n).min(self.q);
-        self.basis[..k * self.n].copy_from_slice(&vectors[..k * self.n]);
-        // Complete with unit vectors orthogonal to what is there.
-        for i in k..self.q {
-            let col = &mut self.work[..self.n];
-            col.iter_mut().for_each(|v| *v = 0.0);
-            col[i % self.n] = 1.0;
-            let (done, rest) = self.basis.split_at_mut(i * self.n);
-            rest[..self.n].copy_from_slice(col);
-            orthonormalize_against(&mut rest[..self.n], done, self.n);
-        }
-        self.started = true;
+        &self.y[i * self.n..(i + 1) * self.n]
     }
 
     /// True once seeded.
@@ -79,177 +97,404 @@ impl FastSubspace {
         self.started
     }
 
-    /// One power step and a Rayleigh–Ritz projection on the n × n Gram matrix `g`
-    /// (row-major, symmetric). Returns false if the small eigenproblem failed.
-    pub(crate) fn refine(&mut self, g: &[f64]) -> bool {
-        let (n, q) = (self.n, self.q);
-        // work = G·Q, then orthonormalise (modified Gram–Schmidt, twice for safety).
-        multiply(g, &self.basis, &mut self.work, n, q);
-        for i in 0..q {
-            let (done, rest) = self.work.split_at_mut(i * n);
-            orthonormalize_against(&mut rest[..n], done, n);
+    /// Seeds the basis with the top q exact eigenvectors of `g` (n × n, row-major). False if
+    /// the exact solver failed.
+    pub(crate) fn seed(&mut self, g: &[f64]) -> bool {
+        let n = self.n;
+        self.seeder.a.copy_from_slice(g);
+        if !self.seeder.solve() {
+            return false;
         }
-        std::mem::swap(&mut self.basis, &mut self.work);
-        // H = Qᵀ G Q.
-        multiply(g, &self.basis, &mut self.work, n, q);
+        for i in 0..self.q {
+            let (done, rest) = self.basis.split_at_mut(i * n);
+            self.seeder.vector(i, done, &mut rest[..n]);
+        }
+        self.started = true;
+        true
+    }
+
+    /// W = G·Q for `g` (n × n, row-major, symmetric: column c of G is row c).
+    fn multiply(&mut self, g: &[f64]) {
+        let (n, q) = (self.n, self.q);
+        self.w.fill(0.0);
+        for c in 0..n {
+            let row = &g[c * n..(c + 1) * n];
+            for i in 0..q {
+                axpy(&mut self.w[i * n..(i + 1) * n], self.basis[i * n + c], row);
+            }
+        }
+    }
+
+    /// One step on `g` (n × n, row-major, symmetric): a power step from the current basis
+    /// (`Q ← orth(G Q)`), then Rayleigh–Ritz in it; the Ritz vectors are the next basis.
+    /// False if the projection's eigenproblem failed or the basis collapsed (the caller
+    /// reseeds).
+    pub(crate) fn step(&mut self, g: &[f64]) -> bool {
+        let (n, q) = (self.n, self.q);
+        self.multiply(g);
+        // Q ← orth(W), modified Gram–Schmidt with one re-orthogonalisation.
+        self.basis.copy_from_slice(&self.w);
+        for i in 0..q {
+            let (done, rest) = self.basis.split_at_mut(i * n);
+            if !orthonormalize_against(&mut rest[..n], done, n) {
+                self.started = false;
+                return false;
+            }
+        }
+        self.multiply(g);
+        // H = Qᵀ W, nearly diagonal (Q is close to the previous Ritz vectors): Jacobi.
         for i in 0..q {
             for j in 0..=i {
                 let h = super::block::dot(
                     &self.basis[i * n..(i + 1) * n],
-                    &self.work[j * n..(j + 1) * n],
+                    &self.w[j * n..(j + 1) * n],
                 );
-                self.small.a[i * q + j] = h;
-                self.small.a[j * q + i] = h;
+                self.h[i * q + j] = h;
+                self.h[j * q + i] = h;
             }
         }
-        if !self.small.solve() {
+        if !jacobi(&mut self.h, &mut self.hv, q) {
             return false;
         }
-        // Q ← Q·S, S the Ritz vectors (descending).
-        let s = &mut self.ritz;
-        for i in 0..q {
-            let (done, rest) = s.split_at_mut(i * q);
-            self.small.vector(i, done, &mut rest[..q]);
+        let h = &self.h;
+        self.order.sort_by(|&a, &b| h[b * q + b].total_cmp(&h[a * q + a]));
+        for (i, &c) in self.order.iter().enumerate() {
+            self.theta[i] = h[c * q + c];
+            self.ritz[i * q..(i + 1) * q].copy_from_slice(&self.hv[c * q..(c + 1) * q]);
         }
+        // Y = Q·S and G·Y = W·S; the residual of each pair.
+        self.y.fill(0.0);
+        self.gy.fill(0.0);
         for i in 0..q {
-            let col = &mut self.work[i * n..(i + 1) * n];
-            col.iter_mut().for_each(|v| *v = 0.0);
             for j in 0..q {
-                let sj = s[i * q + j];
-                for (c, b) in col.iter_mut().zip(&self.basis[j * n..(j + 1) * n]) {
-                    *c += sj * b;
+                let sij = self.ritz[i * q + j];
+                axpy(&mut self.y[i * n..(i + 1) * n], sij, &self.basis[j * n..(j + 1) * n]);
+                axpy(&mut self.gy[i * n..(i + 1) * n], sij, &self.w[j * n..(j + 1) * n]);
+            }
+            let (yi, gyi) = (&self.y[i * n..(i + 1) * n], &self.gy[i * n..(i + 1) * n]);
+            let th = self.theta[i];
+            self.resid[i] = gyi
+                .iter()
+                .zip(yi)
+                .map(|(a, b)| (a - th * b) * (a - th * b))
+                .sum::<f64>()
+                .sqrt();
+        }
+        self.basis.copy_from_slice(&self.y);
+        true
+    }
+
+    /// The l to keep if the last step's Ritz pairs pin it down and its vectors are accurate:
+    /// `sigma` receives the q Ritz singular values (descending); `trace` and `frob2` are Σλ and
+    /// Σλ² of the whole Gram matrix, `rank` = min(n_r, n_c) its number of nonzero eigenvalues.
+    pub(crate) fn certify(
+        &self,
+        rule: LRule,
+        l_max: Option<usize>,
+        trace: f64,
+        frob2: f64,
+        rank: usize,
+        sigma: &mut [f64],
+    ) -> Verdict {
+        let q = self.q.min(rank);
+        for (s, t) in sigma.iter_mut().zip(&self.theta[..q]) {
+            *s = t.max(0.0).sqrt();
+        }
+        let sigma = &sigma[..q];
+        let m = rank - q;
+        let l = if m == 0 {
+            super::block::choose_l(sigma, rule, None)
+        } else {
+            let top1: f64 = self.theta[..q].iter().map(|t| t.max(0.0)).sum();
+            let top2: f64 = self.theta[..q].iter().map(|t| t.max(0.0).powi(2)).sum();
+            let s1 = (trace - top1).max(0.0);
+            let s2 = (frob2 - top2).max(0.0);
+            let cap = self.theta[q - 1].max(0.0);
+            let (lo, hi) = tail_sigma_bounds(s1, s2, cap, m);
+            let top: f64 = sigma.iter().sum();
+            // A little slack for the Ritz values' own (second-order) error.
+            let slack = 1e-9 * (top + hi);
+            match decided_l(rule, sigma, top + lo - slack, top + hi + slack, rank) {
+                Some(l) => l,
+                None => return Verdict::Unsure,
+            }
+        };
+        let l = l.clamp(1, q);
+        // Every kept vector needs a neighbour below it in the basis to measure its gap.
+        if l >= q {
+            return Verdict::BeyondBasis;
+        }
+        let l = l_max.map_or(l, |c| l.min(c.max(1)));
+        for i in 0..l {
+            let above = if i > 0 {
+                self.theta[i - 1] - self.theta[i]
+            } else {
+                f64::INFINITY
+            };
+            let below = self.theta[i] - self.theta[i + 1];
+            let gap = above.min(below);
+            // Written so that a NaN residual is not trusted either.
+            let trusted = self.resid[i] <= ANGLE_TOL * gap;
+            if !trusted {
+                return Verdict::Unsure;
+            }
+        }
+        Verdict::Certified(l)
+    }
+}
+
+/// Bounds on Σ√λ over m tail eigenvalues with Σλ = `s1`, Σλ² = `s2`, each in [0, `cap`]:
+/// at least s1^{3/2}/s2^{1/2} (Hölder: Σλ ≤ (Σ√λ)^{2/3}(Σλ²)^{1/3}) and s1/√cap (√λ ≥ λ/√cap),
+/// at most √(m·s1) (Cauchy–Schwarz) and m·√cap.
+fn tail_sigma_bounds(s1: f64, s2: f64, cap: f64, m: usize) -> (f64, f64) {
+    if s1 <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let m = m as f64;
+    let hi = (m * s1).sqrt().min(m * cap.sqrt());
+    let mut lo = 0.0_f64;
+    if s2 > 0.0 {
+        lo = lo.max(s1 * (s1 / s2).sqrt());
+    }
+    if cap > 0.0 {
+        lo = lo.max(s1 / cap.sqrt());
+    }
+    (lo.min(hi), hi)
+}
+
+/// The l of `rule` when the top singular values `sigma` (all but a tail below the last one)
+/// are known and Σσ over all `rank` lies in [total_lo, total_hi]; `None` if that range allows
+/// two answers. Matches [`super::block::choose_l`] on the full spectrum.
+fn decided_l(
+    rule: LRule,
+    sigma: &[f64],
+    total_lo: f64,
+    total_hi: f64,
+    rank: usize,
+) -> Option<usize> {
+    let q = sigma.len();
+    let last = sigma[q - 1];
+    match rule {
+        LRule::Fixed(l) => Some(l.min(rank)),
+        LRule::Tangent => {
+            // l = #{σ_k ≥ mean·(1 − slack)}; the tail (≤ the last Ritz σ) must not count.
+            let count = |mean: f64| {
+                let thr = mean * (1.0 - TANGENT_SLACK);
+                sigma.iter().take_while(|&&s| s >= thr).count()
+            };
+            let (few, many) = (count(total_hi / rank as f64), count(total_lo / rank as f64));
+            if few == q {
+                return Some(q); // every known σ counts: beyond the basis
+            }
+            (few == many && last < total_lo / rank as f64 * (1.0 - TANGENT_SLACK)).then_some(few)
+        }
+        LRule::Energy => {
+            // The first k with cumsum(σ)/Σσ > 0.95, for both ends of Σσ.
+            let first = |total: f64| {
+                let mut acc = 0.0;
+                sigma.iter().position(|s| {
+                    acc += s;
+                    acc / total > 0.95
+                })
+            };
+            let (a, b) = (first(total_lo)?, first(total_hi)?);
+            (a == b).then_some(a + 1)
+        }
+        LRule::Gap => {
+            // Drops inside the tail, and from the last known σ into it, are at most `last`.
+            let l = super::block::choose_l(sigma, LRule::Gap, None);
+            let drop = if l < q { sigma[l - 1] - sigma[l] } else { 0.0 };
+            (l < q && drop > last).then_some(l)
+        }
+    }
+}
+
+/// Cyclic Jacobi on the symmetric q × q matrix `a` (row-major; left holding the eigenvalues on
+/// its diagonal), eigenvectors into `v` (column-major). Converges in a sweep or two on the
+/// nearly diagonal projections fast mode makes. False if it did not converge.
+fn jacobi(a: &mut [f64], v: &mut [f64], q: usize) -> bool {
+    v.fill(0.0);
+    for i in 0..q {
+        v[i * q + i] = 1.0;
+    }
+    for _sweep in 0..30 {
+        let mut off = 0.0;
+        let mut diag = 0.0;
+        for i in 0..q {
+            diag += a[i * q + i] * a[i * q + i];
+            for j in i + 1..q {
+                off += a[i * q + j] * a[i * q + j];
+            }
+        }
+        if off <= (f64::EPSILON * f64::EPSILON) * diag {
+            return true;
+        }
+        for p in 0..q {
+            for r in p + 1..q {
+                let apr = a[p * q + r];
+                if apr == 0.0 {
+                    continue;
+                }
+                // Rutishauser's rotation: t = tan φ, the smaller root.
+                let theta = (a[r * q + r] - a[p * q + p]) / (2.0 * apr);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..q {
+                    let (akp, akr) = (a[k * q + p], a[k * q + r]);
+                    a[k * q + p] = c * akp - s * akr;
+                    a[k * q + r] = s * akp + c * akr;
+                }
+                for k in 0..q {
+                    let (apk, ark) = (a[p * q + k], a[r * q + k]);
+                    a[p * q + k] = c * apk - s * ark;
+                    a[r * q + k] = s * apk + c * ark;
+                }
+                for k in 0..q {
+                    let (vkp, vkr) = (v[p * q + k], v[r * q + k]);
+                    v[p * q + k] = c * vkp - s * vkr;
+                    v[r * q + k] = s * vkp + c * vkr;
                 }
             }
         }
-        std::mem::swap(&mut self.basis, &mut self.work);
-        self.theta.copy_from_slice(&self.small.values[..q]);
-        true
     }
+    false
 }
 
-/// Singular values of a tail of `m` eigenvalues known only by their sum `s1` and sum of
-/// squares `s2`: the geometric sequence λ_i = a·ρ^i (ρ ∈ (0, 1]) with those two moments,
-/// capped at `cap` (the tail lies below the last Ritz value). Descending, into `out` (len m).
-///
-/// The moment ratio has a closed form, (Σρ^{2i})/(Σρ^i)² = (1−ρ^{2m})(1−ρ)/((1−ρ^m)²(1+ρ)),
-/// so each bisection step is O(1); the tail only steers the l estimate, 1e-9 in ρ is plenty.
-pub(crate) fn geometric_tail(s1: f64, s2: f64, cap: f64, out: &mut [f64]) {
-    let m = out.len();
-    if m == 0 {
-        return;
-    }
-    if s1 <= 0.0 {
-        out.iter_mut().for_each(|v| *v = 0.0);
-        return;
-    }
-    // s2 / s1² ranges from 1/m (flat, ρ = 1) to 1 (one value, ρ → 0); it decreases in ρ.
-    let target = (s2 / (s1 * s1)).clamp(1.0 / m as f64, 1.0);
-    let ratio = |rho: f64| {
-        if rho > 1.0 - 1e-6 {
-            return 1.0 / m as f64;
-        }
-        let pm = rho.powi(m as i32);
-        (1.0 - pm * pm) * (1.0 - rho) / ((1.0 - pm) * (1.0 - pm) * (1.0 + rho))
-    };
-    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    for _ in 0..32 {
-        let mid = 0.5 * (lo + hi);
-        if ratio(mid) > target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let rho = 0.5 * (lo + hi);
-    let mut p = 1.0;
-    let mut norm = 0.0;
-    for _ in 0..m {
-        norm += p;
-        p *= rho;
-    }
-    let mut a = (s1 / norm).min(cap);
-    for v in out.iter_mut() {
-        *v = a.sqrt();
-        a *= rho;
-    }
-}
-
-/// out[:, i] = G · basis[:, i] for i < q (G row-major n × n, vectors column-major).
-fn multiply(g: &[f64], basis: &[f64], out: &mut [f64], n: usize, q: usize) {
-    for i in 0..q {
-        let v = &basis[i * n..(i + 1) * n];
-        for r in 0..n {
-            out[i * n + r] = super::block::dot(&g[r * n..(r + 1) * n], v);
-        }
+/// y += a·x.
+#[inline]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
     }
 }
 
 /// Makes `v` orthogonal to the unit vectors in `done` and normalises it (two MGS passes).
-fn orthonormalize_against(v: &mut [f64], done: &[f64], n: usize) {
+/// False if nothing of `v` is left.
+fn orthonormalize_against(v: &mut [f64], done: &[f64], n: usize) -> bool {
+    let before = super::block::dot(v, v).sqrt();
     for _ in 0..2 {
         for p in done.chunks_exact(n) {
             let d = super::block::dot(p, v);
-            for (vi, pi) in v.iter_mut().zip(p) {
-                *vi -= d * pi;
-            }
+            axpy(v, -d, p);
         }
     }
     let nrm = super::block::dot(v, v).sqrt();
-    if nrm > 0.0 {
-        v.iter_mut().for_each(|x| *x /= nrm);
+    let kept = nrm > 1e-12 * before && nrm > 0.0;
+    if !kept {
+        return false;
     }
+    let inv = 1.0 / nrm;
+    v.iter_mut().for_each(|x| *x *= inv);
+    true
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn geometric_tail_recovers_a_geometric_spectrum_and_a_flat_one() {
-        let lam: Vec<f64> = (0..6).map(|i| 8.0 * 0.5f64.powi(i)).collect();
-        let s1: f64 = lam.iter().sum();
-        let s2: f64 = lam.iter().map(|v| v * v).sum();
-        let mut t = [0.0; 6];
-        geometric_tail(s1, s2, 100.0, &mut t);
-        for (a, b) in t.iter().zip(&lam) {
-            assert!((a - b.sqrt()).abs() < 1e-6, "{t:?}");
-        }
-        let mut flat = [0.0; 4];
-        geometric_tail(4.0, 4.0, 100.0, &mut flat);
-        assert!(flat.iter().all(|v| (v - 1.0).abs() < 1e-6));
-    }
-
-    #[test]
-    fn refine_converges_to_the_top_eigenvectors() {
-        let n = 8;
-        // G = diag(10, 7, 5, 1, ...) rotated by a fixed orthogonal matrix (Householder).
+    /// G = H·diag·H for a Householder H (row-major, n × n).
+    fn rotated(diag: &[f64]) -> (Vec<f64>, impl Fn(usize, usize) -> f64) {
+        let n = diag.len();
         let mut h = vec![0.0; n];
         for (i, v) in h.iter_mut().enumerate() {
             *v = (i as f64 + 1.0).sin();
         }
         let hn: f64 = h.iter().map(|v| v * v).sum::<f64>().sqrt();
         h.iter_mut().for_each(|v| *v /= hn);
-        let diag = [10.0, 7.0, 5.0, 1.0, 0.5, 0.3, 0.2, 0.1];
-        let qm = |i: usize, j: usize| (if i == j { 1.0 } else { 0.0 }) - 2.0 * h[i] * h[j];
+        let qm = move |i: usize, j: usize| (if i == j { 1.0 } else { 0.0 }) - 2.0 * h[i] * h[j];
         let mut g = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..n {
                 g[i * n + j] = (0..n).map(|k| qm(i, k) * diag[k] * qm(j, k)).sum();
             }
         }
-        let mut f = FastSubspace::new(n, 3);
-        let mut seed = vec![0.0; n * 3];
-        for i in 0..3 {
-            seed[i * n + (i + 2) % n] = 1.0; // a poor start
+        (g, qm)
+    }
+
+    #[test]
+    fn steps_converge_to_the_top_eigenvectors_and_certify_them() {
+        let diag = [10.0, 7.0, 5.0, 1.0, 0.5, 0.3, 0.2, 0.1];
+        let n = diag.len();
+        let (g, qm) = rotated(&diag);
+        let mut f = FastSubspace::new(n, 4);
+        // A poor start: the identity's last columns.
+        let mut start = vec![0.0; n * n];
+        for i in 0..n {
+            start[i * n + (n - 1 - i)] = 1.0;
         }
-        f.seed(&seed);
-        for _ in 0..60 {
-            assert!(f.refine(&g));
+        assert!(f.seed(&start));
+        for _ in 0..80 {
+            assert!(f.step(&g));
         }
         for (i, want) in [10.0, 7.0, 5.0].iter().enumerate() {
             assert!((f.theta[i] - want).abs() < 1e-9, "{:?}", f.theta);
             let dot: f64 = (0..n).map(|r| f.vector(i)[r] * qm(r, i)).sum();
             assert!((dot.abs() - 1.0).abs() < 1e-9);
+        }
+        let trace: f64 = diag.iter().sum();
+        let frob2: f64 = diag.iter().map(|v| v * v).sum();
+        let mut sigma = vec![0.0; n];
+        // σ = √10, √7, √5, 1, … mean σ ≈ 1.21: the tangent rule keeps 3.
+        assert_eq!(
+            f.certify(LRule::Tangent, None, trace, frob2, n, &mut sigma),
+            Verdict::Certified(3)
+        );
+        assert_eq!(
+            f.certify(LRule::Fixed(2), None, trace, frob2, n, &mut sigma),
+            Verdict::Certified(2)
+        );
+        // l = q is never certified (no gap below the last vector).
+        assert_eq!(
+            f.certify(LRule::Fixed(4), None, trace, frob2, n, &mut sigma),
+            Verdict::BeyondBasis
+        );
+    }
+
+    #[test]
+    fn an_unconverged_basis_is_not_certified() {
+        let diag = [10.0, 9.99, 5.0, 1.0, 0.5, 0.3, 0.2, 0.1];
+        let n = diag.len();
+        let (g, _) = rotated(&diag);
+        let mut f = FastSubspace::new(n, 4);
+        let mut start = vec![0.0; n * n];
+        for i in 0..n {
+            start[i * n + (n - 1 - i)] = 1.0;
+        }
+        assert!(f.seed(&start));
+        assert!(f.step(&g));
+        let mut sigma = vec![0.0; n];
+        let trace: f64 = diag.iter().sum();
+        let frob2: f64 = diag.iter().map(|v| v * v).sum();
+        assert_eq!(
+            f.certify(LRule::Fixed(2), None, trace, frob2, n, &mut sigma),
+            Verdict::Unsure
+        );
+    }
+
+    #[test]
+    fn tail_bounds_hold_and_are_tight_for_a_flat_tail() {
+        // Flat: every bound equals m·√λ.
+        let (lo, hi) = tail_sigma_bounds(4.0 * 0.25, 4.0 * 0.0625, 0.25, 4);
+        assert!((lo - 2.0).abs() < 1e-12 && (hi - 2.0).abs() < 1e-12);
+        // Graded tails: the true Σ√λ lies between the bounds.
+        for tail in [[0.5, 0.2, 0.05, 0.01], [0.3, 0.3, 0.0, 0.0], [0.4, 0.1, 0.1, 0.1]] {
+            let s1: f64 = tail.iter().sum();
+            let s2: f64 = tail.iter().map(|v| v * v).sum();
+            let truth: f64 = tail.iter().map(|v| v.sqrt()).sum();
+            let (lo, hi) = tail_sigma_bounds(s1, s2, 0.5, 4);
+            assert!(lo <= truth + 1e-12 && truth <= hi + 1e-12, "{tail:?}: {lo} {truth} {hi}");
+        }
+    }
+
+    #[test]
+    fn decided_l_matches_choose_l_when_the_tail_is_known() {
+        let full = [8.0, 3.0, 0.2, 0.1, 0.1, 0.1];
+        let total: f64 = full.iter().sum();
+        for rule in [LRule::Tangent, LRule::Energy, LRule::Gap, LRule::Fixed(2)] {
+            let want = super::super::block::choose_l(&full, rule, None);
+            let got = decided_l(rule, &full[..3], total, total, full.len());
+            assert_eq!(got, Some(want), "{rule:?}");
         }
     }
 }
