@@ -64,7 +64,7 @@ const TINY_ROTATION: f64 = 1e-150;
 
 #[cfg(target_arch = "x86_64")]
 use super::simd::{Avx2, Avx512};
-use super::simd::{Bits, Portable, Simd};
+use super::simd::{Portable, Simd};
 
 /// Workspace for W problems of size n × n (W ≤ 16).
 pub(crate) struct LaneEigen<const W: usize> {
@@ -337,17 +337,6 @@ impl LaneEigen<1> {
     fn solve_fma(&mut self, want: Want<'_>) {
         self.run(Portable, want)
     }
-}
-
-/// The indices of the set bits of `b`, ascending.
-fn each_bit(mut b: Bits) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (b != 0).then(|| {
-            let j = b.trailing_zeros() as usize;
-            b &= b - 1;
-            j
-        })
-    })
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! that do not wait for each other: a shorter dependent chain per rotation).
 
 use super::super::simd::{Bits, Simd};
-use super::{each_bit, Lane, LaneEigen, MAX_SWEEPS, TINY_ROTATION};
+use super::{Lane, LaneEigen, MAX_SWEEPS, TINY_ROTATION};
 
 impl<const W: usize> LaneEigen<W> {
     /// Implicit QL on (d, e), all lanes in lockstep: with `WITH_Z` the rotations are
@@ -28,7 +28,7 @@ impl<const W: usize> LaneEigen<W> {
         // Lanes whose rows are all deflated; l_v: each lane's current top row l.
         let mut done: Bits = if n <= 1 { all } else { 0 };
         let mut l_v = zero;
-        let mut sweeps = [0usize; W];
+        let mut sweeps = zero;
         // negligible[i]: bit j set where lane j's e[i] is negligible.
         let mut negligible: [Bits; 64] = [0; 64];
         let (mut l_buf, mut m_buf) = (Lane::splat(0.0), Lane::splat(0.0));
@@ -75,15 +75,14 @@ impl<const W: usize> LaneEigen<W> {
                 s.store(ei, s.mul(v, v));
             }
         }
-        let mut l_of = [0usize; W];
-        let mut m_of = [0usize; W];
+        let max_sweeps = s.splat(MAX_SWEEPS as f64 + 0.5);
         loop {
             let mut live = all & !(done | failed);
             if live == 0 {
                 break;
             }
             s.store(&mut l_buf, l_v);
-            let l_min = each_bit(live).map(|j| l_buf[j] as usize).min().unwrap_or(0);
+            let l_min = lane_min(&l_buf, live, n);
             for i in l_min..n - 1 {
                 negligible[i] = if WITH_Z {
                     !s.bits(s.gt(s.abs(s.load(&e[i])), tol))
@@ -108,10 +107,9 @@ impl<const W: usize> LaneEigen<W> {
                 if deflated == 0 {
                     break;
                 }
-                l_v = s.select(s.mask(deflated), s.add(l_v, one), l_v);
-                for j in each_bit(deflated) {
-                    sweeps[j] = 0;
-                }
+                let dm = s.mask(deflated);
+                l_v = s.select(dm, s.add(l_v, one), l_v);
+                sweeps = s.select(dm, zero, sweeps);
                 let finished = deflated & s.bits(s.gt(l_v, s.splat(last - 0.5)));
                 done |= finished;
                 live &= !finished;
@@ -119,35 +117,35 @@ impl<const W: usize> LaneEigen<W> {
                     break;
                 }
             }
-            for j in each_bit(live) {
-                sweeps[j] += 1;
-                if sweeps[j] > MAX_SWEEPS {
-                    failed |= 1 << j;
-                    live &= !(1 << j);
-                }
-            }
+            // Sweep counters in vector form (a lane past MAX_SWEEPS has failed).
+            sweeps = s.select(s.mask(live), s.add(sweeps, one), sweeps);
+            let over = live & s.bits(s.gt(sweeps, max_sweeps));
+            failed |= over;
+            live &= !over;
             if live == 0 {
                 continue;
             }
             s.store(&mut l_buf, l_v);
             s.store(&mut m_buf, m_v);
-            let (mut lo_row, mut hi_row) = (n, 0);
-            for j in 0..W {
-                // Clamped: dead lanes hold stale rows, read (never used) by the gathers.
-                l_of[j] = (l_buf[j] as usize).min(n - 1);
-                m_of[j] = (m_buf[j] as usize).min(n - 1);
-                if live >> j & 1 == 1 {
-                    lo_row = lo_row.min(l_of[j]);
-                    hi_row = hi_row.max(m_of[j]);
+            let lo_row = lane_min(&l_buf, live, n);
+            let hi_row = lane_max(&m_buf, live);
+            // Each live lane's d[l], d[l+1], e[l] and d[m], by a masked scan of the rows
+            // (dead lanes keep harmless values: the shift below stays finite).
+            let (mut dl, mut dl1, mut el, mut dm) = (zero, zero, one, zero);
+            for i in lo_row..=hi_row {
+                let row = s.splat(i as f64);
+                let at_l = s.mask(live & s.bits(s.eq(l_v, row)));
+                let at_m = s.mask(live & s.bits(s.eq(m_v, row)));
+                dl = s.select(at_l, s.load(&d[i]), dl);
+                el = s.select(at_l, s.load(&e[i]), el);
+                dm = s.select(at_m, s.load(&d[i]), dm);
+                if i + 1 < n {
+                    dl1 = s.select(at_l, s.load(&d[i + 1]), dl1);
                 }
             }
             // Wilkinson shift of each live lane from its own rows (others: a harmless 0).
             let act = s.mask(live);
-            let dl = s.load(&gather(d, &l_of, 0));
-            let dl1 = s.load(&gather(d, &l_of, 1));
-            let el = s.select(act, s.load(&gather(e, &l_of, 0)), one);
             let el = if WITH_Z { el } else { s.sqrt(el) };
-            let dm = s.load(&gather(d, &m_of, 0));
             let h = s.div(s.sub(dl1, dl), s.mul(two, el));
             let r = s.sqrt(s.add(s.mul(h, h), one));
             let offset = s.div(el, s.add(h, s.copysign(r, h)));
@@ -239,27 +237,22 @@ impl<const W: usize> LaneEigen<W> {
                     s.store(za, s.mul_add(zc, x, s.mul(nzs, y)));
                 }
             }
-            let (mut pl, mut gl) = (Lane::splat(0.0), Lane::splat(0.0));
-            if WITH_Z {
-                s.store(&mut pl, p);
-                s.store(&mut gl, g);
+            // Each live lane's row l takes the sweep's end values (tql2: d[l] −= p, e[l] = g;
+            // dsterf: e[l] = s·p, d[l] = σ + γ) and its e[m] becomes 0, by a masked scan.
+            let (d_end, e_end) = if WITH_Z {
+                (zero, g)
             } else {
-                // e[l] = s·p, d[l] = σ + γ.
-                s.store(&mut pl, s.mul(sv, p));
-                s.store(&mut gl, s.add(sigma, g));
-            }
-            for j in 0..W {
-                if live >> j & 1 == 1 {
-                    let l = l_of[j];
-                    if WITH_Z {
-                        d[l][j] -= pl[j];
-                        e[l][j] = gl[j];
-                    } else {
-                        e[l][j] = pl[j];
-                        d[l][j] = gl[j];
-                    }
-                    e[m_of[j]][j] = 0.0;
-                }
+                (s.add(sigma, g), s.mul(sv, p))
+            };
+            for i in lo_row..=hi_row {
+                let row = s.splat(i as f64);
+                let at_l = s.mask(live & s.bits(s.eq(l_v, row)));
+                let at_m = s.mask(live & s.bits(s.eq(m_v, row)));
+                let di = s.load(&d[i]);
+                let d_new = if WITH_Z { s.sub(di, p) } else { d_end };
+                s.store(&mut d[i], s.select(at_l, d_new, di));
+                let ei = s.select(at_l, e_end, s.load(&e[i]));
+                s.store(&mut e[i], s.select(at_m, zero, ei));
             }
         }
         std::array::from_fn(|j| failed >> j & 1 == 1)
@@ -275,13 +268,24 @@ fn masked_swap<const W: usize, S: Simd<W>>(s: S, m: S::M, v: &mut [Lane<W>], a: 
     s.store(&mut v[b], s.select(m, x, y));
 }
 
-/// Lane j of `v[row[j] + add]` (rows clamped to the array), for every j.
+/// The smallest row `rows[j]` over the lanes j of `live` (`none` if there are none).
 #[inline(always)]
-fn gather<const W: usize>(v: &[Lane<W>], row: &[usize; W], add: usize) -> Lane<W> {
-    let last = v.len() - 1;
-    let mut out = Lane::splat(0.0);
+fn lane_min<const W: usize>(rows: &Lane<W>, live: Bits, none: usize) -> usize {
+    let mut out = none;
     for j in 0..W {
-        out[j] = v[(row[j] + add).min(last)][j];
+        let r = if live >> j & 1 == 1 { rows[j] as usize } else { none };
+        out = out.min(r);
+    }
+    out
+}
+
+/// The largest row `rows[j]` over the lanes j of `live` (0 if there are none).
+#[inline(always)]
+fn lane_max<const W: usize>(rows: &Lane<W>, live: Bits) -> usize {
+    let mut out = 0;
+    for j in 0..W {
+        let r = if live >> j & 1 == 1 { rows[j] as usize } else { 0 };
+        out = out.max(r);
     }
     out
 }
