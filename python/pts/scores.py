@@ -121,7 +121,8 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
             noise-dominated block keeps more vectors than the basis holds and goes exact, and
             exact mode (16 blocks at a time in SIMD lanes up to 64×64) is then the faster of the
             two (docs/speed.md).
-        fast_rank: basis size of ``method="fast"`` (default 8, at most min(n_r, n_c)).
+        fast_rank: basis size of ``method="fast"`` (default 4, clamped to min(n_r, n_c)); a
+            block whose l rule keeps fast_rank or more vectors is solved exactly.
 
     Returns:
         float64 array of shape ``(N,)``; 0 outside the scored range

@@ -157,11 +157,14 @@ impl BlockSolver {
     ) -> Result<()> {
         // `for_params` gives every exact small solver lanes (and a lifted one always has them).
         if params.method == Method::Exact && self.lanes.is_some() {
-            return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out));
+            return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out), None);
         }
         self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
-            return self.decompose_fast(x, k, rank, scale, params, out);
+            if self.decompose_fast(rank, scale, params, out) {
+                return Ok(());
+            }
+            return self.decompose_exactly(x, k, scale, params, out);
         }
         self.decompose_gram(scale, params, out)
     }
@@ -215,18 +218,17 @@ impl BlockSolver {
 }
 
 impl BlockSolver {
-    /// Fast mode: a Rayleigh–Ritz step in the basis carried over from the previous block (the
-    /// first block seeds it exactly); a block whose l or vectors the step cannot vouch for
-    /// gets one more step, then the exact solver (see fast.rs).
+    /// Fast mode on the block whose Gram matrix is `self.hankel_gram`: a power and a
+    /// Rayleigh–Ritz step in the basis carried over from the previous block (the first block
+    /// seeds it exactly), another where the first cannot vouch for l or the vectors (see
+    /// fast.rs). False: still unsure, `out` untouched — the caller solves the block exactly.
     fn decompose_fast(
         &mut self,
-        x: &[f64],
-        k: usize,
         rank: usize,
         scale: f64,
         params: &RsstParams,
         out: &mut BlockFeatures,
-    ) -> Result<()> {
+    ) -> bool {
         let (n_r, r) = (self.n_r, self.sigma_all.len());
         let fast = self
             .fast
@@ -256,13 +258,12 @@ impl BlockSolver {
                         break;
                     }
                     Verdict::Unsure => {}
-                    // The rule keeps more vectors than the basis holds: no step can help.
-                    Verdict::BeyondBasis => break,
+                    Verdict::Exact => break,
                 }
             }
         }
         let Some(l) = certified else {
-            return self.decompose_exactly(x, k, scale, params, out);
+            return false;
         };
         out.degenerate = self.sigma_all[0] * scale < DEGENERATE_SIGMA;
         out.l = l;
@@ -272,6 +273,43 @@ impl BlockSolver {
         out.u.clear();
         for i in 0..l {
             out.u.extend_from_slice(fast.vector(i));
+        }
+        true
+    }
+
+    /// Fast mode on blocks `k …` in order; the blocks it cannot vouch for are then solved
+    /// exactly, together in the lanes (each gets the bits it would get alone).
+    #[allow(clippy::too_many_arguments)]
+    fn decompose_fast_batch(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        id: usize,
+        rank: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures],
+    ) -> Result<()> {
+        let mut unsure = [false; BATCH];
+        for (j, out) in outs.iter_mut().enumerate() {
+            self.update_gram(x, k + j, id + j);
+            unsure[j] = !self.decompose_fast(rank, scale, params, out);
+        }
+        if !unsure.contains(&true) {
+            return Ok(());
+        }
+        let exact = RsstParams {
+            method: Method::Exact,
+            ..params.clone()
+        };
+        if self.lanes.is_some() {
+            return self.decompose_lanes(x, k, scale, &exact, outs, Some(&unsure));
+        }
+        for (j, out) in outs.iter_mut().enumerate() {
+            if unsure[j] {
+                self.update_gram(x, k + j, id + j);
+                self.decompose_gram(scale, &exact, out)?;
+            }
         }
         Ok(())
     }
@@ -290,7 +328,7 @@ impl BlockSolver {
             ..params.clone()
         };
         if self.lanes.is_some() {
-            return self.decompose_lanes(x, k, scale, &exact, std::slice::from_mut(out));
+            return self.decompose_lanes(x, k, scale, &exact, std::slice::from_mut(out), None);
         }
         self.decompose_gram(scale, &exact, out)
     }
@@ -349,7 +387,10 @@ impl BlockSolver {
     ) -> Result<()> {
         debug_assert!(outs.len() <= BATCH);
         if params.method == Method::Exact && self.lanes.is_some() {
-            return self.decompose_lanes(x, k, scale, params, outs);
+            return self.decompose_lanes(x, k, scale, params, outs, None);
+        }
+        if let Method::Fast { rank } = params.method {
+            return self.decompose_fast_batch(x, k, id, rank, scale, params, outs);
         }
         for (j, out) in outs.iter_mut().enumerate() {
             self.decompose_at(x, k + j, id + j, scale, params, out)?;
@@ -357,8 +398,9 @@ impl BlockSolver {
         Ok(())
     }
 
-    /// Blocks `k … k+outs.len()-1` (at most [`BATCH`]) through the lane solver; a block whose
-    /// lane failed goes through [`BlockSolver::decompose_scalar`].
+    /// Blocks `k … k+outs.len()-1` (at most [`BATCH`]) through the lane solver (only those
+    /// marked in `only`, if given); a block whose lane failed goes through
+    /// [`BlockSolver::decompose_scalar`].
     fn decompose_lanes(
         &mut self,
         x: &[f64],
@@ -366,6 +408,7 @@ impl BlockSolver {
         scale: f64,
         params: &RsstParams,
         outs: &mut [BlockFeatures],
+        only: Option<&[bool; BATCH]>,
     ) -> Result<()> {
         let Some(mut batch) = self.lanes.take() else {
             return Err(Error::Numerical("lane solver missing".into()));
@@ -392,20 +435,22 @@ impl BlockSolver {
                 .unwrap_or_else(|| Box::new(LaneEigen::new(n)));
             hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
             lone.solve(want);
-            let r = self.lane_features(&*lone, x, k, scale, params, outs);
+            let r = self.lane_features(&*lone, x, k, scale, params, outs, only);
             self.lone = Some(lone);
             r
         } else {
             hankel_grams(&mut batch.a, n, len, x, k, count, &mut self.lag);
             batch.solve(want);
-            self.lane_features(&*batch, x, k, scale, params, outs)
+            self.lane_features(&*batch, x, k, scale, params, outs, only)
         };
         self.lanes = Some(batch);
         result
     }
 
-    /// The features of blocks `k …` from solved lanes 0 … outs.len()-1; a block whose lane
-    /// failed goes through [`BlockSolver::decompose_scalar`].
+    /// The features of blocks `k …` from solved lanes 0 … outs.len()-1 (only those marked in
+    /// `only`, if given); a block whose lane failed goes through
+    /// [`BlockSolver::decompose_scalar`].
+    #[allow(clippy::too_many_arguments)]
     fn lane_features(
         &mut self,
         lanes: &dyn LaneView,
@@ -414,9 +459,13 @@ impl BlockSolver {
         scale: f64,
         params: &RsstParams,
         outs: &mut [BlockFeatures],
+        only: Option<&[bool; BATCH]>,
     ) -> Result<()> {
         let mut failed = [false; BATCH];
         for (j, out) in outs.iter_mut().enumerate() {
+            if only.is_some_and(|o| !o[j]) {
+                continue;
+            }
             if !lanes.ok(j) {
                 failed[j] = true;
                 continue;
@@ -745,8 +794,10 @@ fn leading_count(values: &[f64], rank: usize, scale: f64, params: &RsstParams) -
     choose_l(sigma, params.l_rule, params.l_max).min(sigma.len())
 }
 
-/// Dot product with four accumulators (a serial sum is latency-bound).
-#[inline]
+/// Dot product with four accumulators (a serial sum is latency-bound). Always inlined, so that
+/// a caller compiled for wider vectors (fast mode's dispatched step) vectorises it too; the
+/// sums are the same whatever the width.
+#[inline(always)]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);

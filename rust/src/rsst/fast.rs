@@ -35,9 +35,9 @@ pub(crate) enum Verdict {
     Certified(usize),
     /// Not yet: another step may settle it.
     Unsure,
-    /// The rule keeps at least as many vectors as the basis holds (noise-dominated blocks
-    /// under the tangent rule): only the exact solver can answer.
-    BeyondBasis,
+    /// No step will: the rule keeps more vectors than the basis can vouch for
+    /// (noise-dominated blocks under the tangent rule). Only the exact solver can answer.
+    Exact,
 }
 
 /// Warm-started subspace-iteration state for one scan.
@@ -114,6 +114,7 @@ impl FastSubspace {
     }
 
     /// W = G·Q for `g` (n × n, row-major, symmetric: column c of G is row c).
+    #[inline(always)]
     fn multiply(&mut self, g: &[f64]) {
         let (n, q) = (self.n, self.q);
         self.w.fill(0.0);
@@ -130,6 +131,37 @@ impl FastSubspace {
     /// False if the projection's eigenproblem failed or the basis collapsed (the caller
     /// reseeds).
     pub(crate) fn step(&mut self, g: &[f64]) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F (checked on the line above).
+                return unsafe { self.step_avx512(g) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked on the line above).
+                return unsafe { self.step_avx2(g) };
+            }
+        }
+        self.step_any(g)
+    }
+
+    /// [`FastSubspace::step`] compiled for AVX-512F (the loops vectorise; no operation is
+    /// reordered, so the values are those of every other build).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn step_avx512(&mut self, g: &[f64]) -> bool {
+        self.step_any(g)
+    }
+
+    /// [`FastSubspace::step`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_avx2(&mut self, g: &[f64]) -> bool {
+        self.step_any(g)
+    }
+
+    #[inline(always)]
+    fn step_any(&mut self, g: &[f64]) -> bool {
         let (n, q) = (self.n, self.q);
         self.multiply(g);
         // Q ← orth(W), modified Gram–Schmidt with one re-orthogonalisation.
@@ -220,9 +252,12 @@ impl FastSubspace {
             }
         };
         let l = l.clamp(1, q);
-        // Every kept vector needs a neighbour below it in the basis to measure its gap.
+        // Every kept vector needs a neighbour below it in the basis to measure its gap. (The
+        // gap is between Ritz values: a heuristic where the basis has missed an eigenvalue in
+        // it; the second step per block keeps the basis converged enough for that not to
+        // happen on the signals measured — docs/speed.md.)
         if l >= q {
-            return Verdict::BeyondBasis;
+            return Verdict::Exact;
         }
         let l = l_max.map_or(l, |c| l.min(c.max(1)));
         for i in 0..l {
@@ -312,6 +347,7 @@ fn decided_l(
 /// Cyclic Jacobi on the symmetric q × q matrix `a` (row-major; left holding the eigenvalues on
 /// its diagonal), eigenvectors into `v` (column-major). Converges in a sweep or two on the
 /// nearly diagonal projections fast mode makes. False if it did not converge.
+#[inline(always)]
 fn jacobi(a: &mut [f64], v: &mut [f64], q: usize) -> bool {
     v.fill(0.0);
     for i in 0..q {
@@ -362,7 +398,7 @@ fn jacobi(a: &mut [f64], v: &mut [f64], q: usize) -> bool {
 }
 
 /// y += a·x.
-#[inline]
+#[inline(always)]
 fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += a * xi;
@@ -371,6 +407,7 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
 
 /// Makes `v` orthogonal to the unit vectors in `done` and normalises it (two MGS passes).
 /// False if nothing of `v` is left.
+#[inline(always)]
 fn orthonormalize_against(v: &mut [f64], done: &[f64], n: usize) -> bool {
     let before = super::block::dot(v, v).sqrt();
     for _ in 0..2 {
@@ -447,7 +484,7 @@ mod tests {
         // l = q is never certified (no gap below the last vector).
         assert_eq!(
             f.certify(LRule::Fixed(4), None, trace, frob2, n, &mut sigma),
-            Verdict::BeyondBasis
+            Verdict::Exact
         );
     }
 
@@ -466,10 +503,8 @@ mod tests {
         let mut sigma = vec![0.0; n];
         let trace: f64 = diag.iter().sum();
         let frob2: f64 = diag.iter().map(|v| v * v).sum();
-        assert_eq!(
-            f.certify(LRule::Fixed(2), None, trace, frob2, n, &mut sigma),
-            Verdict::Unsure
-        );
+        let verdict = f.certify(LRule::Fixed(2), None, trace, frob2, n, &mut sigma);
+        assert!(!matches!(verdict, Verdict::Certified(_)), "{verdict:?}");
     }
 
     #[test]

@@ -81,13 +81,13 @@ pub enum Method {
 }
 
 impl Method {
-    /// Parses `exact | fast`; `fast_rank` (default 8) only with `fast`.
+    /// Parses `exact | fast`; `fast_rank` (default 4) only with `fast`.
     pub fn parse(s: &str, fast_rank: Option<usize>) -> Result<Self> {
         match (s, fast_rank) {
             ("exact", None) => Ok(Method::Exact),
             ("exact", Some(_)) => Err(Error::invalid("fast_rank is only used with method='fast'")),
             ("fast", r) => {
-                let rank = r.unwrap_or(8);
+                let rank = r.unwrap_or(4);
                 if rank < 1 {
                     return Err(Error::invalid(format!(
                         "fast_rank must be >= 1, got {rank}"
