@@ -146,7 +146,7 @@ def main() -> None:
     same = np.array_equal(pts.find_transitions(fast, w=30), pts.find_transitions(exact, w=30))
     t_fast = best_of(lambda: pts.rsst(xs, 30, 30, method="fast"), repeat)
     t_np = t_numpy[30]  # the same 20,000 samples as the exact 30x30 row
-    note = f"{xs.size / t_fast / 1e3:.0f}k samples/s, max|fast-exact| {dev:.3f}, transitions {'same' if same else 'differ'}"
+    note = f"{xs.size / t_fast / 1e3:.0f}k samples/s, max|fast-exact| {dev:.1e}, transitions {'same' if same else 'differ'}"
     rows.append((f"RSST 30x30 fast mode, {xs.size} samples", t_fast, t_np, "numpy batched eigh", note))
     if SingularSpectrumTransformation is not None:
         rows.append((f"RSST 30x30 fast mode vs fastsst, {xs.size} samples", t_fast, t_f, "fastsst (Lanczos SST)", ""))
