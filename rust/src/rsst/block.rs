@@ -298,10 +298,7 @@ impl BlockSolver {
         if !unsure.contains(&true) {
             return Ok(());
         }
-        let exact = RsstParams {
-            method: Method::Exact,
-            ..params.clone()
-        };
+        let exact = exact_params(params);
         if self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, &exact, outs, Some(&unsure));
         }
@@ -323,10 +320,7 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        let exact = RsstParams {
-            method: Method::Exact,
-            ..params.clone()
-        };
+        let exact = exact_params(params);
         if self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, &exact, std::slice::from_mut(out), None);
         }
@@ -510,6 +504,14 @@ impl BlockSolver {
         self.last_k = None;
         self.update_gram(x, k, k);
         self.decompose_small(scale, params, out)
+    }
+}
+
+/// `params` with the exact method (fast mode's route for the blocks it cannot vouch for).
+fn exact_params(params: &RsstParams) -> RsstParams {
+    RsstParams {
+        method: Method::Exact,
+        ..params.clone()
     }
 }
 
