@@ -2,21 +2,24 @@
 //!
 //! Consecutive Hankel blocks differ by one sample at each end, so the leading eigenvectors of
 //! their Gram matrices G_k barely move. Instead of a full eigendecomposition per block, the
-//! basis Q carried over from the previous block gets one Rayleigh–Ritz step on G_k
-//! (`W = G_k Q`, `H = Qᵀ W = S Θ Sᵀ`, Ritz vectors `Y = Q S` with `G_k Y = W S`) and one power
-//! step for the next block (`Q ← orth(G_k Y)`): ≈ 2·n²·q flop instead of ≈ 12·n³.
+//! basis Q carried over from the previous block gets a power step (`Q ← orth(G_k Q)`) and a
+//! Rayleigh–Ritz step (`W = G_k Q`, `H = Qᵀ W = S Θ Sᵀ` by Jacobi, Ritz vectors `Y = Q S` with
+//! `G_k Y = W S`); Y is the next block's basis: ≈ 4·n²·q flop instead of ≈ 12·n³.
 //!
 //! What a block's score needs is then checked, not assumed ([`FastSubspace::certify`]):
-//! - each kept Ritz vector's residual ‖G y − θ y‖ is small against its gap to the other Ritz
-//!   values (so its angle to the true eigenvector is below [`ANGLE_TOL`]);
+//! - each kept Ritz vector's residual ‖G y − θ y‖ is small against its gap to the
+//!   neighbouring Ritz values (a bound on its angle to the true eigenvector, [`ANGLE_TOL`],
+//!   as long as the basis has not missed an eigenvalue between them: a heuristic, see
+//!   docs/speed.md);
 //! - the l rule gives one answer over every spectrum consistent with what is known: the q
 //!   Ritz values, and the tail's Σλ (the trace) and Σλ² (the squared Frobenius norm), which
 //!   bound the tail's Σσ between Σλ^{3/2}/(Σλ²)^{1/2} (Hölder) and (m·Σλ)^{1/2}
-//!   (Cauchy–Schwarz; m tail values, each at most the last Ritz value).
+//!   (Cauchy–Schwarz; m tail values, each taken to be at most the last Ritz value).
 //!
-//! A block that fails either check takes another iteration and then, if still unsure, the
-//! exact solver (block.rs): the scores stay close to the exact mode's, and where the signal
-//! changes fast (regime changes, where the scores peak) they are the exact mode's.
+//! A block that fails either check takes another step and then, if still unsure, the exact
+//! route (block.rs, the unsure blocks of a batch together in the lanes): the scores stay
+//! within ≈ 1e-3 of the exact mode's on the signals measured, and where the signal changes
+//! fast (regime changes, where the scores peak) they are the exact mode's.
 
 use super::eigen::SmallEigen;
 use super::params::LRule;
