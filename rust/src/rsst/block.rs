@@ -235,7 +235,7 @@ impl BlockSolver {
             .get_or_insert_with(|| FastSubspace::new(n_r, rank.min(r)));
         let g = &self.hankel_gram;
         let trace: f64 = (0..n_r).map(|i| g[i * n_r + i]).sum();
-        let frob2: f64 = g.iter().map(|v| v * v).sum();
+        let frob2 = dot(g, g); // four partial sums: a serial one is latency-bound
         let mut certified = None;
         if r >= 2 {
             for _ in 0..FAST_MAX_STEPS {
