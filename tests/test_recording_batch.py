@@ -32,6 +32,42 @@ def test_threads_give_the_same_encodings_in_order() -> None:
         encode_many(recs, specs, workers=0)
 
 
+def test_the_core_batch_equals_one_call_per_recording() -> None:
+    # pts.encoding.encode_each: every recording in one core call on 2 threads, short ones
+    # (an empty PTS) and chunks of the list included.
+    recs = _trials(7) + [Recording(example_recordings(0)[0][:15], rate_hz=200.0, channel_names=tuple("ABCD"))]
+    specs = _specs()
+    got = pts.encoding.encode_each(recs, specs, threads=2)
+    want = [pts.encode(r, specs) for r in recs]
+    assert [e.string for e in got] == [e.string for e in want]
+    assert got[-1].string == ""
+    for a, b in zip(got, want):
+        np.testing.assert_array_equal(a.event_times, b.event_times)
+        np.testing.assert_array_equal(a.scores, b.scores)
+        assert a.symbols == b.symbols
+    assert pts.encoding.encode_each([], specs, threads=2) == []
+    many = encode_many(recs * 20, specs, workers=2)  # 160 recordings: three chunks
+    assert [e.string for e in many] == [e.string for e in want] * 20
+
+
+def test_a_bad_recording_is_named_by_its_position() -> None:
+    # The Python layer rejects non-finite data first; the core names the recording too.
+    recs = [r.data for r in _trials(4)]
+    bad = np.array(recs[2], copy=True)
+    bad[30, 1] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        pts.encoding.encode_each([recs[0], bad], [pts.SensorSpec(c, 10, 10) for c in "ABCD"], threads=2)
+    unnamed = [pts.SensorSpec(c, 10, 10) for c in "ABCD"]
+    with pytest.raises(ValueError, match="finite"):
+        encode_many(recs[:2] + [bad] + recs[3:], unnamed, workers=2)
+    opts = [s.core_options() for s in unnamed]
+    with pytest.raises(ValueError, match=r"recording 2: .*finite"):
+        pts._core.encode_many([recs[0], recs[1], bad, recs[3]], opts, threads=2)
+    for bad_threads in (0, -1):
+        with pytest.raises(ValueError, match="threads must be >= "):
+            pts._core.encode_many(recs, opts, threads=bad_threads)
+
+
 def test_common_clock() -> None:
     recs = _trials(2)
     assert common_clock(recs) == recs

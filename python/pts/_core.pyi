@@ -9,6 +9,7 @@ __all__ = [
     "rsst",
     "find_transitions",
     "encode",
+    "encode_many",
     "encode_prefixes",
     "lcs_len",
     "lcs_len_str",
@@ -34,6 +35,9 @@ def find_transitions(y: NDArray[np.float64], *, w: int, threshold: float = 0.1) 
 def encode(
     x: NDArray[np.float64], specs: list[dict[str, object]], *, threads: int | None = 1
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]: ...
+def encode_many(
+    xs: list[NDArray[np.float64]], specs: list[dict[str, object]], *, threads: int | None = 1
+) -> list[tuple[NDArray[np.int64], NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]]: ...
 def encode_prefixes(
     x: NDArray[np.float64], specs: list[dict[str, object]], ends: list[int], *, threads: int | None = 1
 ) -> list[NDArray[np.int64]]: ...

@@ -10,7 +10,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .encoding import Encoding, encode
+from .encoding import Encoding, encode, encode_each
 from .recording import Recording
 from .spec import SensorSpec
 
@@ -93,8 +93,9 @@ def encode_many(
 ) -> list[Encoding]:
     """:func:`pts.encode` of each recording, in order; ``progress(i, n)`` after each.
 
-    ``workers > 1`` encodes that many recordings at once on threads (the Rust core releases
-    the GIL, so this scales with cores).
+    ``workers > 1`` encodes chunks of recordings on that many threads, each chunk in one call
+    to the Rust core (:func:`pts.encoding.encode_each`, the GIL released once per chunk, so this
+    scales with cores); ``progress`` is then called after each chunk, for each recording in it.
     """
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
@@ -106,13 +107,33 @@ def encode_many(
             if progress is not None:
                 progress(i, n)
         return out
+    # Chunks of recordings, one core call each (one GIL release per chunk, not per
+    # recording), on `workers` threads: one thread's Python work (resolving inputs, building
+    # results) overlaps another's encoding.
+    size = 16
+    chunks = [recordings[i : i + size] for i in range(0, n, size)]
+    results: list[Encoding] = []
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        results = []
-        for i, enc in enumerate(pool.map(lambda r: encode(r, specs), recordings), start=1):
-            results.append(enc)
-            if progress is not None:
-                progress(i, n)
-        return results
+        for start, part in zip(range(0, n, size), pool.map(lambda c: _encode_chunk(c, specs), chunks)):
+            if isinstance(part, ValueError):
+                m = re.match(r"recording (\d+): (.*)", str(part))
+                if m:  # the position in the whole list, not in the chunk
+                    raise ValueError(f"recording {start + int(m[1])}: {m[2]}") from None
+                raise part
+            for enc in part:
+                results.append(enc)
+                if progress is not None:
+                    progress(len(results), n)
+    return results
+
+
+def _encode_chunk(chunk: Sequence[Recording], specs: Sequence[SensorSpec]) -> list[Encoding] | ValueError:
+    """:func:`encode_each` of one chunk on the calling thread; a ValueError is returned (the
+    caller re-raises it with the chunk's offset)."""
+    try:
+        return encode_each(chunk, specs, threads=1)
+    except ValueError as e:
+        return e
 
 
 def summary(enc: Encoding, rec: Recording, label: str = "") -> dict[str, Any]:

@@ -125,6 +125,30 @@ def encode(
     return Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in specs))
 
 
+def encode_each(
+    recordings: Sequence[Any],
+    specs: Sequence[SensorSpec],
+    *,
+    threads: int | None = 1,
+) -> list[Encoding]:
+    """:func:`encode` of each recording (same specs), the recordings spread over up to
+    ``threads`` threads (``None``: every core) inside one call to the Rust core, which holds
+    the GIL only to read the inputs and build the outputs.
+
+    Raises:
+        ValueError: as :func:`encode`; an encoding error names the recording's position.
+    """
+    resolved = [_resolve(r, specs, None) for r in recordings]
+    if not resolved:
+        return []
+    opts = [s.core_options() for s in resolved[0][1]]
+    outs = _core.encode_many([x for x, _ in resolved], opts, threads=_threads(threads))
+    return [
+        Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in sp))
+        for (codes, event_times, times, scores), (_, sp) in zip(outs, resolved)
+    ]
+
+
 def encode_prefixes(
     recording: Any,
     specs: Sequence[SensorSpec],

@@ -212,6 +212,11 @@ fn py_encode<'py>(
         let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
         encode::encode_with_threads(&refs, &specs, threads)
     })?;
+    Ok(encode_out(py, enc, n))
+}
+
+/// [`py_encode`]'s output for one solved recording.
+fn encode_out<'py>(py: Python<'py>, enc: encode::Encoding, n: usize) -> EncodeOut<'py> {
     let c = enc.scores.len();
     let mut scores = Array2::<f64>::zeros((n, c));
     for (j, col) in enc.scores.iter().enumerate() {
@@ -225,12 +230,75 @@ fn py_encode<'py>(
         .into_iter()
         .map(|t| to_i64(t).into_pyarray(py))
         .collect();
-    Ok((
+    (
         codes.into_pyarray(py),
         to_i64(enc.event_times).into_pyarray(py),
         times,
         scores.into_pyarray(py),
-    ))
+    )
+}
+
+/// [`py_encode`] of many recordings with the same specs, spread over up to `threads` threads
+/// (None: every core) with the GIL released once for all of them (threads that each call
+/// `encode` hand the GIL back and forth per recording). An error names the recording.
+#[pyfunction]
+#[pyo3(signature = (xs, specs, *, threads=1))]
+fn encode_many<'py>(
+    py: Python<'py>,
+    xs: Vec<PyReadonlyArray2<'py, f64>>,
+    specs: Vec<SpecArgs>,
+    threads: Option<i64>,
+) -> PyResult<Vec<EncodeOut<'py>>> {
+    let specs = specs_of(&specs)?;
+    let threads = opt_count(threads, "threads")?;
+    if threads == Some(0) {
+        return Err(PyValueError::new_err("threads must be >= 1, got 0"));
+    }
+    let recs: Vec<(Vec<Vec<f64>>, usize)> = xs
+        .iter()
+        .map(|x| (columns(x.as_array()), x.as_array().nrows()))
+        .collect();
+    let workers = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, recs.len().max(1));
+    let encoded: Vec<crate::error::Result<encode::Encoding>> = py.detach(|| {
+        let one = |(cols, _): &(Vec<Vec<f64>>, usize)| {
+            let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+            encode::encode_with_threads(&refs, &specs, Some(1))
+        };
+        if workers == 1 {
+            return recs.iter().map(one).collect();
+        }
+        // Contiguous chunks, one per thread, results in input order.
+        let chunk = recs.len().div_ceil(workers);
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = recs
+                .chunks(chunk)
+                .map(|part| scope.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| match h.join() {
+                    Ok(v) => v,
+                    Err(_) => vec![Err(crate::error::Error::Numerical(
+                        "an encoding thread panicked".into(),
+                    ))],
+                })
+                .collect()
+        })
+    });
+    if encoded.len() != recs.len() {
+        return Err(PyValueError::new_err("an encoding thread failed"));
+    }
+    encoded
+        .into_iter()
+        .zip(&recs)
+        .enumerate()
+        .map(|(i, (enc, (_, n)))| match enc {
+            Ok(enc) => Ok(encode_out(py, enc, *n)),
+            Err(e) => Err(PyValueError::new_err(format!("recording {i}: {e}"))),
+        })
+        .collect()
 }
 
 /// PTS codes of the prefixes `x[:end]` for each end, with one RSST scan per channel.
@@ -765,6 +833,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_rsst, m)?)?;
     m.add_function(wrap_pyfunction!(find_transitions, m)?)?;
     m.add_function(wrap_pyfunction!(py_encode, m)?)?;
+    m.add_function(wrap_pyfunction!(encode_many, m)?)?;
     m.add_function(wrap_pyfunction!(encode_prefixes, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len_str, m)?)?;
