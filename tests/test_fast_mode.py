@@ -34,6 +34,22 @@ def test_fast_mode_stays_close_to_exact_under_the_default_rule(m: int, rank: int
     np.testing.assert_array_equal(pts.find_transitions(fast, w=m), pts.find_transitions(exact, w=m))
 
 
+@pytest.mark.parametrize("shape", [(12, 12), (16, 8), (8, 16), (3, 3), (70, 66)])
+@pytest.mark.parametrize("rule", ["tangent", "energy", "gap", "fixed"])
+def test_fast_mode_stays_close_to_exact_on_every_route_and_rule(shape: tuple[int, int], rule: str) -> None:
+    # Lifted (n_c < n_r), lane, tiny and faer (> 64) routes for the exact fallback; every l rule
+    # through the certification.
+    x = regime_signal(1200 if shape[0] < 64 else 700, seed=2)
+    kw: dict[str, object] = {"l_rule": rule}
+    if rule == "fixed":
+        kw["l_fixed"] = 2
+    exact = pts.rsst(x, *shape, **kw)
+    fast = pts.rsst(x, *shape, method="fast", **kw)
+    assert np.abs(fast - exact).max() <= 0.02
+    w = shape[0]
+    np.testing.assert_array_equal(pts.find_transitions(fast, w=w), pts.find_transitions(exact, w=w))
+
+
 def test_fast_mode_output_is_a_valid_score() -> None:
     x = regime_signal(2000, seed=3)
     y = pts.rsst(x, 30, 30, method="fast", fast_rank=6)
