@@ -6,9 +6,10 @@
 //! each step is one vector instruction for [`LANES`] matrices (two AVX-512 registers, four
 //! AVX2 ones; `simd.rs`), and the control flow is shared:
 //! 1. Householder reduction to tridiagonal form T = Qᵀ G Q (`householder.rs`),
-//! 2. implicit QL with Wilkinson shifts in lockstep (`ql.rs`): every lane sweeps the union of
-//!    the lanes' active rows; a lane not active at a row gets the identity rotation, which
-//!    leaves its numbers untouched,
+//! 2. implicit QL with Wilkinson shifts in lockstep (`ql.rs`; root-free when only the values
+//!    are wanted): every lane sweeps the union of the lanes' active rows; a lane not active at
+//!    a row gets the identity rotation, which leaves its numbers untouched; then the values
+//!    are sorted by a sorting network, all lanes at once,
 //! 3. the vectors: every one by accumulating the QL rotations into Q ([`Want::All`]), or the
 //!    leading ones by twisted factorisations (`twisted.rs`, [`Want::Leading`]).
 //!
