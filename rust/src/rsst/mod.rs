@@ -1,7 +1,7 @@
 //! Robust singular spectrum transformation (RSST): a change score per sample.
 //!
 //! Exactly the definition of `shared/docs/rsst.md` (0-based): block `B_k` covers
-//! `x[k ..= k+n_r+n_c-2]`; at boundary t (between x[t-1] and x[t]) the past is
+//! `x[k ..= k+n_r+n_c-2]`; at boundary t (between `x[t-1]` and `x[t]`) the past is
 //! `B_{t-n_r-n_c+1}` and the future `B_{t+g}`; scores exist for
 //! `n_r+n_c-1 ≤ t ≤ N-n_r-n_c+1-g` and are 0 elsewhere.
 //! Each block is decomposed once, kept in a ring buffer while it is still needed as a past.
