@@ -1,4 +1,5 @@
-//! RSST throughput (samples/s) on 100,000 samples, default options, for 10×10 and 30×30.
+//! RSST throughput (samples/s) on 100,000 samples, default options, for 10×10 and 30×30 (and
+//! fast mode at 30×30); the PTS of one sit-up episode.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -6,7 +7,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use pts::encode::{encode, ChannelSpec};
 use pts::peaks::PeakParams;
-use pts::rsst::{rsst, RsstParams};
+use pts::rsst::{rsst, Method, RsstParams};
 
 /// A reproducible piecewise signal: regime changes every 2,000 samples plus LCG noise.
 pub fn bench_signal(n: usize) -> Vec<f64> {
@@ -41,6 +42,12 @@ fn rsst_throughput(c: &mut Criterion) {
             b.iter(|| rsst(black_box(&x), &p).expect("valid input"))
         });
     }
+    // Fast mode (approximate, checked per block; exact where unsure) at 30×30.
+    let mut fast = RsstParams::new(30, 30);
+    fast.method = Method::Fast { rank: 4 };
+    group.bench_function("30x30_fast", |b| {
+        b.iter(|| rsst(black_box(&x), &fast).expect("valid input"))
+    });
     group.finish();
 }
 
