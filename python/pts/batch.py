@@ -111,29 +111,22 @@ def encode_many(
     # recording), on `workers` threads: one thread's Python work (resolving inputs, building
     # results) overlaps another's encoding.
     size = 16
-    chunks = [recordings[i : i + size] for i in range(0, n, size)]
     results: list[Encoding] = []
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        for start, part in zip(range(0, n, size), pool.map(lambda c: _encode_chunk(c, specs), chunks)):
-            if isinstance(part, ValueError):
-                m = re.match(r"recording (\d+): (.*)", str(part))
+        futures = [pool.submit(encode_each, recordings[i : i + size], specs, threads=1) for i in range(0, n, size)]
+        for start, fut in zip(range(0, n, size), futures):
+            try:
+                part = fut.result()
+            except ValueError as e:
+                m = re.match(r"recording (\d+): (.*)", str(e))
                 if m:  # the position in the whole list, not in the chunk
                     raise ValueError(f"recording {start + int(m[1])}: {m[2]}") from None
-                raise part
+                raise
             for enc in part:
                 results.append(enc)
                 if progress is not None:
                     progress(len(results), n)
     return results
-
-
-def _encode_chunk(chunk: Sequence[Recording], specs: Sequence[SensorSpec]) -> list[Encoding] | ValueError:
-    """:func:`encode_each` of one chunk on the calling thread; a ValueError is returned (the
-    caller re-raises it with the chunk's offset)."""
-    try:
-        return encode_each(chunk, specs, threads=1)
-    except ValueError as e:
-        return e
 
 
 def summary(enc: Encoding, rec: Recording, label: str = "") -> dict[str, Any]:

@@ -102,15 +102,31 @@ pub fn map_channels<T: Send>(
         return channels.iter().zip(specs).map(|(x, s)| f(x, s)).collect();
     }
     // Channels are dealt round-robin: neighbouring channels often have similar sizes.
+    let indices: Vec<usize> = (0..channels.len()).collect();
+    map_threads(&indices, threads, |&i| f(channels[i], &specs[i]))
+        .into_iter()
+        .collect()
+}
+
+/// `f` of every item on `threads` threads (items dealt round-robin), results in item order; a
+/// panicking worker's items come back as errors.
+fn map_threads<I: Sync, T: Send>(
+    items: &[I],
+    threads: usize,
+    f: impl Fn(&I) -> Result<T> + Sync,
+) -> Vec<Result<T>> {
+    if threads <= 1 || items.len() < 2 {
+        return items.iter().map(&f).collect();
+    }
     let f = &f;
-    let mut slots: Vec<Option<Result<T>>> = (0..channels.len()).map(|_| None).collect();
+    let mut slots: Vec<Option<Result<T>>> = (0..items.len()).map(|_| None).collect();
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
             .map(|w| {
                 scope.spawn(move || {
-                    (w..channels.len())
+                    (w..items.len())
                         .step_by(threads)
-                        .map(|i| (i, f(channels[i], &specs[i])))
+                        .map(|i| (i, f(&items[i])))
                         .collect::<Vec<_>>()
                 })
             })
@@ -128,6 +144,22 @@ pub fn map_channels<T: Send>(
         .into_iter()
         .map(|s| s.unwrap_or_else(|| Err(Error::Numerical("a worker thread failed".into()))))
         .collect()
+}
+
+/// [`encode`] of each recording (channels as for [`encode`], the same specs for all), the
+/// recordings on up to `threads` threads (`None`: every core), each recording's channels on
+/// its thread; one result per recording, in order.
+pub fn encode_many(
+    recordings: &[Vec<&[f64]>],
+    specs: &[ChannelSpec],
+    threads: Option<usize>,
+) -> Vec<Result<Encoding>> {
+    let threads = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, recordings.len().max(1));
+    map_threads(recordings, threads, |channels| {
+        encode_with_threads(channels, specs, Some(1))
+    })
 }
 
 /// Below this many samples (all channels together) encoding stays on one thread.

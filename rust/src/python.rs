@@ -258,38 +258,13 @@ fn encode_many<'py>(
         .iter()
         .map(|x| (columns(x.as_array()), x.as_array().nrows()))
         .collect();
-    let workers = threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .clamp(1, recs.len().max(1));
-    let encoded: Vec<crate::error::Result<encode::Encoding>> = py.detach(|| {
-        let one = |(cols, _): &(Vec<Vec<f64>>, usize)| {
-            let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
-            encode::encode_with_threads(&refs, &specs, Some(1))
-        };
-        if workers == 1 {
-            return recs.iter().map(one).collect();
-        }
-        // Contiguous chunks, one per thread, results in input order.
-        let chunk = recs.len().div_ceil(workers);
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = recs
-                .chunks(chunk)
-                .map(|part| scope.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
-                .collect();
-            handles
-                .into_iter()
-                .flat_map(|h| match h.join() {
-                    Ok(v) => v,
-                    Err(_) => vec![Err(crate::error::Error::Numerical(
-                        "an encoding thread panicked".into(),
-                    ))],
-                })
-                .collect()
-        })
+    let encoded = py.detach(|| {
+        let refs: Vec<Vec<&[f64]>> = recs
+            .iter()
+            .map(|(cols, _)| cols.iter().map(|c| c.as_slice()).collect())
+            .collect();
+        encode::encode_many(&refs, &specs, threads)
     });
-    if encoded.len() != recs.len() {
-        return Err(PyValueError::new_err("an encoding thread failed"));
-    }
     encoded
         .into_iter()
         .zip(&recs)

@@ -159,13 +159,11 @@ impl BlockSolver {
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out), None);
         }
-        self.update_gram(x, k, id);
         if let Method::Fast { rank } = params.method {
-            if self.decompose_fast(rank, scale, params, out) {
-                return Ok(());
-            }
-            return self.decompose_exactly(x, k, scale, params, out);
+            let one = std::slice::from_mut(out);
+            return self.decompose_fast_batch(x, k, id, rank, scale, params, one);
         }
+        self.update_gram(x, k, id);
         self.decompose_gram(scale, params, out)
     }
 
@@ -277,8 +275,9 @@ impl BlockSolver {
         true
     }
 
-    /// Fast mode on blocks `k …` in order; the blocks it cannot vouch for are then solved
-    /// exactly, together in the lanes (each gets the bits it would get alone).
+    /// Fast mode on blocks `k …` in order; the blocks it cannot vouch for are solved exactly
+    /// (small blocks afterwards, together in the lanes — each gets the bits it would get
+    /// alone; larger ones at once, from the Gram matrix already in hand).
     #[allow(clippy::too_many_arguments)]
     fn decompose_fast_batch(
         &mut self,
@@ -290,41 +289,23 @@ impl BlockSolver {
         params: &RsstParams,
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
+        let exact = exact_params(params);
         let mut unsure = [false; BATCH];
         for (j, out) in outs.iter_mut().enumerate() {
             self.update_gram(x, k + j, id + j);
-            unsure[j] = !self.decompose_fast(rank, scale, params, out);
-        }
-        if !unsure.contains(&true) {
-            return Ok(());
-        }
-        let exact = exact_params(params);
-        if self.lanes.is_some() {
-            return self.decompose_lanes(x, k, scale, &exact, outs, Some(&unsure));
-        }
-        for (j, out) in outs.iter_mut().enumerate() {
-            if unsure[j] {
-                self.update_gram(x, k + j, id + j);
+            if self.decompose_fast(rank, scale, params, out) {
+                continue;
+            }
+            if self.lanes.is_some() {
+                unsure[j] = true;
+            } else {
                 self.decompose_gram(scale, &exact, out)?;
             }
         }
-        Ok(())
-    }
-
-    /// Block `k` by the exact mode's route (same bits as an exact scan): fast mode's fallback.
-    fn decompose_exactly(
-        &mut self,
-        x: &[f64],
-        k: usize,
-        scale: f64,
-        params: &RsstParams,
-        out: &mut BlockFeatures,
-    ) -> Result<()> {
-        let exact = exact_params(params);
-        if self.lanes.is_some() {
-            return self.decompose_lanes(x, k, scale, &exact, std::slice::from_mut(out), None);
+        if unsure.contains(&true) {
+            return self.decompose_lanes(x, k, scale, &exact, outs, Some(&unsure));
         }
-        self.decompose_gram(scale, &exact, out)
+        Ok(())
     }
 
     /// Brings `self.hankel_gram` to block `k` of `x` (see [`update_gram`]).

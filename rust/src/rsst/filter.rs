@@ -38,8 +38,15 @@ fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64,
 }
 
 /// ln|μ_f − μ_p| and ln|s_f − s_p| of two windows (−inf where the difference is 0).
+#[cfg(test)]
 fn log_contrast(past: &[f64], future: &[f64], spread: Spread) -> (f64, f64) {
-    let Some((dmu, ds, k)) = scaled_contrast(past, future, spread) else {
+    log_contrast_of(scaled_contrast(past, future, spread), spread)
+}
+
+/// The logarithms of [`scaled_contrast`]'s differences, scaled back (−inf for a zero
+/// difference or all-zero windows).
+fn log_contrast_of(contrast: Option<(f64, f64, i32)>, spread: Spread) -> (f64, f64) {
+    let Some((dmu, ds, k)) = contrast else {
         return (f64::NEG_INFINITY, f64::NEG_INFINITY);
     };
     let ln_scale = k as f64 * std::f64::consts::LN_2;
@@ -70,11 +77,10 @@ fn small_whole(e: f64) -> Option<i32> {
 /// scaled windows is formed directly and takes one logarithm; only where that product leaves
 /// the normal range (or for fractional exponents) are the three logarithms summed.
 pub(crate) fn log_filtered_at(xhat_t: f64, past: &[f64], future: &[f64], p: &RsstParams) -> f64 {
-    if let (Some(a), Some(b), Some((dmu, ds, k))) = (
-        small_whole(p.e_mu),
-        small_whole(p.e_sigma),
-        scaled_contrast(past, future, p.spread),
-    ) {
+    let contrast = scaled_contrast(past, future, p.spread);
+    if let (Some(a), Some(b), Some((dmu, ds, k))) =
+        (small_whole(p.e_mu), small_whole(p.e_sigma), contrast)
+    {
         let prod = xhat_t * dmu.powi(a) * ds.powi(b);
         if prod.is_normal() {
             let spread_k = match p.spread {
@@ -85,7 +91,7 @@ pub(crate) fn log_filtered_at(xhat_t: f64, past: &[f64], future: &[f64], p: &Rss
             return prod.ln() + k_total as f64 * std::f64::consts::LN_2;
         }
     }
-    let (ln_dmu, ln_ds) = log_contrast(past, future, p.spread);
+    let (ln_dmu, ln_ds) = log_contrast_of(contrast, p.spread);
     let v = xhat_t.ln() + pow_log(p.e_mu, ln_dmu) + pow_log(p.e_sigma, ln_ds);
     if v.is_nan() {
         f64::NEG_INFINITY
