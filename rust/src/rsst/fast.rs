@@ -26,7 +26,7 @@ use super::params::LRule;
 
 /// A kept Ritz vector is trusted when residual / gap (a bound on the sine of its angle to the
 /// true eigenvector) is below this: the score error it causes is of the same order.
-pub(crate) const ANGLE_TOL: f64 = 2e-3;
+const ANGLE_TOL: f64 = 2e-3;
 
 /// The tangent rule's comparison slack (rsst.md: σ_k ≥ mean σ·(1 − 1e-12)).
 const TANGENT_SLACK: f64 = 1e-12;
@@ -61,7 +61,7 @@ pub(crate) struct FastSubspace {
     /// Ritz vectors of the q × q projection, column-major, descending (reused every step).
     ritz: Vec<f64>,
     /// Ritz values, descending, and each Ritz pair's residual norm.
-    pub(crate) theta: Vec<f64>,
+    theta: Vec<f64>,
     resid: Vec<f64>,
     /// Full n × n solver for seeding.
     seeder: SmallEigen,
