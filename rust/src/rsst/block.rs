@@ -16,9 +16,10 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::{Mat, Par};
 
+use super::bounds;
 use super::eigen::SmallEigen;
 use super::fast::{FastSubspace, Verdict};
-use super::lanes::{hankel_grams, LaneEigen, LaneView, Want, LANES};
+use super::lanes::{hankel_grams, Lane, LaneEigen, LaneView, Want, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
@@ -35,8 +36,13 @@ const ALL_VECTORS_LIMIT: usize = 8;
 /// Most subspace-iteration steps per block in fast mode before the block is solved exactly.
 const FAST_MAX_STEPS: usize = 2;
 
-/// Blocks decomposed together by [`BlockSolver::decompose_batch`]: one per SIMD lane.
-pub(crate) const BATCH: usize = LANES;
+/// Blocks decomposed together by [`BlockSolver::decompose_batch`]: four lane batches, so
+/// that the blocks the top route cannot decide fill lanes of their own.
+pub(crate) const BATCH: usize = 4 * LANES;
+
+/// Eigenvalues the exact lane route finds before deciding the tangent rule from them
+/// ([`Want::Top`]); measured on the benchmark signal at 10×10, two decide ≈ 83 % of blocks.
+const TOP_VALUES: usize = 2;
 
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
@@ -72,6 +78,10 @@ pub(crate) struct BlockSolver {
     /// A lone block (the stream, the last block of a series): the same solver at width 1,
     /// so it gets the bits it would get in a batch (allocated on first use).
     lone: Option<Box<LaneEigen<1>>>,
+    /// The blocks of a batch that the top route did not decide, solved together afterwards,
+    /// and the Gram matrices of the last lane batch (kept for them).
+    retry: Option<Box<LaneEigen<LANES>>>,
+    saved: Vec<Lane<LANES>>,
     /// Lag-product scratch of [`hankel_grams`].
     lag: Vec<f64>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
@@ -122,6 +132,8 @@ impl BlockSolver {
             small,
             lanes: None,
             lone: None,
+            retry: None,
+            saved: Vec::new(),
             lag: Vec::new(),
             lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
@@ -303,7 +315,7 @@ impl BlockSolver {
             }
         }
         if unsure.contains(&true) {
-            return self.decompose_lanes(x, k, scale, &exact, outs, Some(&unsure));
+            return self.decompose_lanes(x, k, scale, &exact, outs, Some(&unsure[..outs.len()]));
         }
         Ok(())
     }
@@ -373,8 +385,11 @@ impl BlockSolver {
         Ok(())
     }
 
-    /// Blocks `k … k+outs.len()-1` (at most [`BATCH`]) through the lane solver (only those
-    /// marked in `only`, if given); a block whose lane failed goes through
+    /// Blocks `k … k+outs.len()-1` (at most [`BATCH`]) through the lane solver, [`LANES`] at
+    /// a time (only those marked in `only`, if given). Where the tangent rule can be decided
+    /// from the top of the spectrum ([`Want::Top`]) that is tried first; the blocks it cannot
+    /// decide are solved together by the full route afterwards, their Gram matrices carried
+    /// over, so each gets the bits it would get alone. A block whose lane fails goes through
     /// [`BlockSolver::decompose_scalar`].
     fn decompose_lanes(
         &mut self,
@@ -383,12 +398,31 @@ impl BlockSolver {
         scale: f64,
         params: &RsstParams,
         outs: &mut [BlockFeatures],
-        only: Option<&[bool; BATCH]>,
+        only: Option<&[bool]>,
     ) -> Result<()> {
         let Some(mut batch) = self.lanes.take() else {
             return Err(Error::Numerical("lane solver missing".into()));
         };
-        let count = outs.len();
+        let mut retry = self.retry.take();
+        let result =
+            self.decompose_lanes_with(&mut batch, &mut retry, x, k, scale, params, outs, only);
+        self.lanes = Some(batch);
+        self.retry = retry;
+        result
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn decompose_lanes_with(
+        &mut self,
+        batch: &mut LaneEigen<LANES>,
+        retry: &mut Option<Box<LaneEigen<LANES>>>,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures],
+        only: Option<&[bool]>,
+    ) -> Result<()> {
         let n = batch.n();
         // B·Bᵀ (n_r rows, dots over n_c) or, lifted, BᵀB (n_c rows, dots over n_r).
         let len = if self.lifted.is_some() {
@@ -398,67 +432,132 @@ impl BlockSolver {
         };
         let rank = self.sigma_all.len();
         let leading = |values: &[f64]| leading_count(values, rank, scale, params);
-        let want = if n <= ALL_VECTORS_LIMIT {
+        let top = |values: &[f64], trace: f64, frob2: f64, err: f64| {
+            top_count(values, trace, frob2, err, rank, params)
+        };
+        let full = if n <= ALL_VECTORS_LIMIT {
             Want::All
         } else {
             Want::Leading(&leading)
         };
-        let result = if count == 1 {
+        let first = if n > ALL_VECTORS_LIMIT && top_route_applies(params) {
+            Want::Top(TOP_VALUES, &top)
+        } else {
+            full
+        };
+        let tried_top = matches!(first, Want::Top(..));
+        let wanted = |j: usize| only.is_none_or(|o| o[j]);
+        if outs.len() == 1 {
+            if !wanted(0) {
+                return Ok(());
+            }
             let mut lone = self
                 .lone
                 .take()
                 .unwrap_or_else(|| Box::new(LaneEigen::new(n)));
             hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
-            lone.solve(want);
-            let r = self.lane_features(&*lone, x, k, scale, params, outs, only);
+            lone.solve(first);
+            if tried_top && !lone.ok(0) {
+                hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
+                lone.solve(full);
+            }
+            let r = self.lane_feature(&*lone, 0, x, k, scale, params, &mut outs[0]);
             self.lone = Some(lone);
-            r
-        } else {
-            hankel_grams(&mut batch.a, n, len, x, k, count, &mut self.lag);
-            batch.solve(want);
-            self.lane_features(&*batch, x, k, scale, params, outs, only)
-        };
-        self.lanes = Some(batch);
-        result
+            if !r? {
+                self.decompose_scalar(x, k, scale, params, &mut outs[0])?;
+            }
+            return Ok(());
+        }
+        // Blocks the top route left (offsets into `outs`), waiting in `retry`'s lanes.
+        let mut waiting = [0usize; LANES];
+        let mut queued = 0;
+        for c in 0..outs.len().div_ceil(LANES) {
+            let (lo, hi) = (c * LANES, ((c + 1) * LANES).min(outs.len()));
+            if !(lo..hi).any(wanted) {
+                continue;
+            }
+            hankel_grams(&mut batch.a, n, len, x, k + lo, hi - lo, &mut self.lag);
+            if tried_top {
+                self.saved.clone_from(&batch.a);
+            }
+            batch.solve(first);
+            for j in lo..hi {
+                if !wanted(j)
+                    || self.lane_feature(batch, j - lo, x, k + j, scale, params, &mut outs[j])?
+                {
+                    continue;
+                }
+                if !tried_top {
+                    self.decompose_scalar(x, k + j, scale, params, &mut outs[j])?;
+                    continue;
+                }
+                let ws = retry.get_or_insert_with(|| Box::new(LaneEigen::new(n)));
+                ws.load_lane(queued, Some((&self.saved, j - lo)));
+                waiting[queued] = j;
+                queued += 1;
+                if queued == LANES {
+                    self.solve_waiting(ws, full, &waiting[..queued], x, k, scale, params, outs)?;
+                    queued = 0;
+                }
+            }
+        }
+        if queued > 0 {
+            if let Some(ws) = retry.as_mut() {
+                for slot in queued..LANES {
+                    ws.load_lane::<LANES>(slot, None);
+                }
+                self.solve_waiting(ws, full, &waiting[..queued], x, k, scale, params, outs)?;
+            }
+        }
+        Ok(())
     }
 
-    /// The features of blocks `k …` from solved lanes 0 … outs.len()-1 (only those marked in
-    /// `only`, if given); a block whose lane failed goes through
-    /// [`BlockSolver::decompose_scalar`].
+    /// Solves the blocks waiting in `ws`'s lanes (lane r: block k + `waiting[r]`) by `want`.
     #[allow(clippy::too_many_arguments)]
-    fn lane_features(
+    fn solve_waiting(
         &mut self,
-        lanes: &dyn LaneView,
+        ws: &mut LaneEigen<LANES>,
+        want: Want<'_>,
+        waiting: &[usize],
         x: &[f64],
         k: usize,
         scale: f64,
         params: &RsstParams,
         outs: &mut [BlockFeatures],
-        only: Option<&[bool; BATCH]>,
     ) -> Result<()> {
-        let mut failed = [false; BATCH];
-        for (j, out) in outs.iter_mut().enumerate() {
-            if only.is_some_and(|o| !o[j]) {
-                continue;
-            }
-            if !lanes.ok(j) {
-                failed[j] = true;
-                continue;
-            }
-            let solved = Solved::Lane(lanes, j);
-            match self.lifted.as_mut() {
-                Some(lifted) => {
-                    lifted.features(solved, &mut self.sigma_all, x, k + j, scale, params, out)?
-                }
-                None => solved_features(solved, &mut self.sigma_all, self.n_r, scale, params, out)?,
-            }
-        }
-        for (j, out) in outs.iter_mut().enumerate() {
-            if failed[j] {
-                self.decompose_scalar(x, k + j, scale, params, out)?;
+        ws.solve(want);
+        for (r, &j) in waiting.iter().enumerate() {
+            if !self.lane_feature(ws, r, x, k + j, scale, params, &mut outs[j])? {
+                self.decompose_scalar(x, k + j, scale, params, &mut outs[j])?;
             }
         }
         Ok(())
+    }
+
+    /// The features of block `k` from lane `j` of solved `lanes`; false (and `out` untouched)
+    /// if that lane did not solve.
+    #[allow(clippy::too_many_arguments)]
+    fn lane_feature(
+        &mut self,
+        lanes: &dyn LaneView,
+        j: usize,
+        x: &[f64],
+        k: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<bool> {
+        if !lanes.ok(j) {
+            return Ok(false);
+        }
+        let solved = Solved::Lane(lanes, j);
+        match self.lifted.as_mut() {
+            Some(lifted) => {
+                lifted.features(solved, &mut self.sigma_all, x, k, scale, params, out)?
+            }
+            None => solved_features(solved, &mut self.sigma_all, self.n_r, scale, params, out)?,
+        }
+        Ok(true)
     }
 
     /// Block `k` through the one-at-a-time exact solver, its Gram matrix built afresh (so the
@@ -515,6 +614,14 @@ impl Solved<'_> {
         match self {
             Solved::Small(_, ok) => *ok,
             Solved::Lane(lanes, j) => lanes.ok(*j),
+        }
+    }
+
+    /// Only the leading values are eigenvalues (see [`LaneView::partial`]).
+    fn partial(&self) -> bool {
+        match self {
+            Solved::Small(..) => false,
+            Solved::Lane(lanes, _) => lanes.partial(),
         }
     }
 
@@ -584,6 +691,7 @@ impl Lifted {
             solved.values(),
             solved.ok(),
             solved.known_l(),
+            solved.partial(),
             sigma_all,
             n_r,
             scale,
@@ -688,7 +796,8 @@ fn update_gram(
 
 /// The features of a block from its solved small eigenproblem (`ok`: QL converged).
 /// The singular values of a block from its Gram eigenvalues (`values`, descending, scaled back by
-/// `scale`), the l rule (unless `known_l` already holds its answer for these values), and
+/// `scale`; with `partial` only the leading ones, the solver's `known_l` then decided from
+/// them), the l rule (unless `known_l` already holds its answer for these values), and
 /// `out`'s σ, l, degenerate flag and (sized) vector buffer of `n_rows` rows. Ok(true): the
 /// block is degenerate (it scores 0, no vectors are needed).
 #[allow(clippy::too_many_arguments)]
@@ -696,6 +805,7 @@ fn set_spectrum(
     values: &[f64],
     ok: bool,
     known_l: Option<usize>,
+    partial: bool,
     sigma_all: &mut [f64],
     n_rows: usize,
     scale: f64,
@@ -712,12 +822,10 @@ fn set_spectrum(
         *s = v.max(0.0).sqrt() * scale;
     }
     out.degenerate = sigma_all[0] < DEGENERATE_SIGMA;
-    let l = known_l.unwrap_or_else(|| {
-        choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len())
-    });
-    debug_assert_eq!(
-        l,
-        choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len())
+    let l = known_l
+        .unwrap_or_else(|| choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len()));
+    debug_assert!(
+        partial || l == choose_l(sigma_all, params.l_rule, params.l_max).min(sigma_all.len())
     );
     out.l = l;
     out.sigma.clear();
@@ -751,6 +859,7 @@ fn solved_features(
         solved.values(),
         solved.ok(),
         solved.known_l(),
+        solved.partial(),
         sigma_all,
         n_r,
         scale,
@@ -765,6 +874,38 @@ fn solved_features(
         solved.vector(i, done, &mut rest[..n_r]);
     }
     Ok(())
+}
+
+/// The exact lane route tries the top of the spectrum first ([`Want::Top`]) under the rules
+/// it can decide from there: the tangent rule, and a fixed l within [`TOP_VALUES`].
+fn top_route_applies(params: &RsstParams) -> bool {
+    match params.l_rule {
+        LRule::Tangent => true,
+        LRule::Fixed(l) => l.min(params.l_max.unwrap_or(l)) <= TOP_VALUES,
+        LRule::Energy | LRule::Gap => false,
+    }
+}
+
+/// [`Want::Top`]'s count: the l that [`set_spectrum`] would choose from the whole spectrum,
+/// where the `top` Gram eigenvalues (descending, each within `err`), the trace and Σλ² decide
+/// it; None where they do not.
+fn top_count(
+    top: &[f64],
+    trace: f64,
+    frob2: f64,
+    err: f64,
+    rank: usize,
+    params: &RsstParams,
+) -> Option<usize> {
+    let l = match params.l_rule {
+        LRule::Fixed(l) => Some(choose_l(
+            &[0.0; SMALL_LIMIT][..rank],
+            LRule::Fixed(l),
+            params.l_max,
+        )),
+        _ => bounds::tangent_l_from_top(top, trace, frob2, rank, params.l_max, err),
+    }?;
+    (l <= top.len()).then_some(l)
 }
 
 /// The l that [`set_spectrum`] will choose for Gram eigenvalues `values` (descending).
@@ -909,7 +1050,8 @@ mod tests {
                     let mut lifted = BlockSolver::for_params(&p);
                     assert!(lifted.lifted.is_some());
                     let mut plain = BlockSolver::new(n_r, n_c);
-                    let mut batch: [BlockFeatures; BATCH] = Default::default();
+                    let mut batch: [BlockFeatures; LANES] =
+                        std::array::from_fn(|_| BlockFeatures::default());
                     lifted
                         .decompose_batch(x, 20, 1.0, &p, &mut batch)
                         .expect("batch");

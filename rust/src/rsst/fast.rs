@@ -21,15 +21,13 @@
 //! within ≈ 1e-3 of the exact mode's on the signals measured, and where the signal changes
 //! fast (regime changes, where the scores peak) they are the exact mode's.
 
+use super::bounds::{decided_l, tail_sigma_bounds};
 use super::eigen::SmallEigen;
 use super::params::LRule;
 
 /// A kept Ritz vector is trusted when residual / gap (a bound on the sine of its angle to the
 /// true eigenvector) is below this: the score error it causes is of the same order.
 const ANGLE_TOL: f64 = 2e-3;
-
-/// The tangent rule's comparison slack (rsst.md: σ_k ≥ mean σ·(1 − 1e-12)).
-const TANGENT_SLACK: f64 = 1e-12;
 
 /// What [`FastSubspace::certify`] makes of the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -180,10 +178,8 @@ impl FastSubspace {
         // H = Qᵀ W, nearly diagonal (Q is close to the previous Ritz vectors): Jacobi.
         for i in 0..q {
             for j in 0..=i {
-                let h = super::block::dot(
-                    &self.basis[i * n..(i + 1) * n],
-                    &self.w[j * n..(j + 1) * n],
-                );
+                let h =
+                    super::block::dot(&self.basis[i * n..(i + 1) * n], &self.w[j * n..(j + 1) * n]);
                 self.h[i * q + j] = h;
                 self.h[j * q + i] = h;
             }
@@ -192,7 +188,8 @@ impl FastSubspace {
             return false;
         }
         let h = &self.h;
-        self.order.sort_by(|&a, &b| h[b * q + b].total_cmp(&h[a * q + a]));
+        self.order
+            .sort_by(|&a, &b| h[b * q + b].total_cmp(&h[a * q + a]));
         for (i, &c) in self.order.iter().enumerate() {
             self.theta[i] = h[c * q + c];
             self.ritz[i * q..(i + 1) * q].copy_from_slice(&self.hv[c * q..(c + 1) * q]);
@@ -203,8 +200,16 @@ impl FastSubspace {
         for i in 0..q {
             for j in 0..q {
                 let sij = self.ritz[i * q + j];
-                axpy(&mut self.y[i * n..(i + 1) * n], sij, &self.basis[j * n..(j + 1) * n]);
-                axpy(&mut self.gy[i * n..(i + 1) * n], sij, &self.w[j * n..(j + 1) * n]);
+                axpy(
+                    &mut self.y[i * n..(i + 1) * n],
+                    sij,
+                    &self.basis[j * n..(j + 1) * n],
+                );
+                axpy(
+                    &mut self.gy[i * n..(i + 1) * n],
+                    sij,
+                    &self.w[j * n..(j + 1) * n],
+                );
             }
             let (yi, gyi) = (&self.y[i * n..(i + 1) * n], &self.gy[i * n..(i + 1) * n]);
             let th = self.theta[i];
@@ -278,72 +283,6 @@ impl FastSubspace {
             }
         }
         Verdict::Certified(l)
-    }
-}
-
-/// Bounds on Σ√λ over m tail eigenvalues with Σλ = `s1`, Σλ² = `s2`, each in [0, `cap`]:
-/// at least s1^{3/2}/s2^{1/2} (Hölder: Σλ ≤ (Σ√λ)^{2/3}(Σλ²)^{1/3}) and s1/√cap (√λ ≥ λ/√cap),
-/// at most √(m·s1) (Cauchy–Schwarz) and m·√cap.
-fn tail_sigma_bounds(s1: f64, s2: f64, cap: f64, m: usize) -> (f64, f64) {
-    if s1 <= 0.0 {
-        return (0.0, 0.0);
-    }
-    let m = m as f64;
-    let hi = (m * s1).sqrt().min(m * cap.sqrt());
-    let mut lo = 0.0_f64;
-    if s2 > 0.0 {
-        lo = lo.max(s1 * (s1 / s2).sqrt());
-    }
-    if cap > 0.0 {
-        lo = lo.max(s1 / cap.sqrt());
-    }
-    (lo.min(hi), hi)
-}
-
-/// The l of `rule` when the top singular values `sigma` (all but a tail below the last one)
-/// are known and Σσ over all `rank` lies in [total_lo, total_hi]; `None` if that range allows
-/// two answers. Matches [`super::block::choose_l`] on the full spectrum.
-fn decided_l(
-    rule: LRule,
-    sigma: &[f64],
-    total_lo: f64,
-    total_hi: f64,
-    rank: usize,
-) -> Option<usize> {
-    let q = sigma.len();
-    let last = sigma[q - 1];
-    match rule {
-        LRule::Fixed(l) => Some(l.min(rank)),
-        LRule::Tangent => {
-            // l = #{σ_k ≥ mean·(1 − slack)}; the tail (≤ the last Ritz σ) must not count.
-            let count = |mean: f64| {
-                let thr = mean * (1.0 - TANGENT_SLACK);
-                sigma.iter().take_while(|&&s| s >= thr).count()
-            };
-            let (few, many) = (count(total_hi / rank as f64), count(total_lo / rank as f64));
-            if few == q {
-                return Some(q); // every known σ counts: beyond the basis
-            }
-            (few == many && last < total_lo / rank as f64 * (1.0 - TANGENT_SLACK)).then_some(few)
-        }
-        LRule::Energy => {
-            // The first k with cumsum(σ)/Σσ > 0.95, for both ends of Σσ.
-            let first = |total: f64| {
-                let mut acc = 0.0;
-                sigma.iter().position(|s| {
-                    acc += s;
-                    acc / total > 0.95
-                })
-            };
-            let (a, b) = (first(total_lo)?, first(total_hi)?);
-            (a == b).then_some(a + 1)
-        }
-        LRule::Gap => {
-            // Drops inside the tail, and from the last known σ into it, are at most `last`.
-            let l = super::block::choose_l(sigma, LRule::Gap, None);
-            let drop = if l < q { sigma[l - 1] - sigma[l] } else { 0.0 };
-            (l < q && drop > last).then_some(l)
-        }
     }
 }
 
@@ -508,31 +447,5 @@ mod tests {
         let frob2: f64 = diag.iter().map(|v| v * v).sum();
         let verdict = f.certify(LRule::Fixed(2), None, trace, frob2, n, &mut sigma);
         assert!(!matches!(verdict, Verdict::Certified(_)), "{verdict:?}");
-    }
-
-    #[test]
-    fn tail_bounds_hold_and_are_tight_for_a_flat_tail() {
-        // Flat: every bound equals m·√λ.
-        let (lo, hi) = tail_sigma_bounds(4.0 * 0.25, 4.0 * 0.0625, 0.25, 4);
-        assert!((lo - 2.0).abs() < 1e-12 && (hi - 2.0).abs() < 1e-12);
-        // Graded tails: the true Σ√λ lies between the bounds.
-        for tail in [[0.5, 0.2, 0.05, 0.01], [0.3, 0.3, 0.0, 0.0], [0.4, 0.1, 0.1, 0.1]] {
-            let s1: f64 = tail.iter().sum();
-            let s2: f64 = tail.iter().map(|v| v * v).sum();
-            let truth: f64 = tail.iter().map(|v| v.sqrt()).sum();
-            let (lo, hi) = tail_sigma_bounds(s1, s2, 0.5, 4);
-            assert!(lo <= truth + 1e-12 && truth <= hi + 1e-12, "{tail:?}: {lo} {truth} {hi}");
-        }
-    }
-
-    #[test]
-    fn decided_l_matches_choose_l_when_the_tail_is_known() {
-        let full = [8.0, 3.0, 0.2, 0.1, 0.1, 0.1];
-        let total: f64 = full.iter().sum();
-        for rule in [LRule::Tangent, LRule::Energy, LRule::Gap, LRule::Fixed(2)] {
-            let want = super::super::block::choose_l(&full, rule, None);
-            let got = decided_l(rule, &full[..3], total, total, full.len());
-            assert_eq!(got, Some(want), "{rule:?}");
-        }
     }
 }

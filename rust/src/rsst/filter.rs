@@ -19,13 +19,21 @@ fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64,
         return None;
     }
     // Subnormal windows are first lifted by 2^600 (exact), then scale = 1.m · 2^k.
-    let (lift, k_lift) = if scale.is_normal() { (1.0, 0) } else { (2f64.powi(600), 600) };
+    let (lift, k_lift) = if scale.is_normal() {
+        (1.0, 0)
+    } else {
+        (2f64.powi(600), 600)
+    };
     let k = (((scale * lift).to_bits() >> 52) & 0x7ff) as i32 - 1023;
     let inv = f64::from_bits(((1023 - k) as u64) << 52);
     let stats = |w: &[f64]| {
         let n = w.len() as f64;
         let mean = w.iter().map(|v| v * lift * inv).sum::<f64>() / n;
-        let var = w.iter().map(|v| (v * lift * inv - mean).powi(2)).sum::<f64>() / n;
+        let var = w
+            .iter()
+            .map(|v| (v * lift * inv - mean).powi(2))
+            .sum::<f64>()
+            / n;
         (mean, var)
     };
     let (mp, vp) = stats(past);
@@ -261,7 +269,8 @@ mod tests {
                 future.iter().map(|v| v * scale).collect(),
             );
             for spread in [Spread::Std, Spread::Var] {
-                for (e_mu, e_sigma) in [(1.0, 1.0), (0.0, 1.0), (2.0, 0.0), (3.0, 3.0), (1.5, 0.0)] {
+                for (e_mu, e_sigma) in [(1.0, 1.0), (0.0, 1.0), (2.0, 0.0), (3.0, 3.0), (1.5, 0.0)]
+                {
                     let mut p = RsstParams::new(4, 4);
                     p.spread = spread;
                     p.e_mu = e_mu;
@@ -271,16 +280,29 @@ mod tests {
                     // (ln|Δv| by 2·ln(scale)).
                     let (a, b) = log_contrast_unscaled(&past, &future, spread);
                     let ls = scale.ln();
-                    let b = b + if matches!(spread, Spread::Var) { 2.0 * ls } else { ls };
+                    let b = b + if matches!(spread, Spread::Var) {
+                        2.0 * ls
+                    } else {
+                        ls
+                    };
                     let want = 0.3f64.ln() + pow_log(e_mu, a + ls) + pow_log(e_sigma, b);
                     let tol = 1e-9 * want.abs().max(1.0);
-                    assert!((got - want).abs() < tol, "scale {scale} e ({e_mu}, {e_sigma}): {got} vs {want}");
+                    assert!(
+                        (got - want).abs() < tol,
+                        "scale {scale} e ({e_mu}, {e_sigma}): {got} vs {want}"
+                    );
                 }
             }
         }
         let p = RsstParams::new(4, 4);
-        assert_eq!(log_filtered_at(0.5, &[1.0; 4], &[1.0; 4], &p), f64::NEG_INFINITY);
-        assert_eq!(log_filtered_at(0.5, &[0.0; 4], &[0.0; 4], &p), f64::NEG_INFINITY);
+        assert_eq!(
+            log_filtered_at(0.5, &[1.0; 4], &[1.0; 4], &p),
+            f64::NEG_INFINITY
+        );
+        assert_eq!(
+            log_filtered_at(0.5, &[0.0; 4], &[0.0; 4], &p),
+            f64::NEG_INFINITY
+        );
     }
 
     #[test]

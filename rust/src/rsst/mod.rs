@@ -7,6 +7,7 @@
 //! Each block is decomposed once, kept in a ring buffer while it is still needed as a past.
 
 mod block;
+mod bounds;
 mod eigen;
 mod fast;
 mod filter;
@@ -114,7 +115,8 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
             // Up to BATCH blocks at once (the last batch of the series may be partial).
             let k = decomposed_upto;
             let count = block::BATCH.min(k_last + 1 - k);
-            let mut batch: [BlockFeatures; block::BATCH] = Default::default();
+            let mut batch: [BlockFeatures; block::BATCH] =
+                std::array::from_fn(|_| BlockFeatures::default());
             for (j, f) in batch.iter_mut().take(count).enumerate() {
                 *f = std::mem::take(&mut ring[(k + j) % ring_len]);
             }

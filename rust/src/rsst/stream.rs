@@ -200,7 +200,7 @@ impl RsstStream {
         // Blocks k … k+count-1 as their own buffer.
         self.x.copy_into(k, k + count - 1 + span, &mut self.seg);
         let ring_len = self.ring.len();
-        let mut batch: [BlockFeatures; BATCH] = Default::default();
+        let mut batch: [BlockFeatures; BATCH] = std::array::from_fn(|_| BlockFeatures::default());
         for (j, f) in batch.iter_mut().take(count).enumerate() {
             *f = std::mem::take(&mut self.ring[(k + j) % ring_len]);
         }

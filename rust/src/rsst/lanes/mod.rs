@@ -22,6 +22,7 @@
 
 mod gram;
 mod householder;
+mod laguerre;
 mod ql;
 mod twisted;
 
@@ -101,6 +102,18 @@ pub(crate) struct LaneEigen<const W: usize> {
     dp: Vec<Lane<W>>,
     um: Vec<Lane<W>>,
     dm: Vec<Lane<W>>,
+    /// [`Want::Top`]: T scaled by a power of two per lane (diagonal, −(off-diagonal)²), the
+    /// largest eigenvalues found (`topv[i]`: the i-th of every lane), and per lane T's trace,
+    /// Σλ² and norm.
+    sa: Vec<Lane<W>>,
+    nb2: Vec<Lane<W>>,
+    topv: Vec<Lane<W>>,
+    trace: Lane<W>,
+    frob2: Lane<W>,
+    tnorm: Lane<W>,
+    /// [`Want::Top`]: only the first k values of a lane are eigenvalues (the rest are an
+    /// upper bound on the next one).
+    partial: bool,
 }
 
 /// Which eigenvectors a solve computes.
@@ -113,7 +126,20 @@ pub(crate) enum Want<'a> {
     /// O(n³) of accumulated rotations. A lane whose T splits, or whose wanted eigenvalues
     /// are not isolated (gap ≤ 1e-4·‖T‖), fails and is solved by the scalar solver.
     Leading(&'a dyn Fn(&[f64]) -> usize),
+    /// The leading vectors as for [`Want::Leading`], but from only the `usize` largest
+    /// eigenvalues (Laguerre's iteration, `laguerre.rs`, instead of the whole spectrum by QL):
+    /// the function gets them (descending) with the lane's trace, Σλ² and a bound on their
+    /// error, and answers the count of vectors when these decide it. A lane it does not
+    /// answer for, or that fails, is not `ok`: the caller solves it by another route.
+    Top(usize, &'a TopCount<'a>),
 }
+
+/// [`Want::Top`]'s count: (top values, trace, Σλ², error bound) → Some(count) if decided.
+pub(crate) type TopCount<'a> = dyn Fn(&[f64], f64, f64, f64) -> Option<usize> + 'a;
+
+/// Eigenvalues' absolute error bound in [`Want::Top`], in units of ε‖T‖ (the QL solver's
+/// deflation threshold is one, the Householder step leaves a few).
+const TOP_ERROR: f64 = 64.0;
 
 impl<const W: usize> LaneEigen<W> {
     /// A workspace for n × n matrices (n ≥ 1).
@@ -142,6 +168,13 @@ impl<const W: usize> LaneEigen<W> {
             dp: Vec::new(),
             um: Vec::new(),
             dm: Vec::new(),
+            sa: Vec::new(),
+            nb2: Vec::new(),
+            topv: Vec::new(),
+            trace: Lane::splat(0.0),
+            frob2: Lane::splat(0.0),
+            tnorm: Lane::splat(0.0),
+            partial: false,
         }
     }
 
@@ -150,10 +183,28 @@ impl<const W: usize> LaneEigen<W> {
         self.n
     }
 
+    /// Lane `j` of `a` becomes lane `i` of the matrices `from` (another batch's `a`, saved
+    /// before its solve), or zero with `None`.
+    pub(crate) fn load_lane<const V: usize>(
+        &mut self,
+        j: usize,
+        from: Option<(&[Lane<V>], usize)>,
+    ) {
+        match from {
+            Some((from, i)) => {
+                for (dst, src) in self.a.iter_mut().zip(from) {
+                    dst[j] = src[i];
+                }
+            }
+            None => self.a.iter_mut().for_each(|dst| dst[j] = 0.0),
+        }
+    }
+
     /// Householder, QL, the per-lane sort and the wanted vectors with the instructions of `s`.
     #[inline(always)]
     fn run<S: Simd<W>>(&mut self, s: S, want: Want<'_>) {
         self.tridiagonalize(s);
+        self.partial = false;
         match want {
             Want::All => {
                 self.leading = false;
@@ -174,6 +225,41 @@ impl<const W: usize> LaneEigen<W> {
                     } else {
                         0
                     };
+                }
+                self.leading_vectors(s);
+            }
+            Want::Top(k, count) => {
+                self.leading = true;
+                self.partial = true;
+                self.td.clone_from(&self.d);
+                self.te.clone_from(&self.e);
+                let n = self.n;
+                let k = k.min(n);
+                let failed = self.top_values(s, k);
+                let mut top = [0.0; 64];
+                for j in 0..W {
+                    self.count[j] = 0;
+                    self.ok[j] = false;
+                    if failed >> j & 1 == 1 {
+                        continue;
+                    }
+                    for (t, v) in top.iter_mut().zip(&self.topv) {
+                        *t = v[j];
+                    }
+                    let err = TOP_ERROR * f64::EPSILON * self.tnorm[j];
+                    let (trace, frob2) = (self.trace[j], self.frob2[j]);
+                    let Some(l) = count(&top[..k], trace, frob2, err) else {
+                        continue;
+                    };
+                    // The values past the known ones: an upper bound on the next (for the
+                    // vectors' gap test), as [`crate::rsst::bounds`] takes it.
+                    let tail = trace - top[..k].iter().sum::<f64>() + (n + k) as f64 * err;
+                    let next = (top[k - 1] + err).min(tail);
+                    let vals = &mut self.values[j * n..(j + 1) * n];
+                    vals[..k].copy_from_slice(&top[..k]);
+                    vals[k..].fill(next.max(0.0));
+                    self.count[j] = l.min(k);
+                    self.ok[j] = true;
                 }
                 self.leading_vectors(s);
             }
@@ -253,6 +339,9 @@ pub(crate) trait LaneView {
     /// [`Want::Leading`]: the count lane j's vectors were computed for (the l rule's
     /// answer, so the caller need not run it again); `None` when every vector is there.
     fn count(&self, j: usize) -> Option<usize>;
+    /// Only the first few values are eigenvalues ([`Want::Top`]; at least `count(j)` of
+    /// them): the rest bound the next one from above.
+    fn partial(&self) -> bool;
 }
 
 impl<const W: usize> LaneView for LaneEigen<W> {
@@ -281,6 +370,10 @@ impl<const W: usize> LaneView for LaneEigen<W> {
 
     fn count(&self, j: usize) -> Option<usize> {
         self.leading.then_some(self.count[j])
+    }
+
+    fn partial(&self) -> bool {
+        self.partial
     }
 }
 
@@ -526,7 +619,9 @@ mod tests {
                 for j in 0..LANES {
                     let mut col = Vec::new();
                     for i in 0..n {
-                        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                        state = state
+                            .wrapping_mul(6364136223846793005)
+                            .wrapping_add(1442695040888963407);
                         // Few distinct values on odd trials: many ties.
                         let levels = if trial % 2 == 1 { 3 } else { 1 << 20 };
                         let v = ((state >> 33) % levels) as f64 - 1.0;
@@ -542,7 +637,11 @@ mod tests {
                     let vals: Vec<f64> = w.iter().map(|p| p.0).collect();
                     let cols: Vec<usize> = w.iter().map(|p| p.1).collect();
                     assert_eq!(eig.values(j), &vals[..], "n={n} lane={j}");
-                    assert_eq!(&eig.columns[j * n..(j + 1) * n], &cols[..], "n={n} lane={j}");
+                    assert_eq!(
+                        &eig.columns[j * n..(j + 1) * n],
+                        &cols[..],
+                        "n={n} lane={j}"
+                    );
                 }
             }
         }

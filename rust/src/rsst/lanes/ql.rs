@@ -273,7 +273,11 @@ fn masked_swap<const W: usize, S: Simd<W>>(s: S, m: S::M, v: &mut [Lane<W>], a: 
 fn lane_min<const W: usize>(rows: &Lane<W>, live: Bits, none: usize) -> usize {
     let mut out = none;
     for j in 0..W {
-        let r = if live >> j & 1 == 1 { rows[j] as usize } else { none };
+        let r = if live >> j & 1 == 1 {
+            rows[j] as usize
+        } else {
+            none
+        };
         out = out.min(r);
     }
     out
@@ -284,7 +288,11 @@ fn lane_min<const W: usize>(rows: &Lane<W>, live: Bits, none: usize) -> usize {
 fn lane_max<const W: usize>(rows: &Lane<W>, live: Bits) -> usize {
     let mut out = 0;
     for j in 0..W {
-        let r = if live >> j & 1 == 1 { rows[j] as usize } else { 0 };
+        let r = if live >> j & 1 == 1 {
+            rows[j] as usize
+        } else {
+            0
+        };
         out = out.max(r);
     }
     out
