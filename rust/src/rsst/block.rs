@@ -40,9 +40,23 @@ const FAST_MAX_STEPS: usize = 2;
 /// that the blocks the top route cannot decide fill lanes of their own.
 pub(crate) const BATCH: usize = 4 * LANES;
 
-/// Eigenvalues the exact lane route finds before deciding the tangent rule from them
-/// ([`Want::Top`]); measured on the benchmark signal at 10×10, two decide ≈ 83 % of blocks.
-const TOP_VALUES: usize = 2;
+/// Gram sizes that the exact lane route solves from the top of the spectrum first
+/// ([`Want::Top`]). Measured (20k samples of the benchmark signal, top route vs full route):
+/// n = 3 4.9 vs 4.1 ms, 4 4.7 vs 6.6, 8 8.1 vs 12.4, 10 51 vs 84 (100k), 30 0.60 vs 0.75 s
+/// (100k), 48 479 vs 543 ms, 64 1.70 vs 1.24 s (the characteristic polynomial nears underflow
+/// at the tail's eigenvalues and more lanes fall back).
+const TOP_SIZES: std::ops::RangeInclusive<usize> = 4..=48;
+
+/// Eigenvalues the top route finds before deciding the tangent rule from them: two up to
+/// n = 12, three beyond (n = 16: 32 vs 26 ms, 30: 0.78 vs 0.60 s; four is slower at 30 and
+/// 40). At 10×10 two leave ≈ 6 % of the benchmark's blocks undecided, at 30×30 three ≈ 10 %.
+fn top_values(n: usize) -> usize {
+    if n <= 12 {
+        2
+    } else {
+        3
+    }
+}
 
 /// A block below this leading singular value counts as degenerate (its score is 0).
 pub(crate) const DEGENERATE_SIGMA: f64 = 1e-9;
@@ -440,8 +454,8 @@ impl BlockSolver {
         } else {
             Want::Leading(&leading)
         };
-        let first = if n > ALL_VECTORS_LIMIT && top_route_applies(params) {
-            Want::Top(TOP_VALUES, &top)
+        let first = if TOP_SIZES.contains(&n) && top_route_applies(params, n) {
+            Want::Top(top_values(n), &top)
         } else {
             full
         };
@@ -877,11 +891,11 @@ fn solved_features(
 }
 
 /// The exact lane route tries the top of the spectrum first ([`Want::Top`]) under the rules
-/// it can decide from there: the tangent rule, and a fixed l within [`TOP_VALUES`].
-fn top_route_applies(params: &RsstParams) -> bool {
+/// it can decide from there: the tangent rule, and a fixed l within [`top_values`].
+fn top_route_applies(params: &RsstParams, n: usize) -> bool {
     match params.l_rule {
         LRule::Tangent => true,
-        LRule::Fixed(l) => l.min(params.l_max.unwrap_or(l)) <= TOP_VALUES,
+        LRule::Fixed(l) => l.min(params.l_max.unwrap_or(l)) <= top_values(n),
         LRule::Energy | LRule::Gap => false,
     }
 }

@@ -21,8 +21,11 @@ use super::{Lane, LaneEigen};
 const MAX_STEPS: usize = 24;
 
 /// The start for the next eigenvalue lies at least this far (relatively) below the last one
-/// found: nearer, the deflation's 1/(τ − λ̂) would cancel too many digits.
-const BELOW_FOUND: f64 = 1e-6;
+/// found: nearer, the deflation's 1/(τ − λ̂)² cancels too many digits of H (its error grows
+/// like ε/δ³; at 1e-6 the first step overshot on ≈ 1 % of 10×10 blocks, caught by the Sturm
+/// count). An eigenvalue within it of the last one fails the start's count: the lane is left
+/// to the caller.
+const BELOW_FOUND: f64 = 1e-3;
 
 /// |p(τ)| below this (in the scaled units, ‖T‖ ∈ [½, 1)) is too close to underflow to trust.
 const TINY_P: f64 = 1e-270;
