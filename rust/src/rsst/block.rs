@@ -19,7 +19,7 @@ use faer::{Mat, Par};
 use super::bounds;
 use super::eigen::SmallEigen;
 use super::fast::{FastSubspace, Verdict};
-use super::lanes::{hankel_grams, Lane, LaneEigen, LaneView, Want, LANES};
+use super::lanes::{hankel_grams, LaneEigen, LaneView, Want, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
@@ -47,14 +47,46 @@ pub(crate) const BATCH: usize = 4 * LANES;
 /// at the tail's eigenvalues and more lanes fall back).
 const TOP_SIZES: std::ops::RangeInclusive<usize> = 4..=48;
 
-/// Eigenvalues the top route finds before deciding the tangent rule from them: two up to
-/// n = 12, three beyond (n = 16: 32 vs 26 ms, 30: 0.78 vs 0.60 s; four is slower at 30 and
-/// 40). At 10×10 two leave ≈ 6 % of the benchmark's blocks undecided, at 30×30 three ≈ 10 %.
-fn top_values(n: usize) -> usize {
-    if n <= 12 {
-        2
-    } else {
-        3
+/// Eigenvalues the top route finds before deciding the tangent rule from them, at its first
+/// stage and (for the blocks left undecided) its second. First two up to n = 12, three beyond
+/// (n = 16: 32 vs 26 ms, 30: 0.78 vs 0.60 s; four is slower at 30 and 40). Then six: at 10×10
+/// on the benchmark signal the first stage leaves 17 % of the blocks undecided, the second
+/// 4 % (for the full route), 65.2 → 60.4 ms; at 16 and 30 within noise.
+fn top_values(n: usize) -> (usize, usize) {
+    let few = if n <= 12 { 2 } else { 3 };
+    (few, 6.min(n))
+}
+
+/// Blocks waiting in the lanes of a workspace for a later stage of the lane route.
+struct Waiting {
+    ws: Box<LaneEigen<LANES>>,
+    /// Lane r holds block `blocks[r]` (an offset into the batch's outputs).
+    blocks: [usize; LANES],
+    len: usize,
+}
+
+impl Waiting {
+    fn new(n: usize) -> Self {
+        Waiting {
+            ws: Box::new(LaneEigen::new(n)),
+            blocks: [0; LANES],
+            len: 0,
+        }
+    }
+
+    /// Queues lane `i` of `from` (block `j`) with its tridiagonal form and its first `known`
+    /// top values; true when full.
+    fn push<const V: usize>(
+        &mut self,
+        from: &LaneEigen<V>,
+        i: usize,
+        j: usize,
+        known: usize,
+    ) -> bool {
+        self.ws.load_reduced_lane(self.len, Some((from, i)), known);
+        self.blocks[self.len] = j;
+        self.len += 1;
+        self.len == LANES
     }
 }
 
@@ -92,10 +124,8 @@ pub(crate) struct BlockSolver {
     /// A lone block (the stream, the last block of a series): the same solver at width 1,
     /// so it gets the bits it would get in a batch (allocated on first use).
     lone: Option<Box<LaneEigen<1>>>,
-    /// The blocks of a batch that the top route did not decide, solved together afterwards,
-    /// and the Gram matrices of the last lane batch (kept for them).
-    retry: Option<Box<LaneEigen<LANES>>>,
-    saved: Vec<Lane<LANES>>,
+    /// The blocks of a batch waiting for the later stages of the lane route.
+    queues: Option<Box<[Waiting; 2]>>,
     /// Lag-product scratch of [`hankel_grams`].
     lag: Vec<f64>,
     /// Gram matrix of the last decomposed block (full, row-major) and that block's index.
@@ -146,8 +176,7 @@ impl BlockSolver {
             small,
             lanes: None,
             lone: None,
-            retry: None,
-            saved: Vec::new(),
+            queues: None,
             lag: Vec::new(),
             lifted: None,
             hankel_gram: vec![0.0; n_r * n_r],
@@ -400,10 +429,11 @@ impl BlockSolver {
     }
 
     /// Blocks `k … k+outs.len()-1` (at most [`BATCH`]) through the lane solver, [`LANES`] at
-    /// a time (only those marked in `only`, if given). Where the tangent rule can be decided
-    /// from the top of the spectrum ([`Want::Top`]) that is tried first; the blocks it cannot
-    /// decide are solved together by the full route afterwards, their Gram matrices carried
-    /// over, so each gets the bits it would get alone. A block whose lane fails goes through
+    /// a time (only those marked in `only`, if given). Where the l rule can be decided from
+    /// the top of the spectrum ([`Want::Top`]) that is tried first with a few values, then,
+    /// for the blocks it leaves, with more, then by the full route: the blocks left at each
+    /// stage wait in lanes of their own (their tridiagonal forms carried over, so each gets
+    /// the bits it would get alone). A block whose lane fails goes through
     /// [`BlockSolver::decompose_scalar`].
     fn decompose_lanes(
         &mut self,
@@ -417,11 +447,11 @@ impl BlockSolver {
         let Some(mut batch) = self.lanes.take() else {
             return Err(Error::Numerical("lane solver missing".into()));
         };
-        let mut retry = self.retry.take();
+        let mut queues = self.queues.take();
         let result =
-            self.decompose_lanes_with(&mut batch, &mut retry, x, k, scale, params, outs, only);
+            self.decompose_lanes_with(&mut batch, &mut queues, x, k, scale, params, outs, only);
         self.lanes = Some(batch);
-        self.retry = retry;
+        self.queues = queues;
         result
     }
 
@@ -429,7 +459,7 @@ impl BlockSolver {
     fn decompose_lanes_with(
         &mut self,
         batch: &mut LaneEigen<LANES>,
-        retry: &mut Option<Box<LaneEigen<LANES>>>,
+        queues: &mut Option<Box<[Waiting; 2]>>,
         x: &[f64],
         k: usize,
         scale: f64,
@@ -454,12 +484,12 @@ impl BlockSolver {
         } else {
             Want::Leading(&leading)
         };
-        let first = if TOP_SIZES.contains(&n) && top_route_applies(params, n) {
-            Want::Top(top_values(n), &top)
-        } else {
-            full
-        };
-        let tried_top = matches!(first, Want::Top(..));
+        let staged = TOP_SIZES.contains(&n) && top_route_applies(params, n);
+        let (few, more) = top_values(n);
+        // The routes of the stages: the first from the Gram matrices, the later ones from the
+        // tridiagonal forms the first left.
+        let stages = [Want::Top(few, &top), Want::Top(more, &top), full];
+        let first = if staged { stages[0] } else { full };
         let wanted = |j: usize| only.is_none_or(|o| o[j]);
         if outs.len() == 1 {
             if !wanted(0) {
@@ -471,9 +501,16 @@ impl BlockSolver {
                 .unwrap_or_else(|| Box::new(LaneEigen::new(n)));
             hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
             lone.solve(first);
-            if tried_top && !lone.ok(0) {
-                hankel_grams(&mut lone.a, n, len, x, k, 1, &mut self.lag);
-                lone.solve(full);
+            if staged && !lone.ok(0) {
+                // As in a batch: more values if these did not decide, then the full route.
+                if lone.undecided(0) {
+                    lone.keep_reduction(few);
+                    lone.solve(stages[1]);
+                }
+                if !lone.ok(0) {
+                    lone.keep_reduction(0);
+                    lone.solve(stages[2]);
+                }
             }
             let r = self.lane_feature(&*lone, 0, x, k, scale, params, &mut outs[0]);
             self.lone = Some(lone);
@@ -482,18 +519,13 @@ impl BlockSolver {
             }
             return Ok(());
         }
-        // Blocks the top route left (offsets into `outs`), waiting in `retry`'s lanes.
-        let mut waiting = [0usize; LANES];
-        let mut queued = 0;
+        let queues = queues.get_or_insert_with(|| Box::new([Waiting::new(n), Waiting::new(n)]));
         for c in 0..outs.len().div_ceil(LANES) {
             let (lo, hi) = (c * LANES, ((c + 1) * LANES).min(outs.len()));
             if !(lo..hi).any(wanted) {
                 continue;
             }
             hankel_grams(&mut batch.a, n, len, x, k + lo, hi - lo, &mut self.lag);
-            if tried_top {
-                self.saved.clone_from(&batch.a);
-            }
             batch.solve(first);
             for j in lo..hi {
                 if !wanted(j)
@@ -501,48 +533,69 @@ impl BlockSolver {
                 {
                     continue;
                 }
-                if !tried_top {
+                if !staged {
                     self.decompose_scalar(x, k + j, scale, params, &mut outs[j])?;
                     continue;
                 }
-                let ws = retry.get_or_insert_with(|| Box::new(LaneEigen::new(n)));
-                ws.load_lane(queued, Some((&self.saved, j - lo)));
-                waiting[queued] = j;
-                queued += 1;
-                if queued == LANES {
-                    self.solve_waiting(ws, full, &waiting[..queued], x, k, scale, params, outs)?;
-                    queued = 0;
+                let (q0, q1) = queues.split_at_mut(1);
+                // Undecided: more values, from those found; failed: the full route.
+                if !batch.undecided(j - lo) {
+                    if q1[0].push(batch, j - lo, j, 0) {
+                        self.solve_queue(
+                            &mut q1[0], stages[2], 0, None, x, k, scale, params, outs,
+                        )?;
+                    }
+                } else if q0[0].push(batch, j - lo, j, few) {
+                    let next = Some((&mut q1[0], stages[2]));
+                    self.solve_queue(&mut q0[0], stages[1], few, next, x, k, scale, params, outs)?;
                 }
             }
         }
-        if queued > 0 {
-            if let Some(ws) = retry.as_mut() {
-                for slot in queued..LANES {
-                    ws.load_lane::<LANES>(slot, None);
-                }
-                self.solve_waiting(ws, full, &waiting[..queued], x, k, scale, params, outs)?;
-            }
+        let (q0, q1) = queues.split_at_mut(1);
+        if q0[0].len > 0 {
+            let next = Some((&mut q1[0], stages[2]));
+            self.solve_queue(&mut q0[0], stages[1], few, next, x, k, scale, params, outs)?;
+        }
+        if q1[0].len > 0 {
+            self.solve_queue(&mut q1[0], stages[2], 0, None, x, k, scale, params, outs)?;
         }
         Ok(())
     }
 
-    /// Solves the blocks waiting in `ws`'s lanes (lane r: block k + `waiting[r]`) by `want`.
+    /// Solves the blocks waiting in `queue` by `want` from their tridiagonal forms (and
+    /// `known` top values each); those it leaves wait in `next` for its route (solved
+    /// whenever it fills), or, at the last stage, go through [`BlockSolver::decompose_scalar`].
     #[allow(clippy::too_many_arguments)]
-    fn solve_waiting(
+    fn solve_queue(
         &mut self,
-        ws: &mut LaneEigen<LANES>,
+        queue: &mut Waiting,
         want: Want<'_>,
-        waiting: &[usize],
+        known: usize,
+        mut next: Option<(&mut Waiting, Want<'_>)>,
         x: &[f64],
         k: usize,
         scale: f64,
         params: &RsstParams,
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
-        ws.solve(want);
-        for (r, &j) in waiting.iter().enumerate() {
-            if !self.lane_feature(ws, r, x, k + j, scale, params, &mut outs[j])? {
-                self.decompose_scalar(x, k + j, scale, params, &mut outs[j])?;
+        for slot in queue.len..LANES {
+            queue.ws.load_reduced_lane::<LANES>(slot, None, known);
+        }
+        queue.ws.keep_reduction(known);
+        queue.ws.solve(want);
+        let len = std::mem::take(&mut queue.len);
+        for r in 0..len {
+            let j = queue.blocks[r];
+            if self.lane_feature(&*queue.ws, r, x, k + j, scale, params, &mut outs[j])? {
+                continue;
+            }
+            match next.as_mut() {
+                Some((later, route)) => {
+                    if later.push(&queue.ws, r, j, 0) {
+                        self.solve_queue(later, *route, 0, None, x, k, scale, params, outs)?;
+                    }
+                }
+                None => self.decompose_scalar(x, k + j, scale, params, &mut outs[j])?,
             }
         }
         Ok(())
@@ -895,7 +948,7 @@ fn solved_features(
 fn top_route_applies(params: &RsstParams, n: usize) -> bool {
     match params.l_rule {
         LRule::Tangent => true,
-        LRule::Fixed(l) => l.min(params.l_max.unwrap_or(l)) <= top_values(n),
+        LRule::Fixed(l) => l.min(params.l_max.unwrap_or(l)) <= top_values(n).0,
         LRule::Energy | LRule::Gap => false,
     }
 }
@@ -1097,6 +1150,73 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    /// The staged lane route (top values, more values, the full route, each stage in lanes
+    /// of its own) gives what the scalar solver gives, block by block, on a signal whose
+    /// blocks reach every stage: clean sinusoids (decided from two values), noise (more
+    /// values or the whole spectrum) and a constant stretch (a zero Gram matrix).
+    #[test]
+    fn staged_lane_route_agrees_with_the_scalar_solver() {
+        let mut seed = 99u64;
+        let x: Vec<f64> = (0..400)
+            .map(|i| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let noise = ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+                match (i / 100) % 4 {
+                    0 => (0.3 * i as f64).sin() + 0.01 * noise,
+                    1 => noise,
+                    2 => 0.0,
+                    _ => 0.5 * (0.05 * i as f64).cos() + 0.2 * noise,
+                }
+            })
+            .collect();
+        for n in [4usize, 6, 10, 16] {
+            let p = RsstParams::new(n, n);
+            let mut lanes = BlockSolver::for_params(&p);
+            let mut scalar = BlockSolver::new(n, n);
+            let blocks = x.len() - 2 * n + 2;
+            let mut k = 0;
+            while k < blocks {
+                let count = BATCH.min(blocks - k);
+                let mut batch: [BlockFeatures; BATCH] =
+                    std::array::from_fn(|_| BlockFeatures::default());
+                lanes
+                    .decompose_batch(&x, k, 1.0, &p, &mut batch[..count])
+                    .expect("batch");
+                for (j, got) in batch[..count].iter().enumerate() {
+                    let mut want = BlockFeatures::default();
+                    scalar
+                        .decompose(&x, k + j, 1.0, &p, &mut want)
+                        .expect("scalar");
+                    assert_eq!(got.degenerate, want.degenerate, "n={n} block {}", k + j);
+                    if want.degenerate {
+                        continue;
+                    }
+                    assert_eq!(got.l, want.l, "n={n} block {}", k + j);
+                    for i in 0..got.l {
+                        assert!((got.sigma[i] - want.sigma[i]).abs() < 1e-10 * want.sigma[0]);
+                    }
+                    // The same kept subspace where σ_l is well clear of σ_{l+1} (always, here,
+                    // or the lane route would have declined): projectors agree.
+                    for r in 0..n {
+                        for c in 0..n {
+                            let proj = |f: &BlockFeatures| -> f64 {
+                                (0..f.l).map(|i| f.u[i * n + r] * f.u[i * n + c]).sum()
+                            };
+                            assert!(
+                                (proj(got) - proj(&want)).abs() < 1e-8,
+                                "n={n} block {}",
+                                k + j
+                            );
+                        }
+                    }
+                }
+                k += count;
             }
         }
     }

@@ -95,47 +95,67 @@ pub(crate) fn tangent_l_from_top(
     err: f64,
 ) -> Option<usize> {
     let q = top.len();
-    if q == 0 || q > rank || err.is_nan() || err < 0.0 {
+    if q == 0 || q > rank || q > 64 || err.is_nan() || err < 0.0 {
         return None;
     }
-    let sum1: f64 = top.iter().sum();
-    let sum2: f64 = top.iter().map(|v| v * v).sum();
+    // Each known σ between √(λ − err) and √(λ + err).
+    let (mut lo_s, mut hi_s) = ([0.0; 64], [0.0; 64]);
+    let (mut sum1, mut sum2, mut top_lo, mut top_hi) = (0.0, 0.0, 0.0, 0.0);
+    for (i, &v) in top.iter().enumerate() {
+        sum1 += v;
+        sum2 += v * v;
+        lo_s[i] = (v - err).max(0.0).sqrt();
+        hi_s[i] = (v + err).max(0.0).sqrt();
+        top_lo += lo_s[i];
+        top_hi += hi_s[i];
+    }
     // The tail's Σλ and Σλ², widened by their rounding (each term and the trace carry `err`).
     let e1 = (rank + q) as f64 * err;
     let e2 = 2.0 * e1 * (top[0].abs() + err);
     let (s1, s2) = (trace - sum1, frob2 - sum2);
     let (s1_lo, s1_hi) = ((s1 - e1).max(0.0), (s1 + e1).max(0.0));
-    let (s2_lo, s2_hi) = ((s2 - e2).max(0.0), (s2 + e2).max(0.0));
+    let s2_hi = (s2 + e2).max(0.0);
     // Every tail eigenvalue is at most the last known one, the tail's sum and √(Σλ²).
     let cap = (top[q - 1] + err).min(s1_hi).min(s2_hi.sqrt()).max(0.0);
+    let root_cap = cap.sqrt();
     let m = rank - q;
+    // tail_sigma_bounds(s1_lo, s2_hi, cap, m).0 and (s1_hi, ·, cap, m).1, sharing √cap.
     let (tail_lo, tail_hi) = if m == 0 {
         (0.0, 0.0)
     } else {
-        let lo = tail_sigma_bounds(s1_lo, s2_hi, cap, m).0;
-        let hi = tail_sigma_bounds(s1_hi, s2_lo, cap, m).1;
-        (lo, hi)
+        let mf = m as f64;
+        let hi = if s1_hi > 0.0 {
+            (mf * s1_hi).sqrt().min(mf * root_cap)
+        } else {
+            0.0
+        };
+        let mut lo = 0.0_f64;
+        if s1_lo > 0.0 {
+            if s2_hi > 0.0 {
+                lo = lo.max(s1_lo * (s1_lo / s2_hi).sqrt());
+            }
+            if cap > 0.0 {
+                lo = lo.max(s1_lo / root_cap);
+            }
+        }
+        (lo.min(hi), hi)
     };
-    let sigma_lo = |v: f64| (v - err).max(0.0).sqrt();
-    let sigma_hi = |v: f64| (v + err).max(0.0).sqrt();
-    let top_lo: f64 = top.iter().map(|&v| sigma_lo(v)).sum();
-    let top_hi: f64 = top.iter().map(|&v| sigma_hi(v)).sum();
     let r = rank as f64;
     let low = (top_lo + tail_lo) / r * (1.0 - TANGENT_SLACK) * (1.0 - DECISION_MARGIN);
     let high = (top_hi + tail_hi) / r * (1.0 - TANGENT_SLACK) * (1.0 + DECISION_MARGIN);
     // Known σ: surely counted (≥ the highest threshold) or surely not (< the lowest).
     let mut l = 0;
-    for &v in top {
-        if sigma_lo(v) >= high {
+    for i in 0..q {
+        if lo_s[i] >= high {
             l += 1;
-        } else if sigma_hi(v) < low {
+        } else if hi_s[i] < low {
             break;
         } else {
             return None;
         }
     }
     // If every known σ counts, the tail (each σ ≤ √cap) must surely not.
-    let tail_out = cap.sqrt() < low; // false for NaN too
+    let tail_out = root_cap < low; // false for NaN too
     if l == q && m > 0 && !tail_out {
         return match l_max {
             Some(c) if c.max(1) <= q => Some(c.max(1)),

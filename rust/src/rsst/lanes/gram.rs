@@ -19,20 +19,90 @@ pub(crate) fn hankel_grams<const W: usize>(
     count: usize,
     lag: &mut Vec<f64>,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F (checked on the line above).
+            return unsafe { grams_avx512(g, n, len, x, k, count, lag) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked on the line above).
+            return unsafe { grams_avx2(g, n, len, x, k, count, lag) };
+        }
+    }
+    grams(g, n, len, x, k, count, lag)
+}
+
+/// [`grams`] compiled for AVX-512F: the same products and sums in the same order (no fused
+/// multiply-adds), more of them at once, so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn grams_avx512<const W: usize>(
+    g: &mut [Lane<W>],
+    n: usize,
+    len: usize,
+    x: &[f64],
+    k: usize,
+    count: usize,
+    lag: &mut Vec<f64>,
+) {
+    grams(g, n, len, x, k, count, lag)
+}
+
+/// [`grams`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn grams_avx2<const W: usize>(
+    g: &mut [Lane<W>],
+    n: usize,
+    len: usize,
+    x: &[f64],
+    k: usize,
+    count: usize,
+    lag: &mut Vec<f64>,
+) {
+    grams(g, n, len, x, k, count, lag)
+}
+
+/// [`hankel_grams`]' body.
+#[inline(always)]
+fn grams<const W: usize>(
+    g: &mut [Lane<W>],
+    n: usize,
+    len: usize,
+    x: &[f64],
+    k: usize,
+    count: usize,
+    lag: &mut Vec<f64>,
+) {
     if count == W {
         let stride = W + n - 1;
         lag.resize(n * stride, 0.0);
         for d in 0..n {
-            // Row d: C_{k+i}(d) for i < W + n - 1 - d (the largest i an entry needs).
+            // Row d: C_{k+i}(d) for i < W + n - 1 - d (the largest i an entry needs), eight
+            // entries at a time with their sums over c in registers (each entry's sum still
+            // runs over c in order: the same bits as one at a time).
             let width = stride - d;
             let row = &mut lag[d * stride..d * stride + width];
-            row.fill(0.0);
-            for c in 0..len {
-                let xa = &x[k + c..k + c + width];
-                let xb = &x[k + c + d..k + c + d + width];
-                for ((r, p), q) in row.iter_mut().zip(xa).zip(xb) {
-                    *r += p * q;
+            let mut i = 0;
+            while i + 8 <= width {
+                let mut acc = [0.0f64; 8];
+                for c in 0..len {
+                    let xa = &x[k + c + i..k + c + i + 8];
+                    let xb = &x[k + c + d + i..k + c + d + i + 8];
+                    for t in 0..8 {
+                        acc[t] += xa[t] * xb[t];
+                    }
                 }
+                row[i..i + 8].copy_from_slice(&acc);
+                i += 8;
+            }
+            for (r, slot) in row.iter_mut().enumerate().skip(i) {
+                let mut acc = 0.0;
+                for c in 0..len {
+                    acc += x[k + c + r] * x[k + c + d + r];
+                }
+                *slot = acc;
             }
         }
         for a in 0..n {

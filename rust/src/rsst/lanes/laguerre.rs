@@ -32,8 +32,9 @@ const TINY_P: f64 = 1e-270;
 
 impl<const W: usize> LaneEigen<W> {
     /// The `k` (≤ n) largest eigenvalues of each lane's T (`td`, `te`), descending, into
-    /// `topv[0..k]`; each lane's trace and Σλ² (from T's entries) into `trace`, `frob2`; its
-    /// ‖T‖ (the largest row sum) into `tnorm`. Returns the lanes that failed.
+    /// `topv[0..k]` (the first `known` of them already there, from an earlier solve of the
+    /// same T); each lane's trace and Σλ² (from T's entries) into `trace`, `frob2`; its ‖T‖
+    /// (the largest row sum) into `tnorm`. Returns the lanes that failed.
     #[inline(always)]
     pub(super) fn top_values<S: Simd<W>>(&mut self, s: S, k: usize) -> Bits {
         let n = self.n;
@@ -43,7 +44,8 @@ impl<const W: usize> LaneEigen<W> {
         let eps = f64::EPSILON;
         self.sa.resize(n, Lane::splat(0.0));
         self.nb2.resize(n, Lane::splat(0.0));
-        self.topv.resize(k, Lane::splat(0.0));
+        let known = std::mem::take(&mut self.known).min(k);
+        self.topv.resize(k.max(known), Lane::splat(0.0));
         // ‖T‖ and the Gershgorin upper bound on λ_1, per lane.
         let (mut norm, mut upper) = (zero, s.splat(f64::NEG_INFINITY));
         let mut prev_b = zero;
@@ -86,14 +88,25 @@ impl<const W: usize> LaneEigen<W> {
             }
         }
         let upper = s.mul(upper, scale);
+        for v in &mut self.topv[..known] {
+            let x = s.mul(s.load(v), scale);
+            s.store(v, x);
+        }
         let nf = n as f64;
-        // Rounding in the trace and Σλ² of the tail: the margin its bounds on λ_{j+1} get.
-        let margin = s.splat(8.0 * (nf + k as f64) * eps);
-        for j in 0..k {
+        // Rounding in the trace and Σλ² (of T, and of the tail after the values found): the
+        // margin the bounds on λ_{j+1} from them get.
+        // (Independent of k, so that values carried over to a solve for more are the bits
+        // that solve would find itself.)
+        let margin = s.splat(16.0 * nf * eps);
+        for j in known..k {
             let m = s.splat((n - j) as f64);
             let m1 = s.splat((n - j - 1) as f64);
             let mut tau = if j == 0 {
-                s.mul_add(upper, s.splat(1.0 + 4.0 * eps), s.splat(4.0 * eps))
+                // λ_1 ≤ Gershgorin's bound, and (T ⪰ 0) ≤ the trace and ≤ √Σλ².
+                let gersh = s.mul_add(upper, s.splat(1.0 + 4.0 * eps), s.splat(4.0 * eps));
+                let root = s.sqrt(frob2);
+                let psd = s.add(s.select(s.gt(trace, root), root, trace), margin);
+                s.select(s.gt(gersh, psd), psd, gersh)
             } else {
                 let (mut s1, mut s2) = (trace, frob2);
                 for f in &self.topv[..j] {
@@ -140,7 +153,9 @@ impl<const W: usize> LaneEigen<W> {
                 }
                 let disc = s.mul(m1, s.sub(s.mul(m, h), s.mul(g, g)));
                 let disc = s.select(s.gt(disc, zero), disc, zero);
-                let step = s.div(m, s.add(g, s.sqrt(disc)));
+                // The root's sign follows G's (negative only just below the root, by rounding:
+                // then the step is tiny and upward instead of a cancellation).
+                let step = s.div(m, s.add(g, s.copysign(s.sqrt(disc), g)));
                 let tol = s.mul(s.splat(eps), s.add(s.mul(s.splat(4.0), s.abs(tau)), one));
                 let finite = s.bits(s.gt(s.splat(f64::INFINITY), s.abs(step)));
                 let small = !s.bits(s.gt(step, tol)) & finite;
@@ -160,7 +175,7 @@ impl<const W: usize> LaneEigen<W> {
             s.store(&mut self.topv[j], tau);
         }
         // Back to T's units (exact: the scale is a power of two).
-        for v in &mut self.topv {
+        for v in &mut self.topv[..k] {
             let x = s.div(s.load(v), scale);
             s.store(v, x);
         }

@@ -66,7 +66,7 @@ const TINY_ROTATION: f64 = 1e-150;
 
 #[cfg(target_arch = "x86_64")]
 use super::simd::{Avx2, Avx512};
-use super::simd::{Portable, Simd};
+use super::simd::{Bits, Portable, Simd};
 
 /// Workspace for W problems of size n × n (W ≤ 16).
 pub(crate) struct LaneEigen<const W: usize> {
@@ -111,6 +111,13 @@ pub(crate) struct LaneEigen<const W: usize> {
     trace: Lane<W>,
     frob2: Lane<W>,
     tnorm: Lane<W>,
+    /// The next solve skips the Householder step ([`LaneEigen::keep_reduction`]).
+    reduced: bool,
+    /// [`Want::Top`]: how many of `topv` the next solve may take as found (loaded with the
+    /// tridiagonal forms); after a solve, the lanes whose values were found but did not
+    /// decide the count (more values may).
+    known: usize,
+    undecided: Bits,
     /// [`Want::Top`]: only the first k values of a lane are eigenvalues (the rest are an
     /// upper bound on the next one).
     partial: bool,
@@ -175,6 +182,9 @@ impl<const W: usize> LaneEigen<W> {
             frob2: Lane::splat(0.0),
             tnorm: Lane::splat(0.0),
             partial: false,
+            reduced: false,
+            known: 0,
+            undecided: 0,
         }
     }
 
@@ -183,27 +193,71 @@ impl<const W: usize> LaneEigen<W> {
         self.n
     }
 
-    /// Lane `j` of `a` becomes lane `i` of the matrices `from` (another batch's `a`, saved
-    /// before its solve), or zero with `None`.
-    pub(crate) fn load_lane<const V: usize>(
+    /// Lane `j` takes lane `i` of `from`'s tridiagonal form (T and its reflectors, as a
+    /// [`Want::Top`] solve leaves them) and its first `known` top values, or a zero T with
+    /// `None`; then [`LaneEigen::keep_reduction`] before the solve.
+    pub(crate) fn load_reduced_lane<const V: usize>(
         &mut self,
         j: usize,
-        from: Option<(&[Lane<V>], usize)>,
+        from: Option<(&LaneEigen<V>, usize)>,
+        known: usize,
     ) {
-        match from {
-            Some((from, i)) => {
-                for (dst, src) in self.a.iter_mut().zip(from) {
-                    dst[j] = src[i];
-                }
-            }
-            None => self.a.iter_mut().for_each(|dst| dst[j] = 0.0),
+        let n = self.n;
+        self.topv
+            .resize(self.topv.len().max(known), Lane::splat(0.0));
+        for (t, v) in self.topv.iter_mut().take(known).enumerate() {
+            v[j] = from.map_or(0.0, |(f, i)| f.topv[t][i]);
         }
+        let pairs = [
+            (&mut self.d, from.map(|(f, _)| &f.td)),
+            (&mut self.e, from.map(|(f, _)| &f.te)),
+            (&mut self.tau, from.map(|(f, _)| &f.tau)),
+        ];
+        for (dst, src) in pairs {
+            match (src, from) {
+                (Some(src), Some((_, i))) => {
+                    for (d, s) in dst.iter_mut().zip(src) {
+                        d[j] = s[i];
+                    }
+                }
+                _ => dst.iter_mut().for_each(|d| d[j] = 0.0),
+            }
+        }
+        // Reflector r: hv[r·n + r + 1 .. r·n + n] (the rest is never read).
+        for r in 0..n.saturating_sub(2) {
+            let span = r * n + r + 1..r * n + n;
+            match from {
+                Some((f, i)) => {
+                    for (d, s) in self.hv[span.clone()].iter_mut().zip(&f.hv[span]) {
+                        d[j] = s[i];
+                    }
+                }
+                None => self.hv[span].iter_mut().for_each(|d| d[j] = 0.0),
+            }
+        }
+    }
+
+    /// The next solve starts from the tridiagonal forms already in place
+    /// ([`LaneEigen::load_reduced_lane`]'s, or the last [`Want::Top`] solve's own, which
+    /// leaves T untouched) and, if it is a [`Want::Top`], from the first `known` top values
+    /// found there: the same steps after the reduction and those values, so each lane gets
+    /// the bits a solve from its matrix gives.
+    pub(crate) fn keep_reduction(&mut self, known: usize) {
+        self.reduced = true;
+        self.known = known;
+    }
+
+    /// After a [`Want::Top`] solve: lane j's values were found but did not decide its count.
+    pub(crate) fn undecided(&self, j: usize) -> bool {
+        self.undecided >> j & 1 == 1
     }
 
     /// Householder, QL, the per-lane sort and the wanted vectors with the instructions of `s`.
     #[inline(always)]
     fn run<S: Simd<W>>(&mut self, s: S, want: Want<'_>) {
-        self.tridiagonalize(s);
+        if !std::mem::take(&mut self.reduced) {
+            self.tridiagonalize(s);
+        }
         self.partial = false;
         match want {
             Want::All => {
@@ -237,6 +291,7 @@ impl<const W: usize> LaneEigen<W> {
                 let k = k.min(n);
                 let failed = self.top_values(s, k);
                 let mut top = [0.0; 64];
+                self.undecided = 0;
                 for j in 0..W {
                     self.count[j] = 0;
                     self.ok[j] = false;
@@ -249,6 +304,7 @@ impl<const W: usize> LaneEigen<W> {
                     let err = TOP_ERROR * f64::EPSILON * self.tnorm[j];
                     let (trace, frob2) = (self.trace[j], self.frob2[j]);
                     let Some(l) = count(&top[..k], trace, frob2, err) else {
+                        self.undecided |= 1 << j;
                         continue;
                     };
                     // The values past the known ones: an upper bound on the next (for the
@@ -488,6 +544,92 @@ mod tests {
                         let av: f64 = (0..n).map(|c| m[r * n + c] * v[c]).sum();
                         assert!((av - vals[i] * v[r]).abs() < 1e-13, "n={n} lane={j} i={i}");
                     }
+                }
+            }
+        }
+    }
+
+    /// Bᵀ·B of a random n × (n + 3) matrix with singular values spread over two decades.
+    fn gram(n: usize, seed: u64) -> Vec<f64> {
+        let b = sym(n + 3, seed);
+        let mut g = vec![0.0; n * n];
+        for r in 0..n {
+            for c in 0..n {
+                g[r * n + c] = (0..n + 3)
+                    .map(|t| {
+                        b[t * (n + 3) + r] * b[t * (n + 3) + c] * (0.8f64).powi(r as i32 + c as i32)
+                    })
+                    .sum();
+            }
+        }
+        g
+    }
+
+    /// The top route's values are the QL route's to rounding; a second solve from the loaded
+    /// tridiagonal forms with the first values carried over gives the same bits as from
+    /// scratch, and as width 1.
+    #[test]
+    fn top_values_match_the_full_spectrum_and_carry_over() {
+        for n in [4usize, 10, 30] {
+            let mats: Vec<Vec<f64>> = (0..LANES).map(|j| gram(n, 40 + j as u64)).collect();
+            let mut full = LaneEigen::<LANES>::new(n);
+            let mut top = LaneEigen::<LANES>::new(n);
+            for (j, m) in mats.iter().enumerate() {
+                load(&mut full, j, m);
+                load(&mut top, j, m);
+            }
+            full.solve(Want::All);
+            let never = |_: &[f64], _: f64, _: f64, _: f64| None;
+            top.solve(Want::Top(3, &never));
+            let mut found = 0;
+            for j in 0..LANES {
+                assert!(!top.ok(j) && full.ok(j));
+                if !top.undecided(j) {
+                    continue; // a failed start: left to the full route
+                }
+                found += 1;
+                let norm = full.values(j)[0];
+                for i in 0..3 {
+                    let (got, want) = (top.topv[i][j], full.values(j)[i]);
+                    assert!(
+                        (got - want).abs() < 1e-13 * norm,
+                        "n={n} lane={j} i={i}: {got} vs {want}"
+                    );
+                }
+            }
+            assert!(found >= LANES - 2, "n={n}: {found}");
+            // Two more values, from the forms and the three found, in another workspace …
+            let mut later = LaneEigen::<LANES>::new(n);
+            for j in 0..LANES {
+                later.load_reduced_lane(LANES - 1 - j, Some((&top, j)), 3);
+            }
+            later.keep_reduction(3);
+            later.solve(Want::Top(5, &never));
+            // … equal a from-scratch solve of five, and a lone one.
+            let mut fresh = LaneEigen::<LANES>::new(n);
+            for (j, m) in mats.iter().enumerate() {
+                load(&mut fresh, j, m);
+            }
+            fresh.solve(Want::Top(5, &never));
+            let mut alone = LaneEigen::<1>::new(n);
+            load(&mut alone, 0, &mats[2]);
+            alone.solve(Want::Top(3, &never));
+            alone.keep_reduction(3);
+            alone.solve(Want::Top(5, &never));
+            let five = 5.min(n);
+            for j in (0..LANES).filter(|&j| top.undecided(j) && fresh.undecided(j)) {
+                for i in 0..five {
+                    assert_eq!(
+                        later.topv[i][LANES - 1 - j].to_bits(),
+                        fresh.topv[i][j].to_bits()
+                    );
+                    let norm = full.values(j)[0];
+                    assert!((fresh.topv[i][j] - full.values(j)[i]).abs() < 1e-13 * norm);
+                }
+            }
+            if top.undecided(2) && fresh.undecided(2) {
+                for i in 0..five {
+                    assert_eq!(alone.topv[i][0].to_bits(), fresh.topv[i][2].to_bits());
                 }
             }
         }
