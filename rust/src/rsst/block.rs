@@ -38,7 +38,7 @@ const FAST_MAX_STEPS: usize = 2;
 
 /// Blocks decomposed together by [`BlockSolver::decompose_batch`]: four lane batches, so
 /// that the blocks the top route cannot decide fill lanes of their own.
-pub(crate) const BATCH: usize = 4 * LANES;
+pub(crate) const BATCH: usize = 16 * LANES;
 
 /// Gram sizes that the exact lane route solves from the top of the spectrum first
 /// ([`Want::Top`]). Measured (20k samples of the benchmark signal, top route vs full route):
@@ -153,6 +153,18 @@ impl BlockSolver {
             s.lanes = Some(Box::new(LaneEigen::new(p.n_r.min(p.n_c))));
         }
         s
+    }
+
+    /// Back to the state of a fresh solver (a kept one, reused for another series: see
+    /// `workspace.rs`): no Gram matrix or fast-mode basis carried over, no block waiting.
+    pub(crate) fn reset(&mut self) {
+        self.last_k = None;
+        self.fast = None;
+        if let Some(queues) = self.queues.as_mut() {
+            for q in queues.iter_mut() {
+                q.len = 0;
+            }
+        }
     }
 
     /// A workspace that uses [`SmallEigen`] if `small`, else faer.

@@ -15,6 +15,7 @@ mod lanes;
 mod params;
 mod simd;
 mod stream;
+mod workspace;
 
 pub use stream::RsstStream;
 
@@ -74,7 +75,6 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     // BATCH - 1 slots more than a (past, future) pair spans: blocks are decomposed BATCH at a
     // time, up to BATCH - 1 ahead of need.
     let ring_len = dist + block::BATCH;
-    let mut solver = BlockSolver::for_params(p);
     // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
     // subnormals) without breaking the shift structure that block.rs exploits. A power of two:
     // IEEE arithmetic scales exactly, so the result equals the unscaled one bit for bit
@@ -95,6 +95,7 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         .saturating_mul(p.n_r.min(p.n_c))
         .saturating_mul(8);
     if ring_bytes > RING_BYTES_LIMIT {
+        let mut solver = BlockSolver::for_params(p);
         let mut past_solver = BlockSolver::for_params(p);
         let (mut past, mut fut) = (BlockFeatures::default(), BlockFeatures::default());
         for t in t_min..=t_max {
@@ -105,7 +106,31 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         }
         return Ok(out);
     }
-    let mut ring: Vec<BlockFeatures> = vec![BlockFeatures::default(); ring_len];
+    let mut solver = workspace::take_solver(p);
+    let mut ring = workspace::take_ring(ring_len);
+    let result = scan_with_ring(x, p, scale, &mut solver, &mut ring, &mut out);
+    workspace::keep_solver(p, solver);
+    workspace::keep_ring(ring);
+    result.map(|()| out)
+}
+
+/// The ring walk of [`preliminary`]: x̂ into `out` (x scaled by `scale`).
+fn scan_with_ring(
+    x: &[f64],
+    p: &RsstParams,
+    scale: f64,
+    solver: &mut BlockSolver,
+    ring: &mut [BlockFeatures],
+    out: &mut [f64],
+) -> Result<()> {
+    let n = x.len();
+    let Some((t_min, t_max)) = p.scored_range(n) else {
+        return Ok(());
+    };
+    let span = p.block_span();
+    let dist = (span as isize + p.g) as usize;
+    let ring_len = ring.len();
+    debug_assert_eq!(ring_len, dist + block::BATCH);
     // Blocks needed: pasts k = t - span for t in range, futures k = t + g.
     let k_last = (t_max as isize + p.g) as usize;
     let mut decomposed_upto = 0; // next block index to decompose
@@ -129,7 +154,7 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         let kp = t - span;
         out[t] = score_pair(&ring[kp % ring_len], &ring[kf % ring_len], p);
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Largest ring of decomposed blocks (bytes of vectors) before the scan switches to two solvers.

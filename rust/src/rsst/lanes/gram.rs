@@ -85,17 +85,17 @@ fn grams<const W: usize>(
             let width = stride - d;
             let row = &mut lag[d * stride..d * stride + width];
             let mut i = 0;
+            // Up to four groups of eight at once: independent sums, so the additions overlap.
             while i + 8 <= width {
-                let mut acc = [0.0f64; 8];
-                for c in 0..len {
-                    let xa = &x[k + c + i..k + c + i + 8];
-                    let xb = &x[k + c + d + i..k + c + d + i + 8];
-                    for t in 0..8 {
-                        acc[t] += xa[t] * xb[t];
-                    }
+                let groups = ((width - i) / 8).min(4);
+                let base = k + i;
+                match groups {
+                    4 => lag_groups::<4>(x, base, d, len, &mut row[i..i + 32]),
+                    3 => lag_groups::<3>(x, base, d, len, &mut row[i..i + 24]),
+                    2 => lag_groups::<2>(x, base, d, len, &mut row[i..i + 16]),
+                    _ => lag_groups::<1>(x, base, d, len, &mut row[i..i + 8]),
                 }
-                row[i..i + 8].copy_from_slice(&acc);
-                i += 8;
+                i += 8 * groups;
             }
             for (r, slot) in row.iter_mut().enumerate().skip(i) {
                 let mut acc = 0.0;
@@ -132,6 +132,25 @@ fn grams<const W: usize>(
     }
 }
 
+/// Entries `out[t]` = Σ_{c < len} x[base+t+c]·x[base+t+c+d] for t < 8·G, each summed over c
+/// in order (G·8 independent sums, kept in registers).
+#[inline(always)]
+fn lag_groups<const G: usize>(x: &[f64], base: usize, d: usize, len: usize, out: &mut [f64]) {
+    let mut acc = [[0.0f64; 8]; G];
+    for c in 0..len {
+        let xa = &x[base + c..base + c + 8 * G];
+        let xb = &x[base + c + d..base + c + d + 8 * G];
+        for (g, a) in acc.iter_mut().enumerate() {
+            for t in 0..8 {
+                a[t] += xa[8 * g + t] * xb[8 * g + t];
+            }
+        }
+    }
+    for (g, a) in acc.iter().enumerate() {
+        out[8 * g..8 * g + 8].copy_from_slice(a);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::LANES;
@@ -139,19 +158,26 @@ mod tests {
 
     #[test]
     fn hankel_grams_of_a_full_and_a_partial_batch_agree() {
-        let x: Vec<f64> = (0..40)
+        let x: Vec<f64> = (0..120)
             .map(|i| ((i * 7919) % 31) as f64 / 31.0 - 0.4)
             .collect();
-        let (n, len) = (5, 6);
-        let mut full = vec![Lane::<LANES>::splat(0.0); n * n];
-        let mut part = vec![Lane::<LANES>::splat(0.0); n * n];
-        hankel_grams(&mut full, n, len, &x, 3, LANES, &mut Vec::new());
-        hankel_grams(&mut part, n, len, &x, 3, 3, &mut Vec::new());
-        for (f, p) in full.iter().zip(&part) {
-            assert_eq!(f[..3], p[..3]);
-            assert!(p[3..].iter().all(|&v| v == 0.0));
+        // Widths W + n − 1 − d from 4 to 45: every group size of the lag products.
+        for (n, len) in [(5, 6), (10, 10), (30, 9)] {
+            let mut full = vec![Lane::<LANES>::splat(0.0); n * n];
+            let mut part = vec![Lane::<LANES>::splat(0.0); n * n];
+            hankel_grams(&mut full, n, len, &x, 3, LANES, &mut Vec::new());
+            hankel_grams(&mut part, n, len, &x, 3, 3, &mut Vec::new());
+            for (f, p) in full.iter().zip(&part) {
+                assert_eq!(f[..3], p[..3]);
+                assert!(p[3..].iter().all(|&v| v == 0.0));
+            }
+            // Lane 15 (the lag path's far end) against the plain sum, bit for bit.
+            for (a, b) in [(0, n - 1), (2, 4), (n - 1, n - 1)] {
+                let direct: f64 = (0..len)
+                    .map(|c| x[3 + 15 + a + c] * x[3 + 15 + b + c])
+                    .sum();
+                assert_eq!(full[a * n + b][15], direct, "n={n} ({a}, {b})");
+            }
         }
-        let direct: f64 = (0..len).map(|c| x[3 + 2 + 1 + c] * x[3 + 2 + 4 + c]).sum();
-        assert_eq!(full[n + 4][2], direct);
     }
 }
