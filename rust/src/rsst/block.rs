@@ -16,10 +16,9 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::{Mat, Par};
 
-use super::bounds;
 use super::eigen::SmallEigen;
 use super::fast::{FastSubspace, Verdict};
-use super::lanes::{hankel_grams, LaneEigen, LaneView, Want, LANES};
+use super::lanes::{hankel_grams, LaneEigen, LaneView, TopRule, Want, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
@@ -488,9 +487,7 @@ impl BlockSolver {
         };
         let rank = self.sigma_all.len();
         let leading = |values: &[f64]| leading_count(values, rank, scale, params);
-        let top = |values: &[f64], trace: f64, frob2: f64, err: f64| {
-            top_count(values, trace, frob2, err, rank, params)
-        };
+        let top = top_rule(rank, params);
         let full = if n <= ALL_VECTORS_LIMIT {
             Want::All
         } else {
@@ -500,7 +497,7 @@ impl BlockSolver {
         let (few, more) = top_values(n);
         // The routes of the stages: the first from the Gram matrices, the later ones from the
         // tridiagonal forms the first left.
-        let stages = [Want::Top(few, &top), Want::Top(more, &top), full];
+        let stages = [Want::Top(few, top), Want::Top(more, top), full];
         let first = if staged { stages[0] } else { full };
         let wanted = |j: usize| only.is_none_or(|o| o[j]);
         if outs.len() == 1 {
@@ -965,26 +962,19 @@ fn top_route_applies(params: &RsstParams, n: usize) -> bool {
     }
 }
 
-/// [`Want::Top`]'s count: the l that [`set_spectrum`] would choose from the whole spectrum,
-/// where the `top` Gram eigenvalues (descending, each within `err`), the trace and Σλ² decide
-/// it; None where they do not.
-fn top_count(
-    top: &[f64],
-    trace: f64,
-    frob2: f64,
-    err: f64,
-    rank: usize,
-    params: &RsstParams,
-) -> Option<usize> {
-    let l = match params.l_rule {
-        LRule::Fixed(l) => Some(choose_l(
+/// [`Want::Top`]'s rule for `params` (blocks of `rank` eigenvalues): the l that
+/// [`set_spectrum`] would choose from the whole spectrum.
+fn top_rule(rank: usize, params: &RsstParams) -> TopRule {
+    match params.l_rule {
+        LRule::Fixed(l) => TopRule::Fixed(choose_l(
             &[0.0; SMALL_LIMIT][..rank],
             LRule::Fixed(l),
             params.l_max,
         )),
-        _ => bounds::tangent_l_from_top(top, trace, frob2, rank, params.l_max, err),
-    }?;
-    (l <= top.len()).then_some(l)
+        _ => TopRule::Tangent {
+            l_max: params.l_max,
+        },
+    }
 }
 
 /// The l that [`set_spectrum`] will choose for Gram eigenvalues `values` (descending).

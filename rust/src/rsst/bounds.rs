@@ -13,7 +13,7 @@ pub(crate) const TANGENT_SLACK: f64 = 1e-12;
 /// Relative room the exact route keeps between a known σ and the tangent threshold: within
 /// it, solvers that agree to rounding (and the numpy reference) could answer differently,
 /// so the block is left to the full spectrum.
-const DECISION_MARGIN: f64 = 1e-9;
+pub(crate) const DECISION_MARGIN: f64 = 1e-9;
 
 /// Bounds on Σ√λ over m tail eigenvalues with Σλ = `s1`, Σλ² = `s2`, each in [0, `cap`]:
 /// at least s1^{3/2}/s2^{1/2} (Hölder: Σλ ≤ (Σ√λ)^{2/3}(Σλ²)^{1/3}) and s1/√cap (√λ ≥ λ/√cap),
@@ -81,6 +81,8 @@ pub(crate) fn decided_l(
     }
 }
 
+/// (The reference for `lanes/decide.rs`, which decides all lanes at once the same way.)
+#[cfg(test)]
 /// The tangent rule's l (then capped by `l_max`) for a Gram matrix of `rank` eigenvalues whose
 /// largest are `top` (descending, each within `err` of the truth) and whose trace and Σλ² are
 /// `trace` and `frob2` (the sums of the top's and the tail's, each within `err`·`rank` and

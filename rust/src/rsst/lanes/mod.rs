@@ -20,6 +20,7 @@
 //! converge or (leading vectors) has a split T or clustered wanted eigenvalues is reported as
 //! failed; the caller solves it another way. `gram.rs` builds the batch's Gram matrices.
 
+mod decide;
 mod gram;
 mod householder;
 mod laguerre;
@@ -133,20 +134,31 @@ pub(crate) enum Want<'a> {
     /// O(n³) of accumulated rotations. A lane whose T splits, or whose wanted eigenvalues
     /// are not isolated (gap ≤ 1e-4·‖T‖), fails and is solved by the scalar solver.
     Leading(&'a dyn Fn(&[f64]) -> usize),
-    /// The leading vectors as for [`Want::Leading`], but from only the `usize` largest
-    /// eigenvalues (Laguerre's iteration, `laguerre.rs`, instead of the whole spectrum by QL):
-    /// the function gets them (descending) with the lane's trace, Σλ² and a bound on their
-    /// error, and answers the count of vectors when these decide it. A lane it does not
-    /// answer for, or that fails, is not `ok`: the caller solves it by another route.
-    Top(usize, &'a TopCount<'a>),
+    /// The leading vectors as for [`Want::Leading`], but from only the `usize` (≤ [`MAX_TOP`])
+    /// largest eigenvalues (Laguerre's iteration, `laguerre.rs`, instead of the whole spectrum by QL),
+    /// their count by the rule where these decide it (`decide.rs`). A lane they do not
+    /// decide, or that fails, is not `ok`: the caller solves it by another route.
+    Top(usize, TopRule),
 }
 
-/// [`Want::Top`]'s count: (top values, trace, Σλ², error bound) → Some(count) if decided.
-pub(crate) type TopCount<'a> = dyn Fn(&[f64], f64, f64, f64) -> Option<usize> + 'a;
+/// How [`Want::Top`] counts a lane's vectors (the matrices' rank is n).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum TopRule {
+    /// The tangent rule, capped at `l_max`, decided from bounds on the rest of the spectrum.
+    Tangent { l_max: Option<usize> },
+    /// This many (already capped), decided where it is within the values found.
+    Fixed(usize),
+    /// Never decided (tests: the values alone).
+    #[cfg(test)]
+    Never,
+}
 
 /// Eigenvalues' absolute error bound in [`Want::Top`], in units of ε‖T‖ (the QL solver's
 /// deflation threshold is one, the Householder step leaves a few).
-const TOP_ERROR: f64 = 64.0;
+pub(super) const TOP_ERROR: f64 = 64.0;
+
+/// Most values a [`Want::Top`] solve finds (more are left to the full route).
+pub(crate) const MAX_TOP: usize = 8;
 
 impl<const W: usize> LaneEigen<W> {
     /// A workspace for n × n matrices (n ≥ 1).
@@ -282,39 +294,33 @@ impl<const W: usize> LaneEigen<W> {
                 }
                 self.leading_vectors(s);
             }
-            Want::Top(k, count) => {
+            Want::Top(k, rule) => {
                 self.leading = true;
                 self.partial = true;
                 self.td.clone_from(&self.d);
                 self.te.clone_from(&self.e);
                 let n = self.n;
-                let k = k.min(n);
+                let k = k.clamp(1, MAX_TOP).min(n);
                 let failed = self.top_values(s, k);
-                let mut top = [0.0; 64];
-                self.undecided = 0;
+                let (counts, decided) = self.top_counts(s, k, rule);
+                self.undecided = !failed & !decided;
                 for j in 0..W {
                     self.count[j] = 0;
                     self.ok[j] = false;
-                    if failed >> j & 1 == 1 {
+                    if (failed | !decided) >> j & 1 == 1 {
                         continue;
                     }
-                    for (t, v) in top.iter_mut().zip(&self.topv) {
-                        *t = v[j];
-                    }
-                    let err = TOP_ERROR * f64::EPSILON * self.tnorm[j];
-                    let (trace, frob2) = (self.trace[j], self.frob2[j]);
-                    let Some(l) = count(&top[..k], trace, frob2, err) else {
-                        self.undecided |= 1 << j;
-                        continue;
-                    };
                     // The values past the known ones: an upper bound on the next (for the
                     // vectors' gap test), as [`crate::rsst::bounds`] takes it.
-                    let tail = trace - top[..k].iter().sum::<f64>() + (n + k) as f64 * err;
-                    let next = (top[k - 1] + err).min(tail);
+                    let err = TOP_ERROR * f64::EPSILON * self.tnorm[j];
                     let vals = &mut self.values[j * n..(j + 1) * n];
-                    vals[..k].copy_from_slice(&top[..k]);
-                    vals[k..].fill(next.max(0.0));
-                    self.count[j] = l.min(k);
+                    for (v, t) in vals.iter_mut().zip(&self.topv[..k]) {
+                        *v = t[j];
+                    }
+                    let tail = self.trace[j] - vals[..k].iter().sum::<f64>() + (n + k) as f64 * err;
+                    let next = (vals[k - 1] + err).min(tail).max(0.0);
+                    vals[k..].fill(next);
+                    self.count[j] = (counts[j] as usize).min(k);
                     self.ok[j] = true;
                 }
                 self.leading_vectors(s);
@@ -579,8 +585,8 @@ mod tests {
                 load(&mut top, j, m);
             }
             full.solve(Want::All);
-            let never = |_: &[f64], _: f64, _: f64, _: f64| None;
-            top.solve(Want::Top(3, &never));
+            let never = TopRule::Never;
+            top.solve(Want::Top(3, never));
             let mut found = 0;
             for j in 0..LANES {
                 assert!(!top.ok(j) && full.ok(j));
@@ -604,18 +610,18 @@ mod tests {
                 later.load_reduced_lane(LANES - 1 - j, Some((&top, j)), 3);
             }
             later.keep_reduction(3);
-            later.solve(Want::Top(5, &never));
+            later.solve(Want::Top(5, never));
             // … equal a from-scratch solve of five, and a lone one.
             let mut fresh = LaneEigen::<LANES>::new(n);
             for (j, m) in mats.iter().enumerate() {
                 load(&mut fresh, j, m);
             }
-            fresh.solve(Want::Top(5, &never));
+            fresh.solve(Want::Top(5, never));
             let mut alone = LaneEigen::<1>::new(n);
             load(&mut alone, 0, &mats[2]);
-            alone.solve(Want::Top(3, &never));
+            alone.solve(Want::Top(3, never));
             alone.keep_reduction(3);
-            alone.solve(Want::Top(5, &never));
+            alone.solve(Want::Top(5, never));
             let five = 5.min(n);
             for j in (0..LANES).filter(|&j| top.undecided(j) && fresh.undecided(j)) {
                 for i in 0..five {
