@@ -11,10 +11,8 @@ use super::params::{NoiseFilter, Normalize, RsstParams, Spread};
 /// overflows; scaling by a power of two is exact, subnormal windows included). `None` for
 /// all-zero windows.
 fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64, f64, i32)> {
-    let scale = past
-        .iter()
-        .chain(future)
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let peak = |w: &[f64]| w.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let scale = peak(past).max(peak(future));
     if scale == 0.0 {
         return None;
     }
@@ -26,23 +24,49 @@ fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64,
     };
     let k = (((scale * lift).to_bits() >> 52) & 0x7ff) as i32 - 1023;
     let inv = f64::from_bits(((1023 - k) as u64) << 52);
-    let stats = |w: &[f64]| {
-        let n = w.len() as f64;
-        let mean = w.iter().map(|v| v * lift * inv).sum::<f64>() / n;
-        let var = w
-            .iter()
-            .map(|v| (v * lift * inv - mean).powi(2))
-            .sum::<f64>()
-            / n;
-        (mean, var)
+    let ((mp, vp), (mf, vf)) = if past.len() == future.len() {
+        window_stats_pair(past, future, lift, inv)
+    } else {
+        (
+            window_stats(past, lift, inv),
+            window_stats(future, lift, inv),
+        )
     };
-    let (mp, vp) = stats(past);
-    let (mf, vf) = stats(future);
     let ds = match spread {
         Spread::Std => (vf.sqrt() - vp.sqrt()).abs(),
         Spread::Var => (vf - vp).abs(),
     };
     Some(((mf - mp).abs(), ds, k - k_lift))
+}
+
+/// Mean and variance (ddof 0) of `w` scaled by `lift` then `inv` (powers of two, applied one
+/// after the other: their product may overflow), each sum in order.
+fn window_stats(w: &[f64], lift: f64, inv: f64) -> (f64, f64) {
+    let n = w.len() as f64;
+    let mean = w.iter().fold(0.0, |a, v| a + v * lift * inv) / n;
+    let var = w
+        .iter()
+        .fold(0.0, |a, v| a + (v * lift * inv - mean).powi(2))
+        / n;
+    (mean, var)
+}
+
+/// [`window_stats`] of two windows of one length in one pass each: the same sums in the same
+/// order (so the same bits), the two windows' additions overlapping.
+fn window_stats_pair(a: &[f64], b: &[f64], lift: f64, inv: f64) -> ((f64, f64), (f64, f64)) {
+    let n = a.len() as f64;
+    let (mut sa, mut sb) = (0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sa += x * lift * inv;
+        sb += y * lift * inv;
+    }
+    let (ma, mb) = (sa / n, sb / n);
+    let (mut qa, mut qb) = (0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        qa += (x * lift * inv - ma).powi(2);
+        qb += (y * lift * inv - mb).powi(2);
+    }
+    ((ma, qa / n), (mb, qb / n))
 }
 
 /// ln|μ_f − μ_p| and ln|s_f − s_p| of two windows (−inf where the difference is 0).
