@@ -466,6 +466,8 @@ impl BlockSolver {
         result
     }
 
+    /// [`BlockSolver::decompose_lanes`] with the lane workspaces taken out of `self` (so that
+    /// `self`'s scalar fallbacks can run while they are borrowed).
     #[allow(clippy::too_many_arguments)]
     fn decompose_lanes_with(
         &mut self,

@@ -116,20 +116,21 @@ fn grams<const W: usize>(
         }
         return;
     }
-    for a in 0..n {
-        for b in a..n {
-            let mut acc = Lane::splat(0.0);
-            for (j, v) in acc.iter_mut().enumerate().take(count) {
-                let mut s = 0.0;
-                for c in 0..len {
-                    s += x[k + j + a + c] * x[k + j + b + c];
-                }
-                *v = s;
-            }
-            g[a * n + b] = acc;
-            g[b * n + a] = acc;
-        }
+    // A partial batch: the lag products of the samples it has, padded with zeros to a full
+    // batch's reach (each entry's sum is the same, in the same order), the unused lanes then
+    // cleared.
+    let have = count + n - 1 + len - 1;
+    let need = W + n - 1 + len - 1;
+    let mut padded = std::mem::take(lag);
+    padded.clear();
+    padded.extend_from_slice(&x[k..k + have]);
+    padded.resize(need, 0.0);
+    let mut scratch = Vec::new();
+    grams(g, n, len, &padded, 0, W, &mut scratch);
+    for lane in g.iter_mut() {
+        lane[count..].fill(0.0);
     }
+    *lag = padded;
 }
 
 /// Entries `out[t]` = Σ_{c < len} x[base+t+c]·x[base+t+c+d] for t < 8·G, each summed over c
