@@ -35,8 +35,9 @@ const ALL_VECTORS_LIMIT: usize = 8;
 /// Most subspace-iteration steps per block in fast mode before the block is solved exactly.
 const FAST_MAX_STEPS: usize = 2;
 
-/// Blocks decomposed together by [`BlockSolver::decompose_batch`]: four lane batches, so
-/// that the blocks the top route cannot decide fill lanes of their own.
+/// Blocks decomposed together by [`BlockSolver::decompose_batch`]: sixteen lane batches, so
+/// that the blocks the top route leaves fill lanes of their own (10×10, benchmark signal:
+/// 4 lane batches per call 60 ms, 16 54 ms, 32 53.9 ms, 64 53.6 ms).
 pub(crate) const BATCH: usize = 16 * LANES;
 
 /// Gram sizes that the exact lane route solves from the top of the spectrum first
