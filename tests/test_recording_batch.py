@@ -112,3 +112,22 @@ def test_load_trials_puts_files_on_one_clock(tmp_path) -> None:  # type: ignore[
     uneven.write_text("time,q\n0,1\n0.1,2\n0.3,3\n")
     with pytest.raises(ValueError, match=r"uneven\.csv: time stamps are not evenly spaced"):
         load_trials([a, uneven])
+
+
+def test_every_core_entry_point_refuses_fewer_than_one_thread() -> None:
+    # The core's own rule (the Python layer checks too): None is every core, 0 and -1 are refused.
+    x = np.column_stack([np.sin(0.1 * np.arange(120.0)) + 0.01 * np.arange(120.0)] * 2)
+    opts = [pts.SensorSpec(c, 10, 10).core_options() for c in "AB"]
+    seqs = [np.array([0, 1, 2, 1], dtype=np.int64)] * 3
+    calls = {
+        "encode": lambda t: pts._core.encode(x, opts, threads=t),
+        "encode_many": lambda t: pts._core.encode_many([x, x], opts, threads=t),
+        "encode_prefixes": lambda t: pts._core.encode_prefixes(x, opts, [60, 120], threads=t),
+        "lcs_matrix": lambda t: pts._core.lcs_matrix(seqs, seqs, threads=t),
+    }
+    for name, call in calls.items():
+        call(None)
+        call(1)
+        for bad in (0, -1):
+            with pytest.raises(ValueError, match="threads must be >= 1"):
+                call(bad)

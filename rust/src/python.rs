@@ -36,6 +36,18 @@ fn opt_count(v: Option<i64>, name: &str) -> PyResult<Option<usize>> {
     v.map(|v| count(v, name)).transpose()
 }
 
+/// A thread count: None (every core) or ≥ 1, refused otherwise (the same rule for every entry
+/// point; the Python layer checks it too).
+fn opt_threads(v: Option<i64>) -> PyResult<Option<usize>> {
+    match v {
+        Some(t) if t < 1 => Err(PyValueError::new_err(format!(
+            "threads must be >= 1, got {t}"
+        ))),
+        Some(t) => Ok(Some(count(t, "threads")?)),
+        None => Ok(None),
+    }
+}
+
 /// The RSST options of `pts.rsst` as a mapping with every key present (built and
 /// type-checked by `pts.scores.rsst_options`); range checks happen here and in the core.
 #[derive(FromPyObject)]
@@ -205,7 +217,7 @@ fn py_encode<'py>(
     threads: Option<i64>,
 ) -> PyResult<EncodeOut<'py>> {
     let specs = specs_of(&specs)?;
-    let threads = opt_count(threads, "threads")?;
+    let threads = opt_threads(threads)?;
     let cols = columns(x.as_array());
     let n = x.as_array().nrows();
     let enc = py.detach(|| {
@@ -250,10 +262,7 @@ fn encode_many<'py>(
     threads: Option<i64>,
 ) -> PyResult<Vec<EncodeOut<'py>>> {
     let specs = specs_of(&specs)?;
-    let threads = opt_count(threads, "threads")?;
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads must be >= 1, got 0"));
-    }
+    let threads = opt_threads(threads)?;
     let recs: Vec<(Vec<Vec<f64>>, usize)> = xs
         .iter()
         .map(|x| (columns(x.as_array()), x.as_array().nrows()))
@@ -287,7 +296,7 @@ fn encode_prefixes<'py>(
     threads: Option<i64>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<i64>>>> {
     let specs = specs_of(&specs)?;
-    let threads = opt_count(threads, "threads")?;
+    let threads = opt_threads(threads)?;
     let ends: Vec<usize> = ends
         .into_iter()
         .map(|e| count(e, "end"))
@@ -573,7 +582,7 @@ fn lcs_matrix<'py>(
     seqs_b: Vec<PyReadonlyArray1<'py, i64>>,
     threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyArray2<i64>>> {
-    let threads = opt_count(threads, "threads")?;
+    let threads = opt_threads(threads)?;
     let n_a = seqs_a.len();
     let mut all = seqs_a;
     all.extend(seqs_b);
