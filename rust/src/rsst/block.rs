@@ -490,18 +490,17 @@ impl BlockSolver {
         };
         let rank = self.sigma_all.len();
         let leading = |values: &[f64]| leading_count(values, rank, scale, params);
-        let top = top_rule(rank, params);
         let full = if n <= ALL_VECTORS_LIMIT {
             Want::All
         } else {
             Want::Leading(&leading)
         };
-        let staged = TOP_SIZES.contains(&n) && top_route_applies(params, n);
         let (few, more) = top_values(n);
-        // The routes of the stages: the first from the Gram matrices, the later ones from the
-        // tridiagonal forms the first left.
-        let stages = [Want::Top(few, top), Want::Top(more, top), full];
-        let first = if staged { stages[0] } else { full };
+        // The routes of the stages (where the top route applies; else the full route alone):
+        // the first from the Gram matrices, the later ones from the tridiagonal forms it left.
+        let stages = top_rule(n, params).map(|t| [Want::Top(few, t), Want::Top(more, t), full]);
+        let staged = stages.is_some();
+        let [first, second, last] = stages.unwrap_or([full; 3]);
         let wanted = |j: usize| only.is_none_or(|o| o[j]);
         if outs.len() == 1 {
             if !wanted(0) {
@@ -517,11 +516,11 @@ impl BlockSolver {
                 // As in a batch: more values if these did not decide, then the full route.
                 if lone.undecided(0) {
                     lone.keep_reduction(few);
-                    lone.solve(stages[1]);
+                    lone.solve(second);
                 }
                 if !lone.ok(0) {
                     lone.keep_reduction(0);
-                    lone.solve(stages[2]);
+                    lone.solve(last);
                 }
             }
             let r = self.lane_feature(&*lone, 0, x, k, scale, params, &mut outs[0]);
@@ -553,23 +552,21 @@ impl BlockSolver {
                 // Undecided: more values, from those found; failed: the full route.
                 if !batch.undecided(j - lo) {
                     if q1[0].push(batch, j - lo, j, 0) {
-                        self.solve_queue(
-                            &mut q1[0], stages[2], 0, None, x, k, scale, params, outs,
-                        )?;
+                        self.solve_queue(&mut q1[0], last, 0, None, x, k, scale, params, outs)?;
                     }
                 } else if q0[0].push(batch, j - lo, j, few) {
-                    let next = Some((&mut q1[0], stages[2]));
-                    self.solve_queue(&mut q0[0], stages[1], few, next, x, k, scale, params, outs)?;
+                    let next = Some((&mut q1[0], last));
+                    self.solve_queue(&mut q0[0], second, few, next, x, k, scale, params, outs)?;
                 }
             }
         }
         let (q0, q1) = queues.split_at_mut(1);
         if q0[0].len > 0 {
-            let next = Some((&mut q1[0], stages[2]));
-            self.solve_queue(&mut q0[0], stages[1], few, next, x, k, scale, params, outs)?;
+            let next = Some((&mut q1[0], last));
+            self.solve_queue(&mut q0[0], second, few, next, x, k, scale, params, outs)?;
         }
         if q1[0].len > 0 {
-            self.solve_queue(&mut q1[0], stages[2], 0, None, x, k, scale, params, outs)?;
+            self.solve_queue(&mut q1[0], last, 0, None, x, k, scale, params, outs)?;
         }
         Ok(())
     }
@@ -955,28 +952,22 @@ fn solved_features(
     Ok(())
 }
 
-/// The exact lane route tries the top of the spectrum first ([`Want::Top`]) under the rules
-/// it can decide from there: the tangent rule, and a fixed l within [`top_values`].
-fn top_route_applies(params: &RsstParams, n: usize) -> bool {
-    match params.l_rule {
-        LRule::Tangent => true,
-        LRule::Fixed(l) => l.min(params.l_max.unwrap_or(l)) <= top_values(n).0,
-        LRule::Energy | LRule::Gap => false,
+/// [`Want::Top`]'s rule at Gram size n (rank n) where the exact lane route tries the top of the
+/// spectrum first: sizes in [`TOP_SIZES`], under the tangent rule or a fixed l (as
+/// [`set_spectrum`] would choose it) within the first stage's values; None elsewhere.
+fn top_rule(n: usize, params: &RsstParams) -> Option<TopRule> {
+    if !TOP_SIZES.contains(&n) {
+        return None;
     }
-}
-
-/// [`Want::Top`]'s rule for `params` (blocks of `rank` eigenvalues): the l that
-/// [`set_spectrum`] would choose from the whole spectrum.
-fn top_rule(rank: usize, params: &RsstParams) -> TopRule {
     match params.l_rule {
-        LRule::Fixed(l) => TopRule::Fixed(choose_l(
-            &[0.0; SMALL_LIMIT][..rank],
-            LRule::Fixed(l),
-            params.l_max,
-        )),
-        _ => TopRule::Tangent {
+        LRule::Tangent => Some(TopRule::Tangent {
             l_max: params.l_max,
-        },
+        }),
+        LRule::Fixed(l) => {
+            let l = choose_l(&[0.0; SMALL_LIMIT][..n], LRule::Fixed(l), params.l_max);
+            (l <= top_values(n).0).then_some(TopRule::Fixed(l))
+        }
+        LRule::Energy | LRule::Gap => None,
     }
 }
 

@@ -391,18 +391,23 @@ mod tests {
         (g, qm)
     }
 
-    #[test]
-    fn steps_converge_to_the_top_eigenvectors_and_certify_them() {
-        let diag = [10.0, 7.0, 5.0, 1.0, 0.5, 0.3, 0.2, 0.1];
-        let n = diag.len();
-        let (g, qm) = rotated(&diag);
+    /// A rank-4 subspace seeded with a poor start: the identity's last columns.
+    fn poorly_started(n: usize) -> FastSubspace {
         let mut f = FastSubspace::new(n, 4);
-        // A poor start: the identity's last columns.
         let mut start = vec![0.0; n * n];
         for i in 0..n {
             start[i * n + (n - 1 - i)] = 1.0;
         }
         assert!(f.seed(&start));
+        f
+    }
+
+    #[test]
+    fn steps_converge_to_the_top_eigenvectors_and_certify_them() {
+        let diag = [10.0, 7.0, 5.0, 1.0, 0.5, 0.3, 0.2, 0.1];
+        let n = diag.len();
+        let (g, qm) = rotated(&diag);
+        let mut f = poorly_started(n);
         for _ in 0..80 {
             assert!(f.step(&g));
         }
@@ -435,12 +440,7 @@ mod tests {
         let diag = [10.0, 9.99, 5.0, 1.0, 0.5, 0.3, 0.2, 0.1];
         let n = diag.len();
         let (g, _) = rotated(&diag);
-        let mut f = FastSubspace::new(n, 4);
-        let mut start = vec![0.0; n * n];
-        for i in 0..n {
-            start[i * n + (n - 1 - i)] = 1.0;
-        }
-        assert!(f.seed(&start));
+        let mut f = poorly_started(n);
         assert!(f.step(&g));
         let mut sigma = vec![0.0; n];
         let trace: f64 = diag.iter().sum();

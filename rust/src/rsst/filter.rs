@@ -27,9 +27,10 @@ fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64,
     let ((mp, vp), (mf, vf)) = if past.len() == future.len() {
         window_stats_pair(past, future, lift, inv)
     } else {
+        // (Every caller's windows have one length; the general case, should one not.)
         (
-            window_stats(past, lift, inv),
-            window_stats(future, lift, inv),
+            window_stats_pair(past, past, lift, inv).0,
+            window_stats_pair(future, future, lift, inv).0,
         )
     };
     let ds = match spread {
@@ -39,20 +40,9 @@ fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64,
     Some(((mf - mp).abs(), ds, k - k_lift))
 }
 
-/// Mean and variance (ddof 0) of `w` scaled by `lift` then `inv` (powers of two, applied one
-/// after the other: their product may overflow), each sum in order.
-fn window_stats(w: &[f64], lift: f64, inv: f64) -> (f64, f64) {
-    let n = w.len() as f64;
-    let mean = w.iter().fold(0.0, |a, v| a + v * lift * inv) / n;
-    let var = w
-        .iter()
-        .fold(0.0, |a, v| a + (v * lift * inv - mean).powi(2))
-        / n;
-    (mean, var)
-}
-
-/// [`window_stats`] of two windows of one length in one pass each: the same sums in the same
-/// order (so the same bits), the two windows' additions overlapping.
+/// Means and variances (ddof 0) of two windows of one length, scaled by `lift` then `inv`
+/// (powers of two, applied one after the other: their product may overflow), each sum in
+/// order; the two windows' additions overlap.
 fn window_stats_pair(a: &[f64], b: &[f64], lift: f64, inv: f64) -> ((f64, f64), (f64, f64)) {
     let n = a.len() as f64;
     let (mut sa, mut sb) = (0.0, 0.0);

@@ -4,21 +4,27 @@
 
 use super::super::bounds::{DECISION_MARGIN, TANGENT_SLACK};
 use super::super::simd::{Bits, Simd};
+use super::all_lanes;
 use super::{Lane, LaneEigen, TopRule, MAX_TOP, TOP_ERROR};
 
+/// [`LaneEigen::top_counts`]' answer, per lane.
+pub(super) struct TopCounts<const W: usize> {
+    /// The count of vectors, where decided.
+    pub(super) count: Lane<W>,
+    /// An upper bound on the eigenvalue after the ones found (for the vectors' gap test): the
+    /// least of the last one found and the rest's Σλ, each with its error bound, and ≥ 0.
+    pub(super) next: Lane<W>,
+    /// The lanes whose count these values decide.
+    pub(super) decided: Bits,
+}
+
 impl<const W: usize> LaneEigen<W> {
-    /// Per lane, from `topv[0..k]`, `trace`, `frob2` and `tnorm`: the count `rule` gives and
-    /// the lanes where these decide it.
+    /// Per lane, from `topv[0..k]`, `trace`, `frob2` and `tnorm`: the count `rule` gives, the
+    /// lanes where these decide it, and a bound on the next eigenvalue.
     #[inline(always)]
-    pub(super) fn top_counts<S: Simd<W>>(&self, s: S, k: usize, rule: TopRule) -> (Lane<W>, Bits) {
-        let all: Bits = if W >= 16 { Bits::MAX } else { (1 << W) - 1 };
+    pub(super) fn top_counts<S: Simd<W>>(&self, s: S, k: usize, rule: TopRule) -> TopCounts<W> {
+        let all = all_lanes::<W>();
         let rank = self.n;
-        let l_max = match rule {
-            TopRule::Fixed(l) => return (Lane::splat(l as f64), if l <= k { all } else { 0 }),
-            #[cfg(test)]
-            TopRule::Never => return (Lane::splat(0.0), 0),
-            TopRule::Tangent { l_max } => l_max,
-        };
         let (zero, one) = (s.splat(0.0), s.splat(1.0));
         let max0 = |v: S::V| s.select(s.gt(v, zero), v, zero);
         let min = |a: S::V, b: S::V| s.select(s.gt(a, b), b, a);
@@ -42,6 +48,29 @@ impl<const W: usize> LaneEigen<W> {
         let (s1_lo, s1_hi) = (max0(s.sub(s1, e1)), max0(s.add(s1, e1)));
         let s2_hi = max0(s.add(s2, e2));
         let last = s.load(&self.topv[k - 1]);
+        let mut next = Lane::splat(0.0);
+        s.store(&mut next, max0(min(s.add(last, err), s1_hi)));
+        let l_max = match rule {
+            TopRule::Fixed(l) => {
+                let decided = if l <= k { all } else { 0 };
+                let count = Lane::splat(l as f64);
+                return TopCounts {
+                    count,
+                    next,
+                    decided,
+                };
+            }
+            #[cfg(test)]
+            TopRule::Never => {
+                let count = Lane::splat(0.0);
+                return TopCounts {
+                    count,
+                    next,
+                    decided: 0,
+                };
+            }
+            TopRule::Tangent { l_max } => l_max,
+        };
         let cap = max0(min(min(s.add(last, err), s1_hi), s.sqrt(s2_hi)));
         let root_cap = s.sqrt(cap);
         let m = rank - k;
@@ -101,9 +130,13 @@ impl<const W: usize> LaneEigen<W> {
             Some(c) => (s.select(s.mask(beyond), s.splat(c as f64), l), all & !open),
             None => (l, all & !open & !beyond),
         };
-        let mut out = Lane::splat(0.0);
-        s.store(&mut out, l);
-        (out, decided)
+        let mut count = Lane::splat(0.0);
+        s.store(&mut count, l);
+        TopCounts {
+            count,
+            next,
+            decided,
+        }
     }
 }
 
@@ -144,7 +177,8 @@ mod tests {
                             eig.tnorm[j] = lam[0];
                             spectra.push(lam);
                         }
-                        let (counts, yes) = eig.top_counts(Portable, k, TopRule::Tangent { l_max });
+                        let got = eig.top_counts(Portable, k, TopRule::Tangent { l_max });
+                        let (counts, yes) = (got.count, got.decided);
                         for (j, lam) in spectra.iter().enumerate() {
                             let err = TOP_ERROR * f64::EPSILON * eig.tnorm[j];
                             let want = tangent_l_from_top(

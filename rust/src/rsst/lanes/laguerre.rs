@@ -15,7 +15,7 @@
 //! to the caller.
 
 use super::super::simd::{Bits, Simd};
-use super::{Lane, LaneEigen};
+use super::{all_lanes, Lane, LaneEigen};
 
 /// Laguerre steps allowed per eigenvalue (from these starts 3–8 are typical).
 const MAX_STEPS: usize = 24;
@@ -39,7 +39,7 @@ impl<const W: usize> LaneEigen<W> {
     pub(super) fn top_values<S: Simd<W>>(&mut self, s: S, k: usize) -> Bits {
         let n = self.n;
         let k = k.min(n);
-        let all: Bits = if W >= 16 { Bits::MAX } else { (1 << W) - 1 };
+        let all = all_lanes::<W>();
         let (zero, one, two) = (s.splat(0.0), s.splat(1.0), s.splat(2.0));
         let eps = f64::EPSILON;
         self.sa.resize(n, Lane::splat(0.0));

@@ -69,6 +69,15 @@ const TINY_ROTATION: f64 = 1e-150;
 use super::simd::{Avx2, Avx512};
 use super::simd::{Bits, Portable, Simd};
 
+/// Every lane's bit (W ≤ 16).
+pub(super) const fn all_lanes<const W: usize>() -> Bits {
+    if W >= 16 {
+        Bits::MAX
+    } else {
+        (1 << W) - 1
+    }
+}
+
 /// Workspace for W problems of size n × n (W ≤ 16).
 pub(crate) struct LaneEigen<const W: usize> {
     n: usize,
@@ -302,26 +311,22 @@ impl<const W: usize> LaneEigen<W> {
                 let n = self.n;
                 let k = k.clamp(1, MAX_TOP).min(n);
                 let failed = self.top_values(s, k);
-                let (counts, decided) = self.top_counts(s, k, rule);
-                self.undecided = !failed & !decided;
+                let decision = self.top_counts(s, k, rule);
+                self.undecided = !failed & !decision.decided;
                 for j in 0..W {
+                    let solved = (!failed & decision.decided) >> j & 1 == 1;
+                    self.ok[j] = solved;
                     self.count[j] = 0;
-                    self.ok[j] = false;
-                    if (failed | !decided) >> j & 1 == 1 {
+                    if !solved {
                         continue;
                     }
-                    // The values past the known ones: an upper bound on the next (for the
-                    // vectors' gap test), as [`crate::rsst::bounds`] takes it.
-                    let err = TOP_ERROR * f64::EPSILON * self.tnorm[j];
+                    // The values past the ones found: the bound on the next (the gap test).
                     let vals = &mut self.values[j * n..(j + 1) * n];
                     for (v, t) in vals.iter_mut().zip(&self.topv[..k]) {
                         *v = t[j];
                     }
-                    let tail = self.trace[j] - vals[..k].iter().sum::<f64>() + (n + k) as f64 * err;
-                    let next = (vals[k - 1] + err).min(tail).max(0.0);
-                    vals[k..].fill(next);
-                    self.count[j] = (counts[j] as usize).min(k);
-                    self.ok[j] = true;
+                    vals[k..].fill(decision.next[j]);
+                    self.count[j] = (decision.count[j] as usize).min(k);
                 }
                 self.leading_vectors(s);
             }

@@ -5,7 +5,7 @@
 //! that do not wait for each other: a shorter dependent chain per rotation).
 
 use super::super::simd::{Bits, Simd};
-use super::{Lane, LaneEigen, MAX_SWEEPS, TINY_ROTATION};
+use super::{all_lanes, Lane, LaneEigen, MAX_SWEEPS, TINY_ROTATION};
 
 impl<const W: usize> LaneEigen<W> {
     /// Implicit QL on (d, e), all lanes in lockstep: with `WITH_Z` the rotations are
@@ -22,7 +22,7 @@ impl<const W: usize> LaneEigen<W> {
             s.splat(f64::EPSILON),
             s.splat(-0.0),
         );
-        let all: Bits = if W >= 16 { Bits::MAX } else { (1 << W) - 1 };
+        let all = all_lanes::<W>();
         let last = (n - 1) as f64;
         let mut failed: Bits = 0;
         // Lanes whose rows are all deflated; l_v: each lane's current top row l.
