@@ -4,60 +4,8 @@
 //! signal or a large exponent overflows f64 (1e155² already does), while its logarithm does
 //! not, and global or local normalisation only needs differences of logarithms.
 
+use super::contrast::{scaled_contrast, signal_contrasts, Contrast, CHUNK};
 use super::params::{NoiseFilter, Normalize, RsstParams, Spread};
-
-/// |μ_f − μ_p| and |s_f − s_p| (or |v_f − v_p|) of two windows scaled by 2^-k, with k the
-/// exponent of their largest magnitude (so the scaled values lie below 2 and no square
-/// overflows; scaling by a power of two is exact, subnormal windows included). `None` for
-/// all-zero windows.
-fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> Option<(f64, f64, i32)> {
-    let peak = |w: &[f64]| w.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let scale = peak(past).max(peak(future));
-    if scale == 0.0 {
-        return None;
-    }
-    // Subnormal windows are first lifted by 2^600 (exact), then scale = 1.m · 2^k.
-    let (lift, k_lift) = if scale.is_normal() {
-        (1.0, 0)
-    } else {
-        (2f64.powi(600), 600)
-    };
-    let k = (((scale * lift).to_bits() >> 52) & 0x7ff) as i32 - 1023;
-    let inv = f64::from_bits(((1023 - k) as u64) << 52);
-    let ((mp, vp), (mf, vf)) = if past.len() == future.len() {
-        window_stats_pair(past, future, lift, inv)
-    } else {
-        // (Every caller's windows have one length; the general case, should one not.)
-        (
-            window_stats_pair(past, past, lift, inv).0,
-            window_stats_pair(future, future, lift, inv).0,
-        )
-    };
-    let ds = match spread {
-        Spread::Std => (vf.sqrt() - vp.sqrt()).abs(),
-        Spread::Var => (vf - vp).abs(),
-    };
-    Some(((mf - mp).abs(), ds, k - k_lift))
-}
-
-/// Means and variances (ddof 0) of two windows of one length, scaled by `lift` then `inv`
-/// (powers of two, applied one after the other: their product may overflow), each sum in
-/// order; the two windows' additions overlap.
-fn window_stats_pair(a: &[f64], b: &[f64], lift: f64, inv: f64) -> ((f64, f64), (f64, f64)) {
-    let n = a.len() as f64;
-    let (mut sa, mut sb) = (0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        sa += x * lift * inv;
-        sb += y * lift * inv;
-    }
-    let (ma, mb) = (sa / n, sb / n);
-    let (mut qa, mut qb) = (0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        qa += (x * lift * inv - ma).powi(2);
-        qb += (y * lift * inv - mb).powi(2);
-    }
-    ((ma, qa / n), (mb, qb / n))
-}
 
 /// ln|μ_f − μ_p| and ln|s_f − s_p| of two windows (−inf where the difference is 0).
 #[cfg(test)]
@@ -67,7 +15,7 @@ fn log_contrast(past: &[f64], future: &[f64], spread: Spread) -> (f64, f64) {
 
 /// The logarithms of [`scaled_contrast`]'s differences, scaled back (−inf for a zero
 /// difference or all-zero windows).
-fn log_contrast_of(contrast: Option<(f64, f64, i32)>, spread: Spread) -> (f64, f64) {
+fn log_contrast_of(contrast: Contrast, spread: Spread) -> (f64, f64) {
     let Some((dmu, ds, k)) = contrast else {
         return (f64::NEG_INFINITY, f64::NEG_INFINITY);
     };
@@ -99,7 +47,11 @@ fn small_whole(e: f64) -> Option<i32> {
 /// scaled windows is formed directly and takes one logarithm; only where that product leaves
 /// the normal range (or for fractional exponents) are the three logarithms summed.
 pub(crate) fn log_filtered_at(xhat_t: f64, past: &[f64], future: &[f64], p: &RsstParams) -> f64 {
-    let contrast = scaled_contrast(past, future, p.spread);
+    log_filtered_from(xhat_t, scaled_contrast(past, future, p.spread), p)
+}
+
+/// [`log_filtered_at`] from the windows' contrast.
+fn log_filtered_from(xhat_t: f64, contrast: Contrast, p: &RsstParams) -> f64 {
     if let (Some(a), Some(b), Some((dmu, ds, k))) =
         (small_whole(p.e_mu), small_whole(p.e_sigma), contrast)
     {
@@ -127,9 +79,6 @@ pub(crate) fn log_filtered_at(xhat_t: f64, past: &[f64], future: &[f64], p: &Rss
 pub(crate) fn log_filtered(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> {
     let n = xhat.len();
     let mut out = vec![f64::NEG_INFINITY; n];
-    let mut put = |t: usize, past: &[f64], future: &[f64]| {
-        out[t] = log_filtered_at(xhat[t], past, future, p);
-    };
     match p.noise_filter {
         NoiseFilter::None => {
             for t in 0..n {
@@ -140,10 +89,25 @@ pub(crate) fn log_filtered(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> 
         }
         NoiseFilter::Signal => {
             // Past x[t-n_r..t], future x[t..t+n_r]; 0 where they do not fit.
+            // CHUNK t at a time (the same bits as one at a time), the rest one by one.
             let w = p.n_r;
-            for t in w..=n.saturating_sub(w) {
+            let end = n.saturating_sub(w) + 1; // t < end
+            let mut t = w;
+            let mut contrasts = [None; CHUNK];
+            while t + CHUNK <= end {
+                if xhat[t..t + CHUNK].iter().any(|&v| v > 0.0) {
+                    signal_contrasts(x, w, t, p.spread, &mut contrasts);
+                    for (j, &c) in contrasts.iter().enumerate() {
+                        if xhat[t + j] > 0.0 {
+                            out[t + j] = log_filtered_from(xhat[t + j], c, p);
+                        }
+                    }
+                }
+                t += CHUNK;
+            }
+            for t in t..end {
                 if xhat[t] > 0.0 {
-                    put(t, &x[t - w..t], &x[t..t + w]);
+                    out[t] = log_filtered_at(xhat[t], &x[t - w..t], &x[t..t + w], p);
                 }
             }
         }
@@ -153,7 +117,7 @@ pub(crate) fn log_filtered(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> 
             let h = p.n_r.div_ceil(2);
             for t in h..n.saturating_sub(h) {
                 if xhat[t] > 0.0 {
-                    put(t, &xhat[t - h..t], &xhat[t + 1..t + 1 + h]);
+                    out[t] = log_filtered_at(xhat[t], &xhat[t - h..t], &xhat[t + 1..t + 1 + h], p);
                 }
             }
         }

@@ -8,6 +8,7 @@
 
 mod block;
 mod bounds;
+mod contrast;
 mod eigen;
 mod fast;
 mod filter;
