@@ -5,15 +5,32 @@ use super::super::simd::Simd;
 use super::{Lane, LaneEigen};
 
 impl<const W: usize> LaneEigen<W> {
-    /// Householder reduction of `a` to (d, e); reflectors into `hv`, `tau`.
+    /// Householder reduction of `a` (its lower triangle) to (d, e); reflectors into `hv`,
+    /// `tau`.
+    ///
+    /// LAPACK `dsytd2`'s lower variant, with each step's rank-2 update A22 −= v wᵀ + w vᵀ
+    /// deferred into the next step's pass over A22, which also forms that step's product
+    /// A22·v from the lower triangle: one read and one write of half the matrix per step
+    /// instead of two passes over all of it. (At 30 × 30 sixteen matrices fill 115 KB, more
+    /// than L1: the passes were the cost.)
     #[inline(always)]
     pub(super) fn tridiagonalize<S: Simd<W>>(&mut self, s: S) {
         let n = self.n;
-        let a = &mut self.a;
-        let w = &mut self.w;
+        let (a, hv, w, p) = (&mut self.a, &mut self.hv, &mut self.w, &mut self.p);
         let (zero, one, negz) = (s.splat(0.0), s.splat(1.0), s.splat(-0.0));
-        for k in 0..n.saturating_sub(2) {
-            let m = n - k - 1;
+        let neg = |x| s.sub(negz, x);
+        let steps = n.saturating_sub(2);
+        for k in 0..steps {
+            // Column k (rows k..) gets step k−1's update (its reflector is hv[(k−1)·n + r]).
+            if k > 0 {
+                let vp = &hv[(k - 1) * n..k * n];
+                let (vk, wk) = (s.load(&vp[k]), s.load(&w[k]));
+                for r in k..n {
+                    let slot = &mut a[r * n + k];
+                    let x = s.mul_add(neg(s.load(&vp[r])), wk, s.load(slot));
+                    s.store(slot, s.mul_add(neg(s.load(&w[r])), vk, x));
+                }
+            }
             let alpha = s.load(&a[(k + 1) * n + k]);
             let mut xnorm2 = zero;
             for i in k + 2..n {
@@ -33,39 +50,39 @@ impl<const W: usize> LaneEigen<W> {
             let scale = s.select(reduced, zero, s.div(one, den));
             s.store(&mut self.tau[k], tau);
             s.store(&mut self.e[k], s.select(reduced, alpha, b));
-            let hv = &mut self.hv[k * n + k + 1..k * n + n];
-            hv[0] = Lane::splat(1.0);
-            for i in 1..m {
-                let slot = &mut a[(k + 1 + i) * n + k];
-                let x = s.mul(s.load(slot), scale);
-                s.store(slot, x);
-                s.store(&mut hv[i], x);
+            let (done, rest) = hv.split_at_mut(k * n);
+            let v = &mut rest[..n]; // v[r], r in k+1..n
+            v[k + 1] = Lane::splat(1.0);
+            for i in k + 2..n {
+                s.store(&mut v[i], s.mul(s.load(&a[i * n + k]), scale));
             }
-            // w = tau·A22·v, then w += -(tau/2)(wᵀv)·v, A22 = a[k+1.., k+1..].
+            let v = &*v;
+            // p = A22·v from the lower triangle, A22 brought up to date on the way.
+            if k > 0 {
+                fused_pass::<W, S, true>(s, a, n, k, v, &done[(k - 1) * n..], w, p);
+            } else {
+                fused_pass::<W, S, false>(s, a, n, k, v, v, w, p);
+            }
+            // w = tau·p − (tau/2)(tau·pᵀv)·v.
             let mut wv = zero;
-            for i in 0..m {
-                let row = &a[(k + 1 + i) * n + k + 1..(k + 1 + i) * n + n];
-                let mut acc = zero;
-                for (r, v) in row.iter().zip(hv.iter()) {
-                    acc = s.mul_add(s.load(r), s.load(v), acc);
-                }
-                let acc = s.mul(acc, tau);
-                wv = s.mul_add(acc, s.load(&hv[i]), wv);
-                s.store(&mut w[i], acc);
+            for i in k + 1..n {
+                let pi = s.mul(s.load(&p[i]), tau);
+                s.store(&mut p[i], pi);
+                wv = s.mul_add(pi, s.load(&v[i]), wv);
             }
             let alpha2 = s.mul(s.mul(s.splat(-0.5), tau), wv);
-            for i in 0..m {
-                let wi = s.mul_add(alpha2, s.load(&hv[i]), s.load(&w[i]));
-                s.store(&mut w[i], wi);
+            for i in k + 1..n {
+                s.store(&mut w[i], s.mul_add(alpha2, s.load(&v[i]), s.load(&p[i])));
             }
-            // A22 -= v wᵀ + w vᵀ.
-            for i in 0..m {
-                let (nvi, nwi) = (s.sub(negz, s.load(&hv[i])), s.sub(negz, s.load(&w[i])));
-                let row = &mut a[(k + 1 + i) * n + k + 1..(k + 1 + i) * n + n];
-                for ((r, vc), wc) in row.iter_mut().zip(hv.iter()).zip(w.iter()) {
-                    // r - v_i w_c - w_i v_c as two fused steps on the negated factors.
-                    let r1 = s.mul_add(nvi, s.load(wc), s.load(r));
-                    s.store(r, s.mul_add(nwi, s.load(vc), r1));
+        }
+        // The last step's update reaches the trailing 2 × 2.
+        if steps > 0 {
+            let vp = &hv[(steps - 1) * n..steps * n];
+            for r in steps..n {
+                for c in steps..=r {
+                    let slot = &mut a[r * n + c];
+                    let x = s.mul_add(neg(s.load(&vp[r])), s.load(&w[c]), s.load(slot));
+                    s.store(slot, s.mul_add(neg(s.load(&w[r])), s.load(&vp[c]), x));
                 }
             }
         }
@@ -104,5 +121,53 @@ impl<const W: usize> LaneEigen<W> {
                 }
             }
         }
+    }
+}
+
+/// One pass over the lower triangle of A22 = a[k+1.., k+1..]: if `UPDATE`, each entry first
+/// gets the previous step's update (−v′ᵢw′ⱼ − w′ᵢv′ⱼ, with v′ = `vp`, w′ = `w`); then
+/// p = A22·v (`p[i]`, i > k), each stored entry used twice (row i and, mirrored, row j).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn fused_pass<const W: usize, S: Simd<W>, const UPDATE: bool>(
+    s: S,
+    a: &mut [Lane<W>],
+    n: usize,
+    k: usize,
+    v: &[Lane<W>],
+    vp: &[Lane<W>],
+    w: &[Lane<W>],
+    p: &mut [Lane<W>],
+) {
+    let negz = s.splat(-0.0);
+    for i in k + 1..n {
+        let vi = s.load(&v[i]);
+        let (nvpi, nwpi) = if UPDATE {
+            (s.sub(negz, s.load(&vp[i])), s.sub(negz, s.load(&w[i])))
+        } else {
+            (negz, negz)
+        };
+        let row = &mut a[i * n + k + 1..i * n + i + 1];
+        let (below, diag) = row.split_at_mut(i - k - 1);
+        let mut acc = s.splat(0.0);
+        for (jj, r) in below.iter_mut().enumerate() {
+            let j = k + 1 + jj;
+            let mut x = s.load(r);
+            if UPDATE {
+                x = s.mul_add(nvpi, s.load(&w[j]), x);
+                x = s.mul_add(nwpi, s.load(&vp[j]), x);
+                s.store(r, x);
+            }
+            acc = s.mul_add(x, s.load(&v[j]), acc);
+            let pj = s.mul_add(x, vi, s.load(&p[j]));
+            s.store(&mut p[j], pj);
+        }
+        let mut x = s.load(&diag[0]);
+        if UPDATE {
+            x = s.mul_add(nvpi, s.load(&w[i]), x);
+            x = s.mul_add(nwpi, s.load(&vp[i]), x);
+            s.store(&mut diag[0], x);
+        }
+        s.store(&mut p[i], s.mul_add(x, vi, acc));
     }
 }

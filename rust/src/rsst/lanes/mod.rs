@@ -81,8 +81,8 @@ pub(super) const fn all_lanes<const W: usize>() -> Bits {
 /// Workspace for W problems of size n × n (W ≤ 16).
 pub(crate) struct LaneEigen<const W: usize> {
     n: usize,
-    /// The matrices, row-major, full (both triangles): entry (r, c) is `a[r * n + c]`.
-    /// Destroyed by [`LaneEigen::solve`].
+    /// The matrices, row-major: entry (r, c) is `a[r * n + c]`; only the lower triangle
+    /// (c ≤ r) is read. Destroyed by [`LaneEigen::solve`].
     pub(crate) a: Vec<Lane<W>>,
     d: Vec<Lane<W>>,
     e: Vec<Lane<W>>,
@@ -91,7 +91,9 @@ pub(crate) struct LaneEigen<const W: usize> {
     hv: Vec<Lane<W>>,
     /// Eigenvector matrices, transposed: entry (r, c) of Z is `z[c * n + r]`.
     z: Vec<Lane<W>>,
+    /// Householder scratch: the pending update's w and the next product A22·v (n each).
     w: Vec<Lane<W>>,
+    p: Vec<Lane<W>>,
     /// Per lane: eigenvalues descending and the column of Z holding each one's vector.
     values: Vec<f64>,
     columns: Vec<usize>,
@@ -182,6 +184,7 @@ impl<const W: usize> LaneEigen<W> {
             hv: lanes(n * n),
             z: lanes(n * n),
             w: lanes(n),
+            p: lanes(n),
             values: vec![0.0; n * W],
             columns: vec![0; n * W],
             ok: [false; W],
