@@ -86,7 +86,20 @@ def _resolve(
                 f"spec {s.symbol!r} reads channel {col}, but the recording has {x.shape[1]} channels"
             )
         cols.append(col)
+    if cols == list(range(x.shape[1])):
+        return x, specs  # as_recording's array is already C-contiguous float64
     return np.ascontiguousarray(x[:, cols]), specs
+
+
+def _core_specs(specs: Sequence[SensorSpec]) -> list[_core.ChannelSpec]:
+    """Each spec's :meth:`SensorSpec.core_spec`; an error names the spec's position."""
+    out = []
+    for i, s in enumerate(specs):
+        try:
+            out.append(s.core_spec())
+        except ValueError as e:
+            raise ValueError(f"spec {i}: {e}") from None
+    return out
 
 
 def _threads(threads: Any) -> int | None:
@@ -120,7 +133,7 @@ def encode(
     """
     x, specs = _resolve(recording, specs, channel_names)
     codes, event_times, times, scores = _core.encode(
-        x, [s.core_options() for s in specs], threads=_threads(threads)
+        x, _core_specs(specs), threads=_threads(threads)
     )
     return Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in specs))
 
@@ -141,7 +154,7 @@ def encode_each(
     resolved = [_resolve(r, specs, None) for r in recordings]
     if not resolved:
         return []
-    opts = [s.core_options() for s in resolved[0][1]]
+    opts = _core_specs(resolved[0][1])
     outs = _core.encode_many([x for x, _ in resolved], opts, threads=_threads(threads))
     return [
         Encoding(codes, event_times, tuple(times), scores, tuple(s.symbol for s in sp))
@@ -171,4 +184,4 @@ def encode_prefixes(
     if ends_arr.ndim != 1:
         raise ValueError(f"ends must be a 1-D sequence of prefix lengths, got shape {ends_arr.shape}")
     ends_list = [check_int(e, "end", 0) for e in ends_arr.tolist()]
-    return _core.encode_prefixes(x, [s.core_options() for s in specs], ends_list, threads=_threads(threads))
+    return _core.encode_prefixes(x, _core_specs(specs), ends_list, threads=_threads(threads))

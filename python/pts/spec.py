@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from ._validate import check_int
 from .scores import RsstOptions, rsst_options
 
@@ -78,6 +79,23 @@ class SensorSpec:
             }
             object.__setattr__(self, "_core_options", cached)
         return cached | {"rsst": dict(cached["rsst"])}
+
+    def core_spec(self) -> _core.ChannelSpec:
+        """The spec converted and checked by the Rust core, once (the spec is frozen): what
+        :func:`pts.encode` passes, so that repeated encodings read no mappings.
+
+        Raises:
+            ValueError: an option the core rejects (a range check the dataclass leaves to it).
+        """
+        cached = self.__dict__.get("_core_spec")
+        if cached is None:
+            cached = _core.ChannelSpec(self.core_options())
+            object.__setattr__(self, "_core_spec", cached)
+        return cached
+
+    def __getstate__(self) -> dict[str, Any]:
+        # The native spec does not pickle (Ray and process pools pickle specs); it is rebuilt.
+        return {k: v for k, v in self.__dict__.items() if k != "_core_spec"}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> SensorSpec:

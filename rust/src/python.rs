@@ -175,12 +175,34 @@ impl SpecArgs {
     }
 }
 
-fn specs_of(specs: &[SpecArgs]) -> PyResult<Vec<ChannelSpec>> {
+/// A channel spec checked and converted once from its mapping (`pts.SensorSpec` keeps one,
+/// so a learning loop that encodes thousands of times with the same specs reads no mapping).
+#[pyclass(name = "ChannelSpec", module = "pts._core", frozen)]
+struct PyChannelSpec {
+    spec: ChannelSpec,
+}
+
+#[pymethods]
+impl PyChannelSpec {
+    #[new]
+    fn new(options: SpecArgs) -> PyResult<Self> {
+        Ok(PyChannelSpec {
+            spec: options.to_spec()?,
+        })
+    }
+}
+
+/// The core specs of `specs`: each a [`PyChannelSpec`] or a mapping as [`SpecArgs`] reads it.
+fn specs_of(specs: &[Bound<'_, PyAny>]) -> PyResult<Vec<ChannelSpec>> {
     specs
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            s.to_spec()
+            if let Ok(compiled) = s.cast::<PyChannelSpec>() {
+                return Ok(compiled.get().spec.clone());
+            }
+            let args: SpecArgs = s.extract()?; // a wrong type stays a TypeError
+            args.to_spec()
                 .map_err(|e| PyValueError::new_err(format!("spec {i}: {}", e_msg(&e))))
         })
         .collect()
@@ -213,7 +235,7 @@ type EncodeOut<'py> = (
 fn py_encode<'py>(
     py: Python<'py>,
     x: PyReadonlyArray2<'py, f64>,
-    specs: Vec<SpecArgs>,
+    specs: Vec<Bound<'py, PyAny>>,
     threads: Option<i64>,
 ) -> PyResult<EncodeOut<'py>> {
     let specs = specs_of(&specs)?;
@@ -258,7 +280,7 @@ fn encode_out<'py>(py: Python<'py>, enc: encode::Encoding, n: usize) -> EncodeOu
 fn encode_many<'py>(
     py: Python<'py>,
     xs: Vec<PyReadonlyArray2<'py, f64>>,
-    specs: Vec<SpecArgs>,
+    specs: Vec<Bound<'py, PyAny>>,
     threads: Option<i64>,
 ) -> PyResult<Vec<EncodeOut<'py>>> {
     let specs = specs_of(&specs)?;
@@ -291,7 +313,7 @@ fn encode_many<'py>(
 fn encode_prefixes<'py>(
     py: Python<'py>,
     x: PyReadonlyArray2<'py, f64>,
-    specs: Vec<SpecArgs>,
+    specs: Vec<Bound<'py, PyAny>>,
     ends: Vec<i64>,
     threads: Option<i64>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<i64>>>> {
@@ -758,7 +780,7 @@ struct PyPtsStream {
 #[pymethods]
 impl PyPtsStream {
     #[new]
-    fn new(specs: Vec<SpecArgs>) -> PyResult<Self> {
+    fn new(specs: Vec<Bound<'_, PyAny>>) -> PyResult<Self> {
         let specs = specs_of(&specs)?;
         Ok(PyPtsStream {
             inner: pts_stream::PtsStream::new(&specs)?,
@@ -816,6 +838,7 @@ fn codes_times(py: Python<'_>, c: Vec<u32>, t: Vec<usize>) -> CodesTimes<'_> {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_rsst, m)?)?;
     m.add_function(wrap_pyfunction!(find_transitions, m)?)?;
+    m.add_class::<PyChannelSpec>()?;
     m.add_function(wrap_pyfunction!(py_encode, m)?)?;
     m.add_function(wrap_pyfunction!(encode_many, m)?)?;
     m.add_function(wrap_pyfunction!(encode_prefixes, m)?)?;
