@@ -113,16 +113,19 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
         normalize: ``"global"`` (÷ max, output in [0, 1]), ``"local"`` (÷ running max over
             ±(n_r + n_c) samples) or ``"none"``.
         method: ``"exact"`` (an eigendecomposition per block, the definition) or ``"fast"``
-            (the previous block's leading ``fast_rank``-dimensional subspace refined by a
-            warm-started power and Rayleigh–Ritz step per block; a block is kept only where its
-            Ritz residuals and the l rule's bounds (from the trace and Frobenius norm) vouch
-            for it, and is solved exactly otherwise, so scores stay within ≈ 1e-3 of exact
-            mode). It pays only where few vectors are kept: under the tangent rule a
-            noise-dominated block keeps more vectors than the basis holds and goes exact, and
-            exact mode (16 blocks at a time in SIMD lanes up to 64×64) is then the faster of the
-            two (docs/speed.md).
-        fast_rank: basis size of ``method="fast"`` (default 4, clamped to min(n_r, n_c)); a
-            block whose l rule keeps fast_rank or more vectors is solved exactly.
+            (approximate, within 0.01 of exact). Under the signal filter and global
+            normalisation, fast mode skips the t whose filter factor |Δμ|^e_μ·|Δs|^e_σ keeps
+            the score at most 0.01 of the maximum (x̂ ≤ 1, and the maximum is bounded from
+            below by a first pass at the largest factors): those scores are 0, where the exact
+            ones are ≤ 0.01, and only the blocks the other t read are decomposed. Up to
+            min(n_r, n_c) = 40 those blocks are decomposed exactly, so every other score is
+            exact mode's, bit for bit, and peaks above the 0.01 level are the same; above 40
+            by a warm-started subspace iteration (``fast_rank`` vectors, one power and one
+            Rayleigh–Ritz step per block, checked per block and solved exactly where the
+            check fails; ≈ 1e-3 of exact). docs/speed.md has the measurements.
+        fast_rank: basis size of the subspace iteration of ``method="fast"`` above 40×40
+            (default 4, clamped to min(n_r, n_c)); a block whose l rule keeps fast_rank or
+            more vectors is solved exactly.
 
     Returns:
         float64 array of shape ``(N,)``; 0 outside the scored range

@@ -79,8 +79,9 @@ fn channel_transitions(x: &[f64], spec: &ChannelSpec) -> Result<(Vec<f64>, Vec<u
     if spec.rsst.scored_range(x.len()).is_none() {
         return Ok((vec![0.0; x.len()], Vec::new()));
     }
-    let xhat = rsst::preliminary(x, &spec.rsst)?;
-    let y = rsst::finish(&xhat, x, &spec.rsst);
+    // Fast mode's skipped scores stay below half the peak threshold: the same transitions.
+    let tol = rsst::FAST_TOL.min(0.5 * spec.peaks.threshold);
+    let y = rsst::scores(x, &spec.rsst, tol)?;
     let t = transitions_unchecked(&y, &spec.peaks);
     Ok((y, t))
 }

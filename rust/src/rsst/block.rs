@@ -8,8 +8,9 @@
 //! Gram matrices at once through the SIMD-lane solver (lanes/; every vector up to
 //! [`ALL_VECTORS_LIMIT`], the l leading ones beyond), with [`SmallEigen`] for the rare block a
 //! lane fails on; blocks with n_c < n_r through the smaller BᵀB ([`Lifted`]). Larger blocks, and
-//! fast mode's exact start, through faer or [`SmallEigen`] one at a time. docs/speed.md has
-//! the measurements behind each choice.
+//! fast mode's exact start, through faer or [`SmallEigen`] one at a time. Fast mode takes the
+//! exact route up to [`FAST_EXACT_UP_TO`], the subspace iteration (fast.rs) above.
+//! docs/speed.md has the measurements behind each choice.
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -222,6 +223,13 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
+        let exact;
+        let params = if fast_solves_exactly(params) {
+            exact = exact_params(params);
+            &exact
+        } else {
+            params
+        };
         // `for_params` gives every exact small solver lanes (and a lifted one always has them).
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out), None);
@@ -428,6 +436,13 @@ impl BlockSolver {
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
         debug_assert!(outs.len() <= BATCH);
+        let exact;
+        let params = if fast_solves_exactly(params) {
+            exact = exact_params(params);
+            &exact
+        } else {
+            params
+        };
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, outs, None);
         }
@@ -661,6 +676,19 @@ impl BlockSolver {
         self.update_gram(x, k, k);
         self.decompose_small(scale, params, out)
     }
+}
+
+/// Largest Gram size min(n_r, n_c) at which fast mode decomposes its blocks exactly: up to
+/// here the lane route (Householder, top eigenvalues, l decided from them) is faster than a
+/// subspace-iteration step and its checks. Measured on compare.py's signal, 10,000 samples,
+/// exact / subspace iteration: 40×40 165 / 190 ms, 48×48 313 / 251 ms, 64×64 738 / 669 ms.
+pub(crate) const FAST_EXACT_UP_TO: usize = 40;
+
+/// Fast mode on blocks small enough that the exact route is the faster one.
+fn fast_solves_exactly(params: &RsstParams) -> bool {
+    matches!(params.method, Method::Fast { .. })
+        && params.n_r <= SMALL_LIMIT
+        && params.n_r.min(params.n_c) <= FAST_EXACT_UP_TO
 }
 
 /// `params` with the exact method (fast mode's route for the blocks it cannot vouch for).

@@ -1,4 +1,5 @@
-//! RSST `fast` mode: leading subspaces by warm-started subspace iteration, checked per block.
+//! RSST `fast` mode above 40 × 40 (`block::FAST_EXACT_UP_TO`): leading subspaces by warm-started
+//! subspace iteration, checked per block. (Below, the exact lane route is the faster one.)
 //!
 //! Consecutive Hankel blocks differ by one sample at each end, so the leading eigenvectors of
 //! their Gram matrices G_k barely move. Instead of a full eigendecomposition per block, the

@@ -15,10 +15,12 @@ mod filter;
 mod lanes;
 mod params;
 mod simd;
+mod skip;
 mod stream;
 mod workspace;
 
 pub use stream::RsstStream;
+pub(crate) use skip::FAST_TOL;
 
 pub use params::{
     default_exponents, LRule, Method, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread,
@@ -33,12 +35,29 @@ use block::{BlockFeatures, BlockSolver};
 /// Errors if a parameter is invalid, `x` is empty, not finite, or shorter than
 /// [`RsstParams::min_len`].
 pub fn rsst(x: &[f64], params: &RsstParams) -> Result<Vec<f64>> {
-    let xhat = preliminary_checked(x, params)?;
+    check_input(x, params)?;
+    scores(x, params, skip::FAST_TOL)
+}
+
+/// The change score of valid, long-enough, finite `x`; in fast mode within `tol` of the exact
+/// score where [`skip`] applies (see there).
+pub(crate) fn scores(x: &[f64], params: &RsstParams, tol: f64) -> Result<Vec<f64>> {
+    let xhat = if skip::applies(params, tol) {
+        skip::preliminary_bounded(x, params, tol)?
+    } else {
+        preliminary(x, params)?
+    };
     Ok(finish(&xhat, x, params))
 }
 
 /// The preliminary score x̂ (before the noise filter), length N, after validating the input.
 pub fn preliminary_checked(x: &[f64], params: &RsstParams) -> Result<Vec<f64>> {
+    check_input(x, params)?;
+    preliminary(x, params)
+}
+
+/// Errors if a parameter is invalid, `x` is empty, not finite, or too short for one score.
+fn check_input(x: &[f64], params: &RsstParams) -> Result<()> {
     params.validate()?;
     if x.is_empty() {
         return Err(Error::invalid("the series is empty"));
@@ -54,7 +73,7 @@ pub fn preliminary_checked(x: &[f64], params: &RsstParams) -> Result<Vec<f64>> {
             params.min_len()
         )));
     }
-    preliminary(x, params)
+    Ok(())
 }
 
 /// Noise filter and normalisation of a preliminary score `xhat` of input `x` (same length).
@@ -65,6 +84,16 @@ pub fn finish(xhat: &[f64], x: &[f64], params: &RsstParams) -> Vec<f64> {
 
 /// x̂ for valid, long-enough, finite input (unchecked).
 pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
+    preliminary_where(x, p, None)
+}
+
+/// [`preliminary`] at the t where `needed[t]` (`None`: every t; len N), 0 elsewhere; only the
+/// blocks those t read are decomposed.
+pub(crate) fn preliminary_where(
+    x: &[f64],
+    p: &RsstParams,
+    needed: Option<&[bool]>,
+) -> Result<Vec<f64>> {
     let n = x.len();
     let mut out = vec![0.0; n];
     let Some((t_min, t_max)) = p.scored_range(n) else {
@@ -100,6 +129,9 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
         let mut past_solver = BlockSolver::for_params(p);
         let (mut past, mut fut) = (BlockFeatures::default(), BlockFeatures::default());
         for t in t_min..=t_max {
+            if needed.is_some_and(|m| !m[t]) {
+                continue;
+            }
             let kf = (t as isize + p.g) as usize;
             past_solver.decompose(x, t - span, scale, p, &mut past)?;
             solver.decompose(x, kf, scale, p, &mut fut)?;
@@ -109,19 +141,21 @@ pub(crate) fn preliminary(x: &[f64], p: &RsstParams) -> Result<Vec<f64>> {
     }
     let mut solver = workspace::take_solver(p);
     let mut ring = workspace::take_ring(ring_len);
-    let result = scan_with_ring(x, p, scale, &mut solver, &mut ring, &mut out);
+    let result = scan_with_ring(x, p, scale, &mut solver, &mut ring, needed, &mut out);
     workspace::keep_solver(p, solver);
     workspace::keep_ring(ring);
     result.map(|()| out)
 }
 
-/// The ring walk of [`preliminary`]: x̂ into `out` (x scaled by `scale`).
+/// The ring walk of [`preliminary_where`]: x̂ into `out` (x scaled by `scale`) at the t where
+/// `needed` (None: all).
 fn scan_with_ring(
     x: &[f64],
     p: &RsstParams,
     scale: f64,
     solver: &mut BlockSolver,
     ring: &mut [BlockFeatures],
+    needed: Option<&[bool]>,
     out: &mut [f64],
 ) -> Result<()> {
     let n = x.len();
@@ -134,13 +168,31 @@ fn scan_with_ring(
     debug_assert_eq!(ring_len, dist + block::BATCH);
     // Blocks needed: pasts k = t - span for t in range, futures k = t + g.
     let k_last = (t_max as isize + p.g) as usize;
+    // Block k is read by t = k + span (as a past) and t = k − g (as a future).
+    let block_needed = |k: usize| {
+        needed.is_none_or(|m| {
+            let as_future = k as isize - p.g;
+            m.get(k + span).is_some_and(|&b| b)
+                || (as_future >= 0 && m.get(as_future as usize).is_some_and(|&b| b))
+        })
+    };
     let mut decomposed_upto = 0; // next block index to decompose
     for t in t_min..=t_max {
+        if needed.is_some_and(|m| !m[t]) {
+            continue;
+        }
         let kf = (t as isize + p.g) as usize;
         while decomposed_upto <= kf.min(k_last) {
-            // Up to BATCH blocks at once (the last batch of the series may be partial).
+            // The next run of needed blocks, up to BATCH at once (so that no block is
+            // decomposed more than BATCH − 1 ahead of need: the ring's length).
+            while !block_needed(decomposed_upto) {
+                decomposed_upto += 1;
+            }
             let k = decomposed_upto;
-            let count = block::BATCH.min(k_last + 1 - k);
+            let mut count = 1;
+            while count < block::BATCH.min(k_last + 1 - k) && block_needed(k + count) {
+                count += 1;
+            }
             let mut batch: [BlockFeatures; block::BATCH] =
                 std::array::from_fn(|_| BlockFeatures::default());
             for (j, f) in batch.iter_mut().take(count).enumerate() {
