@@ -23,6 +23,7 @@ __all__ = [
     "dtw",
     "euclidean_sum",
     "dtw_sum",
+    "ChannelSpec",
     "RsstStream",
     "PtsStream",
     "__version__",
@@ -30,16 +31,22 @@ __all__ = [
 
 __version__: str
 
+@final
+class ChannelSpec:
+    """A channel spec (the mapping of ``SensorSpec.core_options``) checked and converted once."""
+
+    def __new__(cls, options: dict[str, object]) -> ChannelSpec: ...
+
 def rsst(x: NDArray[np.float64], n_r: int, n_c: int, options: dict[str, object]) -> NDArray[np.float64]: ...
 def find_transitions(y: NDArray[np.float64], *, w: int, threshold: float = 0.1) -> NDArray[np.int64]: ...
 def encode(
-    x: NDArray[np.float64], specs: list[dict[str, object]], *, threads: int | None = 1
+    x: NDArray[np.float64], specs: list[ChannelSpec | dict[str, object]], *, threads: int | None = 1
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]: ...
 def encode_many(
-    xs: list[NDArray[np.float64]], specs: list[dict[str, object]], *, threads: int | None = 1
+    xs: list[NDArray[np.float64]], specs: list[ChannelSpec | dict[str, object]], *, threads: int | None = 1
 ) -> list[tuple[NDArray[np.int64], NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]]: ...
 def encode_prefixes(
-    x: NDArray[np.float64], specs: list[dict[str, object]], ends: list[int], *, threads: int | None = 1
+    x: NDArray[np.float64], specs: list[ChannelSpec | dict[str, object]], ends: list[int], *, threads: int | None = 1
 ) -> list[NDArray[np.int64]]: ...
 def lcs_len(a: NDArray[np.int64], b: NDArray[np.int64]) -> int: ...
 def lcs_len_str(a: str, b: str) -> int: ...
@@ -79,7 +86,7 @@ class RsstStream:
 
 @final
 class PtsStream:
-    def __new__(cls, specs: list[dict[str, object]]) -> PtsStream: ...
+    def __new__(cls, specs: list[ChannelSpec | dict[str, object]]) -> PtsStream: ...
     def push(self, frames: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
     def finish(self) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
     @property
