@@ -4,9 +4,12 @@
 use super::super::simd::{Bits, Simd};
 use super::{Lane, LaneEigen};
 
-/// A wanted eigenvalue counts as isolated when its neighbours are farther than this times ‖T‖
-/// (the scalar solver's threshold): the twisted vector's error angle is then ≲ 2e-12.
-const ISOLATED_GAP: f64 = 1e-4;
+/// A wanted eigenvalue counts as isolated when its neighbours are farther than this times ‖T‖:
+/// the twisted vector's error angle (≈ ε‖T‖/gap) is then ≲ 2e-10, far inside the 1e-9 the
+/// scores are held to. (The scalar solver's 1e-4 sent 2.8 % of the blocks at 30 × 30, the
+/// noise-dominated ones whose rule keeps close eigenvalues, to the scalar fallback: 111 →
+/// 88 ms on 20,000 samples with 1e-6, and the same scores to 1e-13 against numpy.)
+const ISOLATED_GAP: f64 = 1e-6;
 /// A twisted vector is accepted when |γ_r| ≤ this · n · ε‖T‖ · ‖z‖.
 const TWISTED_RESIDUAL: f64 = 64.0;
 
