@@ -276,3 +276,42 @@ def test_zero_sample_prefix_is_an_empty_pts():
     assert len(enc) == 0 and enc.string == ""
     assert enc.scores.shape == (0, 2)
     assert all(len(t) == 0 for t in enc.times)
+
+
+def test_core_spec_is_built_once_and_left_out_of_pickles():
+    import pickle
+
+    from pts import _core
+
+    spec = SensorSpec("a", 6, 6, l_rule="fixed", l_fixed=2)
+    native = spec.core_spec()
+    assert isinstance(native, _core.ChannelSpec) and spec.core_spec() is native
+    back = pickle.loads(pickle.dumps(spec))
+    assert back == spec and "_core_spec" not in back.__dict__
+    rec = recording(5, 200, 2)
+    # The core takes the native spec and the mapping alike, mixed in one list.
+    mixed = _core.encode(rec, [native, SensorSpec("b", 8, 8).core_options()], threads=1)
+    both = pts.encode(rec, [spec, SensorSpec("b", 8, 8)])
+    np.testing.assert_array_equal(mixed[0], both.codes)
+    np.testing.assert_array_equal(mixed[3], both.scores)
+
+
+def test_a_spec_the_core_rejects_is_named_by_position():
+    # The dataclass leaves some range checks to the core; the error still names the spec.
+    bad = SensorSpec("b", 6, 6, l_max=0)
+    with pytest.raises(ValueError, match=r"spec 1: .*l_max"):
+        pts.encode(recording(6, 200, 2), [SensorSpec("a", 6, 6), bad])
+
+
+@pytest.mark.parametrize("threshold", [0.1, 0.005])
+def test_fast_mode_encodes_the_exact_pts(threshold):
+    # Fast mode's skipped scores stay below min(0.01, threshold / 2): the same transitions.
+    rec = recording(7, 1500, 3)
+    shapes = [(10, 10), (30, 30), (12, 6)]
+    exact = pts.encode(rec, [SensorSpec(str(i), a, b, threshold=threshold) for i, (a, b) in enumerate(shapes)])
+    fast = pts.encode(
+        rec, [SensorSpec(str(i), a, b, threshold=threshold, method="fast") for i, (a, b) in enumerate(shapes)]
+    )
+    np.testing.assert_array_equal(fast.codes, exact.codes)
+    np.testing.assert_array_equal(fast.event_times, exact.event_times)
+    assert np.abs(fast.scores - exact.scores).max() <= min(0.01, threshold / 2)
