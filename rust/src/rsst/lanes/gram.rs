@@ -2,9 +2,11 @@
 
 use super::Lane;
 
-/// Fills lanes `0..count` of `g` (n × n, full) with the Gram matrices of `count` consecutive
-/// Hankel blocks of `x`: lane j, entry (a, b) is Σ_{c < len} x[k+j+a+c]·x[k+j+b+c], summed
-/// in order of c (the same sum for every lane, whatever the batch). Lanes ≥ count are zero.
+/// Fills lanes `0..count` of `g`'s lower triangle (n × n, row-major; the Householder step
+/// reads no other entry, and the upper one is left as it was) with the Gram matrices of
+/// `count` consecutive Hankel blocks of `x`: lane j, entry (b, a), a ≤ b, is
+/// Σ_{c < len} x[k+j+a+c]·x[k+j+b+c], summed in order of c (the same sum for every lane,
+/// whatever the batch). Lanes ≥ count are zero.
 /// `x` must hold x[k + count - 1 + n - 1 + len - 1]; `lag` is scratch.
 ///
 /// A full batch reads its entries from lag products: entry (a, b) of block k+j is
@@ -108,10 +110,7 @@ fn grams<const W: usize>(
         for a in 0..n {
             for b in a..n {
                 let start = (b - a) * stride + a;
-                let mut v = Lane::splat(0.0);
-                v.copy_from_slice(&lag[start..start + W]);
-                g[a * n + b] = v;
-                g[b * n + a] = v;
+                g[b * n + a].copy_from_slice(&lag[start..start + W]);
             }
         }
         return;
@@ -177,7 +176,7 @@ mod tests {
                 let direct: f64 = (0..len)
                     .map(|c| x[3 + 15 + a + c] * x[3 + 15 + b + c])
                     .sum();
-                assert_eq!(full[a * n + b][15], direct, "n={n} ({a}, {b})");
+                assert_eq!(full[b * n + a][15], direct, "n={n} ({b}, {a})");
             }
         }
     }
