@@ -113,7 +113,8 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
         normalize: ``"global"`` (÷ max, output in [0, 1]), ``"local"`` (÷ running max over
             ±(n_r + n_c) samples) or ``"none"``.
         method: ``"exact"`` (an eigendecomposition per block, the definition) or ``"fast"``
-            (approximate, within 0.01 of exact). Under the signal filter and global
+            (approximate: within 0.01 of exact up to 40×40, by construction; above, the
+            subspace iteration adds ≈ 1e-3, measured). Under the signal filter and global
             normalisation, fast mode skips the t whose filter factor |Δμ|^e_μ·|Δs|^e_σ keeps
             the score at most 0.01 of the maximum (x̂ ≤ 1, and the maximum is bounded from
             below by a first pass at the largest factors): those scores are 0, where the exact

@@ -73,10 +73,10 @@ pub enum Normalize {
 pub enum Method {
     /// A full eigendecomposition per block (default; the definition of rsst.md).
     Exact,
-    /// Approximate, within [`crate::rsst::rsst`]'s 0.01 of exact: the scores the noise filter
-    /// keeps below 1 % of the maximum are skipped (`skip.rs`); blocks up to 40 × 40 are
-    /// decomposed exactly, larger ones by warm-started subspace iteration keeping `rank`
-    /// vectors (`fast.rs`).
+    /// Approximate: the scores the noise filter keeps below 1 % of the maximum are skipped
+    /// (`skip.rs`; within 0.01 of exact); blocks up to 40 × 40 are decomposed exactly,
+    /// larger ones by warm-started subspace iteration keeping `rank` vectors (`fast.rs`,
+    /// ≈ 1e-3 more).
     Fast {
         /// Basis size q (clamped to the block rank).
         rank: usize,
