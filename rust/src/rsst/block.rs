@@ -12,6 +12,8 @@
 //! exact route up to [`FAST_EXACT_UP_TO`], the subspace iteration (fast.rs) above.
 //! docs/speed.md has the measurements behind each choice.
 
+use std::borrow::Cow;
+
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
@@ -223,13 +225,7 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        let exact;
-        let params = if fast_solves_exactly(params) {
-            exact = exact_params(params);
-            &exact
-        } else {
-            params
-        };
+        let params = &*block_params(params);
         // `for_params` gives every exact small solver lanes (and a lifted one always has them).
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, std::slice::from_mut(out), None);
@@ -436,13 +432,7 @@ impl BlockSolver {
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
         debug_assert!(outs.len() <= BATCH);
-        let exact;
-        let params = if fast_solves_exactly(params) {
-            exact = exact_params(params);
-            &exact
-        } else {
-            params
-        };
+        let params = &*block_params(params);
         if params.method == Method::Exact && self.lanes.is_some() {
             return self.decompose_lanes(x, k, scale, params, outs, None);
         }
@@ -684,11 +674,15 @@ impl BlockSolver {
 /// exact / subspace iteration: 40×40 165 / 190 ms, 48×48 313 / 251 ms, 64×64 738 / 669 ms.
 pub(crate) const FAST_EXACT_UP_TO: usize = 40;
 
-/// Fast mode on blocks small enough that the exact route is the faster one.
-fn fast_solves_exactly(params: &RsstParams) -> bool {
-    matches!(params.method, Method::Fast { .. })
-        && params.n_r <= SMALL_LIMIT
-        && params.n_r.min(params.n_c) <= FAST_EXACT_UP_TO
+/// The parameters a block is decomposed with: fast mode's become exact where blocks are small
+/// enough for the exact route to be the faster one.
+fn block_params(params: &RsstParams) -> Cow<'_, RsstParams> {
+    let small = params.n_r <= SMALL_LIMIT && params.n_r.min(params.n_c) <= FAST_EXACT_UP_TO;
+    if matches!(params.method, Method::Fast { .. }) && small {
+        Cow::Owned(exact_params(params))
+    } else {
+        Cow::Borrowed(params)
+    }
 }
 
 /// `params` with the exact method (fast mode's route for the blocks it cannot vouch for).

@@ -39,7 +39,11 @@ pub(crate) fn scaled_contrast(past: &[f64], future: &[f64], spread: Spread) -> C
             window_stats_pair(future, future, lift, inv).0,
         )
     };
-    Some(((mf - mp).abs(), spread_difference(vp, vf, spread), k - k_lift))
+    Some((
+        (mf - mp).abs(),
+        spread_difference(vp, vf, spread),
+        k - k_lift,
+    ))
 }
 
 /// k and 2^-k for a normal `scale` = 1.m · 2^k.
@@ -168,7 +172,11 @@ fn contrasts(x: &[f64], w: usize, t0: usize, spread: Spread, out: &mut [Contrast
     for j in 0..CHUNK {
         out[j] = if peak[j].is_normal() {
             let (vp, vf) = (qp[j] / n, qf[j] / n);
-            Some(((mf[j] - mp[j]).abs(), spread_difference(vp, vf, spread), k[j]))
+            Some((
+                (mf[j] - mp[j]).abs(),
+                spread_difference(vp, vf, spread),
+                k[j],
+            ))
         } else {
             scaled_contrast(&x[j..j + w], &x[j + w..j + 2 * w], spread)
         };

@@ -19,8 +19,8 @@ mod skip;
 mod stream;
 mod workspace;
 
-pub use stream::RsstStream;
 pub(crate) use skip::FAST_TOL;
+pub use stream::RsstStream;
 
 pub use params::{
     default_exponents, LRule, Method, NoiseFilter, Normalize, RsstParams, ScoreKind, Spread,
