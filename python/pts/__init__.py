@@ -27,6 +27,7 @@ from .subgoals import Mlcs, SubGoals, mlcs, subgoals
 from .recording import Recording, combine
 from .specs_toml import load_specs, save_specs
 from .comparison import compare_recordings
+from .changepoints import DetectResult, Rsst, detect
 from . import io, presets
 
 def _register_sim_envs() -> None:
@@ -45,6 +46,9 @@ def _register_sim_envs() -> None:
 _register_sim_envs()
 
 __all__ = [
+    "DetectResult",
+    "Rsst",
+    "detect",
     "Encoding",
     "Mlcs",
     "SubGoals",

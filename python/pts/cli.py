@@ -38,6 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     __import__("pts.commands.experiment_walk", fromlist=["register"]).register(sub)
     __import__("pts.commands.encode", fromlist=["register"]).register(sub)
     __import__("pts.commands.compare", fromlist=["register"]).register(sub)
+    __import__("pts.commands.detect", fromlist=["register"]).register(sub)
     __import__("pts.commands.reference", fromlist=["register"]).register(sub)
     __import__("pts.commands.plot", fromlist=["register"]).register(sub)
     __import__("pts.commands.plot_matrix", fromlist=["register"]).register(sub)

@@ -4,10 +4,12 @@
 //! ([`peaks`]), PTS encoding ([`encode`]), LCS ([`lcs`]) and DTW/ED baselines ([`dtw`],
 //! [`similarity`]). Pure Rust, no I/O; the Python binding (feature `python`) lives in one file.
 
+pub mod detect;
 pub mod dtw;
 pub mod encode;
 pub mod error;
 pub mod lcs;
+pub mod lcs_timed;
 pub mod mlcs;
 pub mod peaks;
 pub mod pts_stream;
@@ -16,5 +18,7 @@ pub mod similarity;
 
 #[cfg(feature = "python")]
 mod python;
+#[cfg(feature = "python")]
+mod python_detect;
 
 pub use error::{Error, Result};

@@ -877,6 +877,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dtw_sum, m)?)?;
     m.add_class::<PyRsstStream>()?;
     m.add_class::<PyPtsStream>()?;
+    crate::python_detect::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
