@@ -48,13 +48,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (0 ok, 2 usage error)."""
+    """Entry point; returns the exit status (0 ok, 1 data error, 2 usage error, 130 interrupted)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if not hasattr(args, "func"):
         parser.print_help()
         return 2
-    return int(args.func(args))
+    try:
+        return int(args.func(args))
+    except KeyboardInterrupt:  # the commands that keep partial results say so themselves
+        print(f"\npts {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

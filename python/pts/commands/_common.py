@@ -130,8 +130,13 @@ def data_errors(name: str) -> Callable[[Callable[[argparse.Namespace], int]], Ca
     def wrap(func: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
         @functools.wraps(func)
         def run(args: argparse.Namespace) -> int:
+            from ..execution.ray_safety import RayStartError
+
             try:
                 return func(args)
+            except RayStartError as e:
+                print(f"pts {name}: error: {e}", file=sys.stderr)
+                return EXIT_DATA
             except (ValueError, OSError, ImportError) as e:
                 msg = f"{e.filename}: {e.strerror}" if isinstance(e, OSError) and e.filename else str(e)
                 print(f"pts {name}: error: {msg}", file=sys.stderr)
@@ -191,10 +196,14 @@ def run_experiment(command: str, kept: str, backend: Any, job: Callable[[Any], o
     running the same command again resumes (and retries the failed units).
     """
     from ..execution import UnitsFailed
+    from ..execution.ray_safety import RayStartError
 
     try:
         with backend:
             job(backend)
+    except RayStartError as e:
+        print(f"pts {command}: error: {e}", file=sys.stderr)
+        return EXIT_DATA
     except UnitsFailed as e:
         print(f"pts {command}: error: {e}\nthe finished runs are kept in {kept}; "
               "run the same command again to retry the failed ones", file=sys.stderr)

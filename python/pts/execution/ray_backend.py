@@ -14,7 +14,7 @@ import os
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
-from . import worker
+from . import ray_safety, worker
 from .base import DEFAULT_MAX_ATTEMPTS, U, R, WorkerInitError, check_common, check_workers
 from .dispatch import Outcome, dispatch
 from .registry import RAY_MISSING
@@ -49,9 +49,13 @@ class RayBackend:
         workers: at most this many actors (default: one per CPU Ray reports).
         max_attempts: starts per unit when its actor dies (>= 1).
         init_options: more keywords for ``ray.init`` (e.g. ``runtime_env``).
+        connect_timeout_s: how long a TCP connect to the address may take before
+            :class:`~pts.execution.ray_safety.RayStartError` (Ray itself would retry for minutes).
 
     Ray is started on first use (not here) and, if this backend started it, stopped by
     :meth:`close`; an already initialised Ray (``ray.is_initialized()``) is used as it is.
+    A local instance is for this machine only (every Ray server on 127.0.0.1, no dashboard;
+    see :mod:`pts.execution.ray_safety`).
     """
 
     name = "ray"
@@ -59,6 +63,7 @@ class RayBackend:
     def __init__(
         self, address: str | None = None, *, num_cpus: int | None = None, workers: int | None = None,
         max_attempts: int = DEFAULT_MAX_ATTEMPTS, init_options: dict[str, Any] | None = None,
+        connect_timeout_s: float = ray_safety.CONNECT_TIMEOUT_S,
     ) -> None:
         if address is not None and (not isinstance(address, str) or not address.strip()):
             raise ValueError(f"address must be a non-empty string or None, got {address!r}")
@@ -72,6 +77,9 @@ class RayBackend:
         self.address, self.num_cpus, self.workers = address, num_cpus, workers
         self.max_attempts = max_attempts
         self.init_options = dict(init_options or {})
+        if not connect_timeout_s > 0:
+            raise ValueError(f"connect_timeout_s must be > 0, got {connect_timeout_s!r}")
+        self.connect_timeout_s = float(connect_timeout_s)
         self._started = False
         self._actor_cls: Any = None
 
@@ -79,19 +87,40 @@ class RayBackend:
         return f"RayBackend(address={self.address!r}, num_cpus={self.num_cpus}, workers={self.workers})"
 
     def start(self) -> float:
-        """Connect to (or start) Ray now; returns the CPUs it reports. Idempotent."""
+        """Connect to (or start) Ray now; returns the CPUs it reports. Idempotent.
+
+        Raises:
+            RayStartError: the address cannot be reached within ``connect_timeout_s``
+                (:mod:`.ray_safety`).
+        """
         ray = _ray()
         if not ray.is_initialized():
-            opts: dict[str, Any] = dict(self.init_options)
-            if self.address is not None:
-                opts["address"] = self.address
-            elif not os.environ.get("RAY_ADDRESS"):  # a local instance: size it, no dashboard
-                opts.setdefault("include_dashboard", False)
-                if self.num_cpus is not None:
-                    opts["num_cpus"] = self.num_cpus
-            ray.init(**opts)
-            self._started = True
+            address = self.address or os.environ.get("RAY_ADDRESS") or None
+            if address is not None:
+                ray_safety.check_reachable(address, self.connect_timeout_s)
+                opts = dict(self.init_options)
+                if self.address is not None:
+                    opts["address"] = self.address
+                self._started = True
+                ray_safety.init_within(lambda: ray.init(**opts), address)
+            else:
+                self._start_local(ray)
         return float(ray.cluster_resources().get("CPU", 1.0))
+
+    def _start_local(self, ray: Any) -> None:
+        """A Ray instance for this machine only; Ctrl-C meanwhile shuts it down again."""
+        opts = ray_safety.local_options(self.init_options)
+        if self.num_cpus is not None:
+            opts["num_cpus"] = self.num_cpus
+        self._started = True  # before ray.init: whatever it started is ours to stop
+        try:
+            with ray_safety.held_interrupts() as interrupted, ray_safety.loopback_kept():
+                ray.init(**opts)
+            if interrupted():
+                raise KeyboardInterrupt
+        except BaseException:
+            self.close()
+            raise
 
     def n_workers(self) -> int:
         """The number of actors a map starts (at most, when there are fewer units)."""
@@ -121,8 +150,8 @@ class RayBackend:
     def close(self) -> None:
         """Shut Ray down if this backend started it."""
         if self._started:
-            _ray().shutdown()
             self._started = False
+            _ray().shutdown()
 
     def __enter__(self) -> RayBackend:
         return self
