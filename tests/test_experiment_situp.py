@@ -60,7 +60,7 @@ def test_changed_parameters_do_not_reuse_finished_runs(tiny: tuple[Path, dict, l
     out = shutil.copytree(tiny[0], tmp_path / "copy")  # leave the shared folder as it was
     other = SitUpParams(runs=1, seed=1, n_demos=2, run=TINY.run)
     msgs: list[str] = []
-    run_situp(out, other, workers=1, progress=msgs.append)
+    run_situp(out, other, workers=1, progress=msgs.append, force=True)  # without force: refused
     assert not any("resuming" in m for m in msgs)
 
 
@@ -119,6 +119,6 @@ def test_online_variant_runs_and_is_a_different_experiment(tiny: tuple[Path, dic
     res = tiny[1]
     out = shutil.copytree(tiny[0], tmp_path / "copy")
     msgs: list[str] = []
-    on = run_situp(out, dataclasses.replace(TINY, online=True), workers=1, progress=msgs.append)
+    on = run_situp(out, dataclasses.replace(TINY, online=True), workers=1, progress=msgs.append, force=True)
     assert not any("resuming" in m for m in msgs)  # online runs are not the offline ones
     assert on["params"]["online"] is True and res["params"]["online"] is False

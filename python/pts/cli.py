@@ -30,7 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Encode a built-in multi-sensor example; print its change points, its PTS "
         "and its PTS/ED/TW similarity to a time-warped, rescaled copy of itself.",
     )
-    d.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
+    from .commands._common import seed
+
+    d.add_argument("--seed", type=seed, default=0, help="noise seed (default 0)")
     d.set_defaults(func=_demo)
     __import__("pts.commands.experiment", fromlist=["register"]).register(sub)
     __import__("pts.commands.experiment_rar", fromlist=["register"]).register(sub)

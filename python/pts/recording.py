@@ -20,6 +20,8 @@ from ._validate import FloatArray
 # Spread of sample intervals still called "uniform", relative to the mean interval: float noise
 # and rounded stamps in text logs, far below what would move a transition by a sample.
 _UNIFORM_RTOL = 1e-3
+#: The most float64 values (samples × (channels + 1)) :meth:`Recording.resample` makes: 2 GiB.
+MAX_RESAMPLED_VALUES = 2**28
 
 
 def _as_time(time: Any, n: int) -> FloatArray:
@@ -261,6 +263,11 @@ class Recording:
             raise ValueError(f"resampling span [{t0}, {t1}] s must lie within the recording's [{t[0]}, {t[-1]}] s")
         # +1e-9 sample: a stop exactly on the grid counts despite float rounding.
         n = int(np.floor((t1 - t0) * rate + 1e-9)) + 1
+        values = n * (self.n_channels + 1)  # the grid and every channel, float64
+        if values > MAX_RESAMPLED_VALUES:
+            raise ValueError(f"resampling {t1 - t0:g} s to {rate:g} Hz makes {n:,} samples × {self.n_channels} "
+                             f"channels ({values * 8 / 2**30:.3g} GiB, more than the {MAX_RESAMPLED_VALUES * 8 / 2**30:g} "
+                             "GiB allowed); choose a lower rate")
         grid = t0 + np.arange(n) / rate
         data = np.column_stack([np.interp(grid, t, self.data[:, c]) for c in range(self.n_channels)]) \
             if self.n_channels else np.empty((n, 0))

@@ -160,4 +160,4 @@ def find_transitions(y: Any, *, w: int, threshold: float = 0.1) -> IntArray:
     ys = as_series(y, "y")
     thr = _opt_float(threshold, "threshold")
     assert thr is not None
-    return _core.find_transitions(ys, w=check_int(w, "w"), threshold=thr)
+    return _core.find_transitions(ys, w=check_int(w, "w", 1), threshold=thr)

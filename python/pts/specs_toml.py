@@ -55,6 +55,9 @@ def specs_from_toml(text: str, *, source: str = "<string>") -> list[SensorSpec]:
         raise SpecFileError(source, "no [[sensor]] tables")
     out = []
     for i, table in enumerate(sensors):
+        if not isinstance(table, dict):
+            raise SpecFileError(source, f"sensor #{i + 1} is {type(table).__name__} {table!r}, not a table; "
+                                "write each sensor as a [[sensor]] table")
         row = {**defaults, **table}
         label = f"sensor #{i + 1}" + (f" ({row['symbol']!r})" if "symbol" in row else "")
         missing = [k for k in ("symbol", "n_r", "n_c") if k not in row]

@@ -29,6 +29,27 @@ exit status: 0 ok, 1 data error (unreadable file, missing channel, NaN, bad spec
 """
 
 
+def seed(text: str) -> int:
+    """``--seed``: an integer >= 0 (numpy's seeds cannot be negative); argparse makes the error."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {v}")
+    return v
+
+
+def output_folder(command: str, out: str) -> None:
+    """Create the output folder ``out`` now, or stop with ``pts COMMAND: error: ...`` (exit 2)."""
+    from pathlib import Path
+
+    try:
+        Path(out).mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        _fail(command, f"--out {out}: cannot create the output folder ({e.strerror or e})", EXIT_USAGE)
+
+
 class HelpFormatter(argparse.HelpFormatter):
     """Wraps one-paragraph texts (descriptions) to the terminal; keeps multi-line texts (the
     epilog's aligned notes) as written."""
@@ -137,6 +158,10 @@ def data_errors(name: str) -> Callable[[Callable[[argparse.Namespace], int]], Ca
             except RayStartError as e:
                 print(f"pts {name}: error: {e}", file=sys.stderr)
                 return EXIT_DATA
+            except MemoryError:
+                print(f"pts {name}: error: out of memory (a file, or --rate, too large for this machine)",
+                      file=sys.stderr)
+                return EXIT_DATA
             except (ValueError, OSError, ImportError) as e:
                 msg = f"{e.filename}: {e.strerror}" if isinstance(e, OSError) and e.filename else str(e)
                 print(f"pts {name}: error: {msg}", file=sys.stderr)
@@ -180,6 +205,23 @@ def choose_specs(args: argparse.Namespace, first: Recording) -> list[SensorSpec]
     return presets.per_channel(first.channel_names)
 
 
+def refuse_input_as_output(command: str, args: argparse.Namespace, output: str | None) -> None:
+    """``pts COMMAND: error: ...`` (exit 2) when ``output`` is one of the inputs (a trial file or
+    ``--specs``): writing it would destroy the input. Compares the files themselves
+    (``os.path.samefile``: links, ``./a`` vs ``a``), not their names."""
+    if not output or output == "-" or not os.path.exists(output):
+        return
+    inputs = [*getattr(args, "files", []), *([args.specs] if getattr(args, "specs", None) else [])]
+    for path in inputs:
+        try:
+            same = os.path.samefile(path, output)
+        except OSError:  # an input that does not exist is reported when it is read
+            continue
+        if same:
+            _fail(command, f"the output {output} is also an input ({path}); refusing to overwrite it "
+                  "(write to another file)", EXIT_USAGE)
+
+
 def write_output(text: str, out: str | None) -> None:
     """``text`` to the file ``out``, or to stdout."""
     if out and out != "-":
@@ -197,10 +239,14 @@ def run_experiment(command: str, kept: str, backend: Any, job: Callable[[Any], o
     """
     from ..execution import UnitsFailed
     from ..execution.ray_safety import RayStartError
+    from ..experiments.folder import FolderBusy, ParamsMismatch
 
     try:
         with backend:
             job(backend)
+    except (ParamsMismatch, FolderBusy) as e:
+        print(f"pts {command}: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
     except RayStartError as e:
         print(f"pts {command}: error: {e}", file=sys.stderr)
         return EXIT_DATA
@@ -213,6 +259,13 @@ def run_experiment(command: str, kept: str, backend: Any, job: Callable[[Any], o
               file=sys.stderr)
         return 130
     return 0
+
+
+def add_force_argument(p: argparse.ArgumentParser) -> None:
+    """``--force``: replace results of other parameters in ``--out`` (else a usage error)."""
+    p.add_argument("--force", action="store_true",
+                   help="--out holds results of other parameters: delete them and start afresh "
+                   "(without it such a rerun is refused; the same parameters resume)")
 
 
 def experiment_subparsers(subparsers: Any) -> Any:

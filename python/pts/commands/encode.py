@@ -13,6 +13,7 @@ from typing import Any
 from ._common import (
     EPILOG, EXIT_OK, EXIT_USAGE, HelpFormatter, Progress, add_backend_arguments, add_input_options,
     backend_from_args, choose_specs, data_errors, encode_all, load_trials, write_output,
+    refuse_input_as_output,
 )
 
 
@@ -73,6 +74,7 @@ def to_csv(result: dict[str, Any]) -> str:
 
 @data_errors("encode")
 def run(args: argparse.Namespace) -> int:
+    refuse_input_as_output("encode", args, args.output)
     if args.backend == "local" and args.workers is not None:
         print("pts encode: error: --workers is for --backend ray; on this machine use -j/--jobs N (threads)",
               file=sys.stderr)

@@ -6,7 +6,7 @@ import argparse
 import dataclasses
 from typing import Any
 
-from ._common import add_backend_arguments, backend_from_args, run_experiment
+from ._common import add_backend_arguments, add_force_argument, backend_from_args, output_folder, run_experiment, seed
 
 
 def _situp(args: argparse.Namespace) -> int:
@@ -15,9 +15,10 @@ def _situp(args: argparse.Namespace) -> int:
     if args.runs is not None and args.runs < 1:
         raise SystemExit(f"pts experiment situp: --runs must be >= 1, got {args.runs}")
     backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
+    output_folder("experiment situp", args.out)
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
     p = dataclasses.replace(p, online=args.online, **({} if args.runs is None else {"runs": args.runs}))
-    return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b))
+    return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b, force=args.force))
 
 
 def register(subparsers: Any) -> None:
@@ -36,9 +37,10 @@ def register(subparsers: Any) -> None:
     )
     s.add_argument("--out", default="situp-results", help="output folder (default ./situp-results)")
     s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 2 with --quick)")
-    s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
+    s.add_argument("--seed", type=seed, default=0, help="experiment seed (default 0)")
     s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_force_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_situp)

@@ -7,9 +7,10 @@ owns that command; this module only adds to its sub-parsers).
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
-from ._common import experiment_subparsers
+from ._common import EXIT_USAGE, add_force_argument, experiment_subparsers, output_folder, seed
 
 
 def _rar(args: argparse.Namespace) -> int:
@@ -23,7 +24,14 @@ def _rar(args: argparse.Namespace) -> int:
             raise SystemExit(f"pts experiment rar: --{name.replace('_', '-')} must be >= 1, got {v}")
     p = RarParams.quick(args.seed) if args.quick else RarParams(seed=args.seed)
     kw = {k: v for k, v in (("n_trials", args.trials), ("random_per_length", args.random_per_length)) if v is not None}
-    run_rar(args.out, dataclasses.replace(p, **kw))
+    from ..experiments.folder import FolderBusy, ParamsMismatch
+
+    output_folder("experiment rar", args.out)
+    try:
+        run_rar(args.out, dataclasses.replace(p, **kw), force=args.force)
+    except (ParamsMismatch, FolderBusy) as e:
+        print(f"pts experiment rar: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
     return 0
 
 
@@ -39,9 +47,10 @@ def register(subparsers: Any) -> None:
     )
     s.add_argument("--out", default="situp-results", help="output folder (default ./situp-results, next to "
                    "the sit-up experiment's report)")
-    s.add_argument("--seed", type=int, default=0, help="seed of the demonstrations and the trials (default 0)")
+    s.add_argument("--seed", type=seed, default=0, help="seed of the demonstrations and the trials (default 0)")
     s.add_argument("--trials", type=int, default=None, help="RAR trials (default 6; 2 with --quick)")
     s.add_argument("--random-per-length", type=int, default=None,
                    help="random strings per length (default 200; 50 with --quick)")
     s.add_argument("--quick", action="store_true", help="smoke version: 3 demonstrations, 2 SS, 2 RAR trials")
+    add_force_argument(s)
     s.set_defaults(func=_rar)

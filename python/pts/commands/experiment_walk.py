@@ -10,7 +10,10 @@ import argparse
 import dataclasses
 from typing import Any
 
-from ._common import add_backend_arguments, backend_from_args, experiment_subparsers, run_experiment
+from ._common import (
+    add_backend_arguments, add_force_argument, backend_from_args, experiment_subparsers, output_folder, run_experiment,
+    seed,
+)
 
 
 def _walk(args: argparse.Namespace) -> int:
@@ -38,7 +41,8 @@ def _walk(args: argparse.Namespace) -> int:
         kw["rewards"] = rewards
     p = dataclasses.replace(p, **kw)
     backend = backend_from_args(args, "experiment walk", default_workers=default_workers())
-    return run_experiment("experiment walk", f"{args.out}/runs", backend, lambda b: run_walk(args.out, p, backend=b))
+    output_folder("experiment walk", args.out)
+    return run_experiment("experiment walk", f"{args.out}/runs", backend, lambda b: run_walk(args.out, p, backend=b, force=args.force))
 
 
 def register(subparsers: Any) -> None:
@@ -55,9 +59,10 @@ def register(subparsers: Any) -> None:
     s.add_argument("--max-episodes", type=int, default=None,
                    help="episodes after which a run has failed (default 1000; 60 with --quick)")
     s.add_argument("--rewards", default=None, help="comma list of sub-goal rewards (default none,PTS,ED,TW)")
-    s.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
+    s.add_argument("--seed", type=seed, default=0, help="experiment seed (default 0)")
     s.add_argument("--quick", action="store_true", help="smoke version: 1 run per reward, 3 + 1 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_force_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_walk)

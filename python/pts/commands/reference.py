@@ -10,6 +10,7 @@ from typing import Any
 from ._common import (
     EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
     load_trials, write_output,
+    refuse_input_as_output,
 )
 
 
@@ -31,6 +32,7 @@ def format_reference(paths: Sequence[str], encs: Sequence[Any], choice: Any) -> 
 
 @data_errors("reference")
 def run(args: argparse.Namespace) -> int:
+    refuse_input_as_output("reference", args, args.output)
     from ..ranking import choose_reference
 
     recs = load_trials(args.files, args)

@@ -9,11 +9,13 @@ from typing import Any
 from ._common import (
     EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials,
     write_output,
+    refuse_input_as_output,
 )
 
 
 @data_errors("subgoals")
 def run(args: argparse.Namespace) -> int:
+    refuse_input_as_output("subgoals", args, args.output)
     from ..subgoals import subgoals
 
     recs = load_trials(args.files, args)

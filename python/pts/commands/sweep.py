@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import HelpFormatter, add_backend_arguments, backend_from_args, run_experiment
+from ._common import (
+    HelpFormatter, add_backend_arguments, add_force_argument, backend_from_args, output_folder, run_experiment, seed,
+)
 
 EPILOG = """\
 parameters (--param NAME=VALUES; values: a comma list, integers also A..B inclusive or A..B:STEP):
@@ -49,11 +51,12 @@ def _situp(args: argparse.Namespace) -> int:
     except ParamError as e:
         parser.error(str(e))
     backend = backend_from_args(args, "sweep situp", default_workers=default_workers())
+    output_folder("sweep situp", args.out)
     try:
         return run_experiment(
             "sweep situp", f"{args.out}/units.jsonl (and the table)", backend,
             lambda b: run_sweep(args.out, grid, n_demos=args.n_demos, demo_seed=args.demo_seed, online=args.online,
-                                backend=b),
+                                backend=b, force=args.force),
         )
     except ParamError as e:
         parser.error(str(e))  # exits (2)
@@ -79,9 +82,10 @@ def register(subparsers: Any) -> None:
     s.add_argument("--reward", default=None, metavar="LIST",
                    help="comma list of sub-goal rewards: none, PTS, ED, TW (default PTS)")
     s.add_argument("--out", default="sweep-results", help="output folder (default ./sweep-results)")
-    s.add_argument("--demo-seed", type=int, default=0, help="seed of the demonstration phase (default 0)")
+    s.add_argument("--demo-seed", type=seed, default=0, help="seed of the demonstration phase (default 0)")
     s.add_argument("--n-demos", type=int, default=10, help="TS demonstrations (default 10)")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_force_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_situp, parser=s)

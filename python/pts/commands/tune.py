@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials
+from ._common import (
+    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials,
+    refuse_input_as_output,
+)
 
 
 def _ints(text: str) -> tuple[int, ...]:
@@ -34,6 +37,7 @@ def format_tuning(result: Any) -> str:
 
 @data_errors("tune")
 def run(args: argparse.Namespace) -> int:
+    refuse_input_as_output("tune", args, args.output)
     from ..specs_toml import save_specs
     from ..tune import tune
 

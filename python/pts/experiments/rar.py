@@ -69,14 +69,26 @@ def _codes(demo: DemoPhase, motions: list[np.ndarray]) -> list[np.ndarray]:
 
 
 def run_rar(
-    out: Path | str, params: RarParams | None = None, *, progress: Callable[[str], None] = _print
+    out: Path | str, params: RarParams | None = None, *, progress: Callable[[str], None] = _print,
+    force: bool = False,
 ) -> dict[str, Any]:
-    """Run the RAR analysis into ``out``; returns the dict written to rar_results.json."""
-    from ..sim.rar import roll_and_rise
+    """Run the RAR analysis into ``out``; returns the dict written to rar_results.json.
+
+    ``out`` may hold RAR results of other parameters only with ``force`` (else
+    :class:`~pts.experiments.folder.ParamsMismatch`); they are replaced.
+    """
+    from .folder import claim, locked
 
     p = params or RarParams()
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    with locked(out):
+        claim(out, "rar", asdict(p) | {"random_lengths": list(p.random_lengths)}, force=force)
+        return _run(out, p, progress)
+
+
+def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, Any]:
+    from ..sim.rar import roll_and_rise
+
     t0 = time.perf_counter()
     progress(f"demonstration phase: {p.n_demos} TS sit-ups ...")
     demo = demonstration_phase(p.n_demos, p.seed)

@@ -26,6 +26,7 @@ from . import analysis, figures, paper, report
 from .demonstration import DemoPhase, demonstration_phase
 from .learning_phase import learning_phase
 from .runs import ENV_ID, run_seed
+from .folder import claim, locked, remove
 from .store import RunStore, params_key
 from .subgoal_section import subgoal_results
 
@@ -87,16 +88,38 @@ def run_situp(
     workers: int | None = None,
     backend: Backend | None = None,
     progress: Callable[[str], None] = _print,
+    force: bool = False,
 ) -> dict[str, Any]:
     """Run (or resume) the sit-up experiment into ``out``; returns the results dict of results.json.
 
     ``backend`` runs the learning runs (:mod:`pts.execution`; e.g. ``get_backend("ray")``);
     None = the local backend with ``workers`` processes (default: both cores). The results do not
     depend on either.
+
+    Raises:
+        pts.experiments.folder.ParamsMismatch: ``out`` holds runs of other parameters (``force``
+            clears them instead).
+        pts.experiments.folder.FolderBusy: another process is writing to ``out``.
     """
     p = params or SitUpParams()
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    with locked(out):
+        claim_runs(out, {"task": "situp", "format": RESULTS_FORMAT, "params": p.to_dict()}, force)
+        return _run(out, p, workers, backend, progress)
+
+
+def claim_runs(out: Path, params: dict[str, Any], force: bool) -> None:
+    """Claim ``out``'s learning runs for ``params`` (:func:`~pts.experiments.folder.claim`); with
+    ``force``, runs of other parameters are deleted."""
+    def clear() -> None:
+        if (out / "runs").is_dir():
+            remove(sorted((out / "runs").iterdir()))
+
+    claim(out, "learning runs", params, force=force, clear=clear)
+
+
+def _run(out: Path, p: SitUpParams, workers: int | None, backend: Backend | None,
+         progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
     progress(f"demonstration phase: {p.n_demos} TS sit-ups ...")
     demo = demonstration_phase(p.n_demos, p.seed)

@@ -2,7 +2,9 @@
 
 ``runs/<reward>-<run>.json`` holds a run's summary and the parameters key it was run with;
 ``runs/<reward>-<run>.npz`` the Table I channels of the SS sit-ups it ended with. Files are
-written to a temporary name and renamed, so an interrupted write leaves no half file.
+written to a temporary file of a unique name in the same folder and renamed, so an interrupted
+write leaves no half file and two writers never share a temporary file. A run file that does not
+parse (or whose recordings do not) is reported and run again.
 """
 
 from __future__ import annotations
@@ -10,8 +12,13 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import sys
+import tempfile
+import zipfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
@@ -22,11 +29,28 @@ def params_key(params: dict[str, Any]) -> str:
     return hashlib.sha256(blob).hexdigest()[:16]
 
 
+@contextmanager
+def atomic(path: Path) -> Iterator[IO[bytes]]:
+    """A binary file that replaces ``path`` when the block ends (and vanishes if it raises)."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
 def write_json(path: Path, obj: Any) -> None:
     """Write ``obj`` as indented JSON, atomically."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=1, default=_default) + "\n")
-    os.replace(tmp, path)
+    with atomic(Path(path)) as fh:
+        fh.write((json.dumps(obj, indent=1, default=_default) + "\n").encode())
 
 
 def _default(o: Any) -> Any:
@@ -37,12 +61,21 @@ def _default(o: Any) -> Any:
     raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
 
 
-class RunStore:
-    """Finished runs under ``out/runs``."""
+def _warn(msg: str) -> None:
+    print(f"warning: {msg}", file=sys.stderr, flush=True)
 
-    def __init__(self, out: Path | str) -> None:
+
+class RunStore:
+    """Finished runs under ``out/runs``; ``warn`` is told about damaged run files."""
+
+    def __init__(self, out: Path | str, warn: Callable[[str], None] = _warn) -> None:
         self.dir = Path(out) / "runs"
         self.dir.mkdir(parents=True, exist_ok=True)
+        self.warn = warn
+
+    def files(self) -> list[Path]:
+        """Every run file (and left-over temporary file) in the store."""
+        return sorted(p for p in self.dir.iterdir() if p.is_file())
 
     def _stem(self, reward: str, run: int) -> Path:
         return self.dir / f"{reward}-{run:02d}"
@@ -53,17 +86,29 @@ class RunStore:
         if not p.exists():
             return None
         try:
-            d = json.loads(p.read_text())
-        except json.JSONDecodeError:
+            d = json.loads(p.read_text(encoding="utf-8"))
+            if not isinstance(d, dict):
+                raise ValueError(f"a JSON {type(d).__name__}, not an object")
+        except (ValueError, UnicodeDecodeError) as e:
+            self.warn(f"{p} is damaged ({e}); running {reward} run {run} again")
             return None
-        return d if d.get("key") == key else None
+        if d.get("key") != key:
+            return None
+        npz = p.with_suffix(".npz")
+        try:
+            with open(npz, "rb") as fh, np.load(fh) as z:
+                for name in z.files:
+                    z[name]
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+            self.warn(f"{npz} is damaged or missing ({type(e).__name__}: {e}); running {reward} run {run} again")
+            return None
+        return d
 
     def save(self, reward: str, run: int, summary: dict[str, Any], recordings: list[np.ndarray]) -> None:
         """Save a finished run: recordings first, the JSON (the "finished" mark) last."""
         stem = self._stem(reward, run)
-        tmp = stem.with_name(stem.name + ".tmp.npz")
-        np.savez_compressed(tmp, *recordings)
-        os.replace(tmp, stem.with_suffix(".npz"))
+        with atomic(stem.with_suffix(".npz")) as fh:
+            np.savez_compressed(fh, *recordings)
         write_json(stem.with_suffix(".json"), summary)
 
     def recordings(self, reward: str, run: int) -> list[np.ndarray]:

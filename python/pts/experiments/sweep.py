@@ -20,6 +20,7 @@ from ..execution import Backend, LocalBackend, UnitsFailed
 from . import sweep_table
 from .demonstration import demonstration_phase
 from .figures import available as figures_available
+from .folder import claim, locked, remove
 from .runs import ENV_ID
 from .store import params_key
 from .sweep_params import Grid, ParamError, label
@@ -48,6 +49,7 @@ def run_sweep(
     backend: Backend | None = None,
     workers: int = 1,
     progress: Callable[[str], None] = _print,
+    force: bool = False,
 ) -> dict[str, Any]:
     """Run (or resume) the sweep ``grid`` into ``out``; returns what ``sweep.json`` holds.
 
@@ -55,8 +57,11 @@ def run_sweep(
         n_demos, demo_seed: the demonstration phase, made once for the whole sweep.
         online: reward and update after every step (the paper: at the end of each episode).
         backend: where the units run; None = the local backend with ``workers`` processes.
+        force: replace a sweep of another demonstration phase (or ``online``) in ``out``; the
+            grid itself may grow or change without it (units are resumed one by one).
 
     Raises:
+        pts.experiments.folder.ParamsMismatch: ``out`` holds a sweep of other demonstrations.
         ParamError: a point that names a sensor symbol the specs do not have.
         UnitsFailed: after writing the table of the others, if some units failed.
     """
@@ -65,8 +70,18 @@ def run_sweep(
     if n_demos < 1:
         raise ValueError(f"n_demos must be >= 1, got {n_demos}")
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    backend = backend or LocalBackend(workers)
+    with locked(out):
+        claim(out, "sweep", {"format": SWEEP_FORMAT, "n_demos": n_demos, "demo_seed": demo_seed, "online": online},
+              force=force, clear=lambda: remove([out / f for f in _FILES]))
+        return _sweep(out, grid, n_demos, demo_seed, online, backend or LocalBackend(workers), progress)
+
+
+#: The files a sweep writes (what ``force`` clears).
+_FILES = ("units.jsonl", "sweep.csv", "sweep.parquet", "summary.csv", "sweep.png", "sweep.json")
+
+
+def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, online: bool, backend: Backend,
+           progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
     progress(f"demonstration phase: {n_demos} TS sit-ups (seed {demo_seed}) ...")
     demo = demonstration_phase(n_demos, demo_seed)

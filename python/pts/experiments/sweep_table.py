@@ -36,7 +36,7 @@ class UnitLog:
         rows: dict[str, dict[str, Any]] = {}
         if not self.path.exists():
             return rows
-        for line in self.path.read_text().splitlines():
+        for line in self.path.read_text(encoding="utf-8", errors="replace").splitlines():
             try:
                 row = json.loads(line)
             except json.JSONDecodeError:
@@ -47,8 +47,13 @@ class UnitLog:
 
     def append(self, row: dict[str, Any]) -> None:
         """Add one finished unit; on disk when this returns."""
-        with open(self.path, "a", encoding="utf-8") as fh:
-            fh.write(json.dumps(row, default=_plain) + "\n")
+        with open(self.path, "a+b") as fh:
+            fh.seek(0, os.SEEK_END)
+            torn = False
+            if fh.tell() > 0:  # a last line torn by a crash must not swallow this one
+                fh.seek(-1, os.SEEK_END)
+                torn = fh.read(1) != b"\n"
+            fh.write((("\n" if torn else "") + json.dumps(row, default=_plain) + "\n").encode())
             fh.flush()
             os.fsync(fh.fileno())
 

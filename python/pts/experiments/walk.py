@@ -24,7 +24,8 @@ from . import walk_analysis, walk_report
 from .figures import available as figures_available
 from .learning_phase import learning_phase
 from .runs import run_seed
-from .situp import default_workers, unique
+from .folder import locked
+from .situp import claim_runs, default_workers, unique
 from .store import RunStore, params_key
 from .walk_demonstration import WalkDemos, walk_demonstration_phase
 from .walk_noise import noisy_walks
@@ -82,16 +83,25 @@ def run_walk(
     workers: int | None = None,
     backend: Any = None,
     progress: Callable[[str], None] = _print,
+    force: bool = False,
 ) -> dict[str, Any]:
     """Run (or resume) the walk experiment into ``out``; returns the results dict of results.json.
 
     Args:
         workers: worker processes of the local backend (default: both cores).
         backend: a :mod:`pts.execution` backend (e.g. Ray); None = local processes.
+        force: replace runs of other parameters in ``out`` (else
+            :class:`~pts.experiments.folder.ParamsMismatch`).
     """
     p = params or WalkParams()
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    with locked(out):
+        claim_runs(out, {"task": "walk", "format": RESULTS_FORMAT, "params": p.to_dict()}, force)
+        return _run(out, p, workers, backend, progress)
+
+
+def _run(out: Path, p: WalkParams, workers: int | None, backend: Any,
+         progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
     progress(f"demonstration phase: {p.n_demos} TS walks with good support, {p.n_bad} with bad support ...")
     demos = walk_demonstration_phase(p.n_demos, p.n_bad, p.seed)

@@ -55,7 +55,30 @@ def load(
         nan: ``"reject"`` missing/NaN values (default) or ``"interpolate"`` them linearly in time.
         options: format-specific, e.g. ``time_column=`` (CSV, Parquet), ``delimiter=`` (CSV).
     """
-    return _format(path).read(path, rate_hz=rate_hz, channels=channels, nan=nan, **options)
+    reader = _format(path)
+    try:
+        return reader.read(path, rate_hz=rate_hz, channels=channels, nan=nan, **options)
+    except (RecordingFileError, ImportError):
+        raise
+    except TypeError as e:
+        if not _from_reader(e):
+            raise  # a bad call (an unknown option), not a bad file
+        raise RecordingFileError(path, f"cannot be read ({e})") from None
+    except OSError as e:
+        if e.filename is not None or isinstance(e, (FileNotFoundError, PermissionError, IsADirectoryError)):
+            raise
+        raise RecordingFileError(path, f"cannot be read ({e})") from None
+    except MemoryError:
+        raise RecordingFileError(path, "too large to read into memory") from None
+    except (ValueError, KeyError, IndexError, AttributeError, EOFError) as e:
+        # Whatever a damaged file makes a reader stumble on, named after the file.
+        raise RecordingFileError(path, f"cannot be read ({type(e).__name__}: {e})") from None
+
+
+def _from_reader(e: TypeError) -> bool:
+    """Whether a TypeError came from inside a reader (bad content), not from the call itself."""
+    tb = e.__traceback__
+    return tb is not None and tb.tb_next is not None
 
 
 def save(rec: Any, path: str | Path) -> None:

@@ -97,8 +97,14 @@ def read(
         OSError: the file cannot be opened.
     """
     delim = delimiter or _delimiter(path)
-    with open(path, encoding="utf-8-sig") as fh:
-        text = fh.read()
+    with open(path, "rb") as fh:
+        raw = fh.read()
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = raw[:e.start].count(b"\n") + 1
+        raise RecordingFileError(path, f"line {line}: not UTF-8 text (byte 0x{raw[e.start]:02x}); "
+                                 "save the file as UTF-8") from None
     comments: list[str] = []
     rows: list[tuple[int, str]] = []
     for lineno, line in enumerate(text.splitlines(), start=1):

@@ -46,13 +46,12 @@ def read(
         if isinstance(e, FileNotFoundError):
             raise
         raise RecordingFileError(path, f"not a readable Parquet file ({e})") from None
-    raw_meta = (table.schema.metadata or {}).get(_META_KEY)
-    meta = json.loads(raw_meta) if raw_meta else {}
+    meta = _metadata(path, (table.schema.metadata or {}).get(_META_KEY))
     names, units = [], []
     for col in table.column_names:
         n, u = split_header(col)
         names.append(n)
-        units.append(meta.get("units", {}).get(n, u))
+        units.append(meta["units"].get(n, u))
     cols = []
     for col, field in zip(table.columns, table.schema):
         if not (pa.types.is_floating(field.type) or pa.types.is_integer(field.type)):
@@ -67,6 +66,25 @@ def read(
         data, names, units = data[:, keep], [names[c] for c in keep], [units[c] for c in keep]
     rate = rate_hz if rate_hz is not None else meta.get("rate_hz")
     return build(path, data=data, names=names, units=units, time=time, rate_hz=rate, nan=nan, channels=channels)
+
+
+def _metadata(path: str | Path, raw: bytes | None) -> dict[str, Any]:
+    """The ``pts`` schema metadata: a JSON object with ``units`` (name -> str) and ``rate_hz``."""
+    if not raw:
+        return {"units": {}}
+    try:
+        meta = json.loads(raw)
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise RecordingFileError(path, f"metadata 'pts' is not JSON ({e})") from None
+    if not isinstance(meta, dict):
+        raise RecordingFileError(path, f"metadata 'pts' must be a JSON object, got {type(meta).__name__}")
+    units = meta.get("units", {})
+    if not isinstance(units, dict) or not all(isinstance(u, str) for u in units.values()):
+        raise RecordingFileError(path, "metadata 'pts': 'units' must map channel names to strings")
+    rate = meta.get("rate_hz")
+    if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float))):
+        raise RecordingFileError(path, f"metadata 'pts': 'rate_hz' must be a number, got {rate!r}")
+    return {**meta, "units": units}
 
 
 def write(rec: Recording, path: str | Path) -> None:
