@@ -37,36 +37,35 @@ def read(
     Raises:
         RecordingFileError: not an NPZ file, unknown keys, or bad contents.
     """
-    try:
-        z = np.load(path, allow_pickle=False)
-    except (zipfile.BadZipFile, ValueError, EOFError, OSError) as e:
-        if isinstance(e, (FileNotFoundError, PermissionError, IsADirectoryError)):
-            raise
-        raise RecordingFileError(path, f"not a readable .npz file ({e})") from None
-    if not isinstance(z, np.lib.npyio.NpzFile):
-        raise RecordingFileError(path, "holds a single .npy array, not an .npz archive of named arrays "
-                                 "(save with numpy.savez(path, data=..., channel_names=..., rate_hz=...))")
-    with z:
-        keys = set(z.files)
-        layout = next((lay for lay in _LAYOUTS if lay[0] in keys), None)
-        if layout is None or "channel_names" not in keys:
-            raise RecordingFileError(
-                path, f"expected arrays 'data' and 'channel_names' (and 'time' or 'rate_hz'); found {sorted(keys)}"
-            )
-        dk, tk, rk = layout
-        data = _numeric(path, z, dk)
-        if data.ndim != 2:
-            raise RecordingFileError(path, f"array {dk!r} must be 2-D (samples × channels), got shape {data.shape}")
-        names = _strings(path, z, "channel_names")
-        units = _strings(path, z, "units") if "units" in keys else [""] * len(names)
-        if len(names) != data.shape[1] or len(units) != data.shape[1]:
-            raise RecordingFileError(
-                path, f"{len(names)} channel names and {len(units)} units for {data.shape[1]} channels"
-            )
-        time = _numeric(path, z, tk) if tk in keys else None
-        if time is not None and time.shape != (data.shape[0],):
-            raise RecordingFileError(path, f"'{tk}' has shape {time.shape}, expected ({data.shape[0]},)")
-        rate = rate_hz if rate_hz is not None else (_scalar(path, z, rk) if rk in keys else None)
+    with open(path, "rb") as fh:  # closed whatever the content (np.load leaks it on a bad archive)
+        try:
+            z = np.load(fh, allow_pickle=False)
+        except (zipfile.BadZipFile, ValueError, EOFError, OSError) as e:
+            raise RecordingFileError(path, f"not a readable .npz file ({e})") from None
+        if not isinstance(z, np.lib.npyio.NpzFile):
+            raise RecordingFileError(path, "holds a single .npy array, not an .npz archive of named arrays "
+                                     "(save with numpy.savez(path, data=..., channel_names=..., rate_hz=...))")
+        with z:
+            keys = set(z.files)
+            layout = next((lay for lay in _LAYOUTS if lay[0] in keys), None)
+            if layout is None or "channel_names" not in keys:
+                raise RecordingFileError(
+                    path, f"expected arrays 'data' and 'channel_names' (and 'time' or 'rate_hz'); found {sorted(keys)}"
+                )
+            dk, tk, rk = layout
+            data = _numeric(path, z, dk)
+            if data.ndim != 2:
+                raise RecordingFileError(path, f"array {dk!r} must be 2-D (samples × channels), got shape {data.shape}")
+            names = _strings(path, z, "channel_names")
+            units = _strings(path, z, "units") if "units" in keys else [""] * len(names)
+            if len(names) != data.shape[1] or len(units) != data.shape[1]:
+                raise RecordingFileError(
+                    path, f"{len(names)} channel names and {len(units)} units for {data.shape[1]} channels"
+                )
+            time = _numeric(path, z, tk) if tk in keys else None
+            if time is not None and time.shape != (data.shape[0],):
+                raise RecordingFileError(path, f"'{tk}' has shape {time.shape}, expected ({data.shape[0]},)")
+            rate = rate_hz if rate_hz is not None else (_scalar(path, z, rk) if rk in keys else None)
     return build(path, data=data, names=names, units=units, time=time, rate_hz=rate, nan=nan, channels=channels)
 
 
