@@ -30,7 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Encode a built-in multi-sensor example; print its change points, its PTS "
         "and its PTS/ED/TW similarity to a time-warped, rescaled copy of itself.",
     )
-    d.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
+    from .commands._common import seed
+
+    d.add_argument("--seed", type=seed, default=0, help="noise seed (default 0)")
     d.set_defaults(func=_demo)
     __import__("pts.commands.experiment", fromlist=["register"]).register(sub)
     __import__("pts.commands.experiment_rar", fromlist=["register"]).register(sub)
@@ -49,13 +51,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (0 ok, 2 usage error)."""
+    """Entry point; returns the exit status (0 ok, 1 data error, 2 usage error, 130 interrupted)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if not hasattr(args, "func"):
         parser.print_help()
         return 2
-    return int(args.func(args))
+    try:
+        return int(args.func(args))
+    except KeyboardInterrupt:  # the commands that keep partial results say so themselves
+        print(f"\npts {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
