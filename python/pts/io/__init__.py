@@ -6,6 +6,10 @@
     rec = pts.io.load("log.csv", nan="interpolate", channels=["l_hip_pitch_enc"])
     pts.io.save(rec, "trial_03.parquet")
 
+Collections of labelled cases have their own readers (not :func:`load`, which reads one
+recording): :func:`pts.io.ts.read_cases` (UEA/sktime ``.ts``) and
+:func:`pts.io.hugadb.read_segments` (HuGaDB text files, one segment per activity).
+
 Every format stores samples × channels, channel names, units, and the clock (time stamps in s
 and/or a rate in Hz). Problems in a file raise :class:`RecordingFileError` (a ``ValueError``)
 naming the file and, where it has one, the line.
@@ -19,7 +23,7 @@ from types import ModuleType
 from typing import Any
 
 from ..recording import Recording
-from . import csv, npz, parquet
+from . import csv, hugadb, npz, parquet, ts
 from ._common import NAN_POLICIES, RecordingFileError
 
 _FORMATS: tuple[ModuleType, ...] = (csv, npz, parquet)
@@ -79,4 +83,4 @@ def load_many(
     return out
 
 
-__all__ = ["NAN_POLICIES", "RecordingFileError", "load", "load_many", "save", "suffixes"]
+__all__ = ["NAN_POLICIES", "RecordingFileError", "hugadb", "load", "load_many", "save", "suffixes", "ts"]
