@@ -43,6 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     __import__("pts.commands.plot_matrix", fromlist=["register"]).register(sub)
     __import__("pts.commands.tune", fromlist=["register"]).register(sub)
     __import__("pts.commands.subgoals", fromlist=["register"]).register(sub)
+    __import__("pts.commands.evaluate", fromlist=["register"]).register(sub)
     __import__("pts.commands.sim", fromlist=["register"]).register(sub)
     return p
 

@@ -23,6 +23,7 @@ pass ``rate_hz`` (BasicMotions: 10 Hz), else one sample per second is assumed.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -65,6 +66,10 @@ def _channel(path: str | Path, lineno: int, field: str, stamped: bool) -> tuple[
         v = np.array([_number(path, lineno, b) for _, b in pairs])
         return v, t
     return np.array([_number(path, lineno, c) for c in field.split(",")]) if field.strip() else np.empty(0), None
+
+
+def _where(lineno: int) -> Callable[[int], str]:
+    return lambda i: f"line {lineno}, sample {i}"
 
 
 def read_cases(
@@ -134,12 +139,12 @@ def read_cases(
                 path, f"line {lineno}: channels of different lengths {sorted(lengths)}; one Recording needs one length"
             )
         time = chans[0][1]
-        if stamped and any(not np.array_equal(t, time) for _, t in chans):
+        if time is not None and any(t is None or not np.array_equal(t, time) for _, t in chans):
             raise RecordingFileError(path, f"line {lineno}: channels have different time stamps")
         data = np.column_stack([v for v, _ in chans])
         rec = build(
             path, data=data, names=[f"dim_{i}" for i in range(dims)], units=[""] * dims, time=time,
-            rate_hz=None if stamped else rate, nan=nan, where=lambda i, n=lineno: f"line {n}, sample {i}",
+            rate_hz=None if stamped else rate, nan=nan, where=_where(lineno),
         )
         rec.meta.update(problem=problem, case=len(out))
         out.append((rec, label))
