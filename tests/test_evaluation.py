@@ -141,6 +141,7 @@ def test_pts_paper_method_is_the_papers_pts() -> None:
     assert [ev.paper_window(n) for n in (1000, 80, 79, 40, 8)] == [10, 10, 9, 5, 2]
     recs = _recs(3, length=60, channels=3)
     m = ev.get_method("pts_paper")
+    assert isinstance(m, ev.PtsPaper)
     reps = m.prepare(recs)
     assert m.n == 7  # 60 // 8
     specs = [pts.SensorSpec(symbol=str(i), channel=i, n_r=7, n_c=7, threshold=0.1) for i in range(3)]
@@ -149,7 +150,7 @@ def test_pts_paper_method_is_the_papers_pts() -> None:
     assert m.similarity(reps[0], reps[1]) == pts.similarity_pts(reps[0], reps[1])
     assert m.similarity(np.array([], dtype=np.int64), reps[1]) == 0.0
     assert m.select_reference(reps) == pts.select_reference(reps)[0]
-    assert ev.get_method("pts_paper", n=10).specs(2)[1].n_r == 10
+    assert ev.PtsPaper(n=10).specs(2)[1].n_r == 10
 
 
 def test_ed_and_dtw_work_on_z_scored_channels() -> None:
