@@ -186,12 +186,21 @@ def test_registry() -> None:
         ev.register_method("a,b", Table)
 
 
-@pytest.mark.skipif(variants_available() is None, reason="pts.variants exists")
-def test_pts_says_clearly_that_it_is_not_available_yet() -> None:
-    with pytest.raises(ev.MethodUnavailable, match="'pts' .*not available: pts.variants does not exist"):
-        ev.get_method("pts")
-    with pytest.raises(ev.MethodUnavailable):
-        ev.evaluate(_recs(4), "AABB", "abab", methods=["pts_paper", "pts"])
+def test_pts_is_the_recommended_variant_and_separates_rises_from_falls() -> None:
+    assert variants_available() is None
+    m = ev.get_method("pts")
+    assert isinstance(m, ev.PtsVariant) and m.variant == "recommended"
+    rng = np.random.default_rng(0)
+    recs, labels, groups = [], [], []
+    for g in range(3):
+        for label, sign in (("rise", 1.0), ("fall", -1.0)):
+            x = rng.normal(size=(300, 2))
+            x[100 + 10 * g:, 0] += 3.0 * sign
+            recs.append(pts.Recording(x, rate_hz=50.0))
+            labels.append(label)
+            groups.append(f"s{g}")
+    res = ev.evaluate(recs, labels, groups, methods=["pts"], protocol="logo")
+    assert res["methods"]["pts"]["nn_accuracy"] == 1.0 and res["methods"]["pts"]["auc"] == 1.0
 
 
 def test_pts_plugs_into_the_variants_when_they_exist(monkeypatch: pytest.MonkeyPatch) -> None:

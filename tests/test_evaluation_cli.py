@@ -10,7 +10,6 @@ import pytest
 
 import pts
 from pts.cli import main
-from pts.evaluation.pts_methods import variants_available
 
 METHODS = "pts_paper,ed,dtw"
 
@@ -112,12 +111,6 @@ def test_data_errors_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     m2 = tmp_path / "m2.csv"
     m2.write_text("path,label,group\ndata/s0_rise_1.csv,rise,s0\ndata/s1_fall_0.csv,fall,s1\n")
     assert "missing channels ['zz']" in _error(capsys, ["evaluate", str(m2), "--methods", "ed", "--channels", "zz"], 1)
-
-
-@pytest.mark.skipif(variants_available() is None, reason="pts.variants exists")
-def test_default_methods_say_pts_is_not_available(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    err = _error(capsys, ["evaluate", str(_collection(tmp_path))], 2)
-    assert "'pts' (the recommended PTS variant) is not available" in err and "--methods pts_paper,ed,dtw" in err
 
 
 def test_help_lists_the_command(capsys: pytest.CaptureFixture[str]) -> None:

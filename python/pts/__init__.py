@@ -28,7 +28,8 @@ from .recording import Recording, combine
 from .specs_toml import load_specs, save_specs
 from .comparison import compare_recordings
 from .changepoints import DetectResult, Rsst, detect
-from . import io, presets
+from . import io, presets, variants
+from .variants import similarity
 
 def _register_sim_envs() -> None:
     """Registers pts/SitUp-v0 with Gymnasium without importing MuJoCo (the entry point is a
@@ -46,6 +47,8 @@ def _register_sim_envs() -> None:
 _register_sim_envs()
 
 __all__ = [
+    "similarity",
+    "variants",
     "DetectResult",
     "Rsst",
     "detect",

@@ -75,6 +75,19 @@ def dtw_sum(
 ) -> float: ...
 
 @final
+def detect(
+    x: NDArray[np.float64], *, window: int = 8, min_size: int | None = None, order: int = 1,
+    beta: float = 1.5, products: bool = True,
+) -> tuple[NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]: ...
+def lcs_len_timed(
+    a: NDArray[np.int64], ta: NDArray[np.float64], b: NDArray[np.int64], tb: NDArray[np.float64], tol: float
+) -> int: ...
+def lcs_timed_matrix(
+    seqs_a: list[tuple[NDArray[np.int64], NDArray[np.float64]]],
+    seqs_b: list[tuple[NDArray[np.int64], NDArray[np.float64]]],
+    tol: float,
+) -> NDArray[np.int64]: ...
+
 class RsstStream:
     def __new__(cls, n_r: int, n_c: int, options: dict[str, object]) -> RsstStream: ...
     def push(self, samples: NDArray[np.float64]) -> NDArray[np.float64]: ...

@@ -108,10 +108,11 @@ def _threads(threads: Any) -> int | None:
 
 def encode(
     recording: Any,
-    specs: Sequence[SensorSpec],
+    specs: Sequence[SensorSpec] | None = None,
     *,
     channel_names: Sequence[str] | None = None,
     threads: int | None = 1,
+    variant: str = "paper",
 ) -> Encoding:
     """The phase transfer sequence of a recording.
 
@@ -122,6 +123,9 @@ def encode(
         channel_names: names of the recording's columns, for specs that name their channel.
         threads: channels are encoded on up to this many threads (``None``: every core);
             recordings under 2,000 samples in all stay on one thread.
+        variant: ``"paper"`` (default: the paper's PTS, bit for bit; needs ``specs``) or
+            ``"robust"`` / ``"recommended"`` (:mod:`pts.variants`: automatic transitions with
+            directions; ``specs`` optional, they pick channels and symbols).
 
     Returns:
         an :class:`Encoding`. A channel too short for its windows simply has no transitions
@@ -131,6 +135,13 @@ def encode(
         ValueError: non-finite samples, a bad spec, duplicate symbols,
             or a channel that does not exist.
     """
+    from .variants import encode_robust, resolve
+
+    if resolve(variant) == "robust":
+        return encode_robust(recording, specs, channel_names)
+    if specs is None:
+        raise TypeError("the paper variant needs specs (a sequence of SensorSpec); "
+                        "variant='recommended' needs none")
     x, specs = _resolve(recording, specs, channel_names)
     codes, event_times, times, scores = _core.encode(
         x, _core_specs(specs), threads=_threads(threads)
