@@ -74,7 +74,6 @@ def dtw_sum(
     metric: str = "euclidean",
 ) -> float: ...
 
-@final
 def detect(
     x: NDArray[np.float64], *, window: int = 8, min_size: int | None = None, order: int = 1,
     beta: float = 1.5, products: bool = True,
@@ -88,6 +87,7 @@ def lcs_timed_matrix(
     tol: float,
 ) -> NDArray[np.int64]: ...
 
+@final
 class RsstStream:
     def __new__(cls, n_r: int, n_c: int, options: dict[str, object]) -> RsstStream: ...
     def push(self, samples: NDArray[np.float64]) -> NDArray[np.float64]: ...
