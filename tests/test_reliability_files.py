@@ -11,6 +11,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
+import pts
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -124,7 +126,7 @@ def test_pts_encode_over_a_fuzzed_file_prints_one_error_line(folder: Path, junk:
     p.write_bytes(buf.getvalue())
     root = Path(__file__).resolve().parents[1]
     r = subprocess.run([sys.executable, "-m", "pts.cli", "encode", str(p), "-q"], capture_output=True, text=True,
-                       cwd=root, env={"PYTHONPATH": str(root / "python"), "PATH": "/usr/bin:/bin"})
+                       cwd=root, env={"PYTHONPATH": str(Path(pts.__file__).parents[1]), "PATH": "/usr/bin:/bin"})
     assert r.returncode == 1 and r.stdout == ""
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"pts encode: error: {p}: ") and "complex" in lines[0]

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+import pts
+
 ray = pytest.importorskip("ray", reason="the ray backend needs Ray: pip install '.[ray]' (in '.[test]')")
 
 from pts.execution import RayBackend  # noqa: E402
@@ -91,7 +93,7 @@ def test_a_local_ray_instance_listens_on_loopback_only() -> None:
 
 
 def _pts(*argv: str, env: dict[str, str] | None = None) -> subprocess.Popen[str]:
-    e = dict(os.environ if env is None else env, PYTHONPATH=str(ROOT / "python"))
+    e = dict(os.environ if env is None else env, PYTHONPATH=str(Path(pts.__file__).parents[1]))
     return subprocess.Popen([sys.executable, "-m", "pts.cli", *argv], env=e, cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
