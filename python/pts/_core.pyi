@@ -78,7 +78,7 @@ def dtw_sum(
 ) -> float: ...
 
 def detect(
-    x: NDArray[np.float64], *, window: int = 8, min_size: int | None = None, order: int = 1,
+    x: NDArray[np.float64], *, window: int = 8, columns: int | None = None, min_size: int | None = None, order: int = 1,
     beta: float = 1.5, products: bool = True,
 ) -> tuple[NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]: ...
 def lcs_len_timed(

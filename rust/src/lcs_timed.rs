@@ -85,7 +85,10 @@ mod tests {
         );
         // 1@0.2 ~ 1@0.1 and 0@0.4 ~ 0@0.3 (within 0.15); the last 1@0.9 is too late for any.
         assert_eq!(lcs_len_timed(&a, &ta, &b, &tb, 0.15).expect("ok"), 2);
-        assert_eq!(lcs_len_timed(&a[..3], &ta[..3], &b, &tb, 0.15).expect("ok"), 1);
+        assert_eq!(
+            lcs_len_timed(&a[..3], &ta[..3], &b, &tb, 0.15).expect("ok"),
+            1
+        );
         assert_eq!(lcs_len_timed(&a, &ta, &b, &tb, 0.0).expect("ok"), 0);
         assert!(lcs_len_timed(&a, &ta[..3], &b, &tb, 0.1).is_err());
         assert!(lcs_len_timed(&a, &ta, &b, &tb, -1.0).is_err());

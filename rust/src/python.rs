@@ -427,15 +427,39 @@ fn as_refs(v: &[Vec<u32>]) -> Vec<&[u32]> {
 
 /// |LCS(a, b)| of two int64 symbol arrays.
 #[pyfunction]
-fn lcs_len(a: PyReadonlyArray1<'_, i64>, b: PyReadonlyArray1<'_, i64>) -> PyResult<usize> {
+fn lcs_len(
+    py: Python<'_>,
+    a: PyReadonlyArray1<'_, i64>,
+    b: PyReadonlyArray1<'_, i64>,
+) -> PyResult<usize> {
     let (a, b, _) = symbol_pair(&a, &b, ["a", "b"])?;
-    Ok(lcs::lcs_len(&a, &b))
+    Ok(detach_if_long(py, a.len(), b.len(), || {
+        lcs::lcs_len(&a, &b)
+    }))
+}
+
+/// LCS tables of more cells than this run with the GIL released (a release and re-acquire
+/// costs ≈ 0.1 µs, against ≈ 1 µs for a table of this size, so short calls keep the GIL).
+const GIL_RELEASE_CELLS: u128 = 1 << 16;
+
+/// `f()`, with the GIL released when an `na × nb` table is long enough to be worth it.
+fn detach_if_long<T: Send>(
+    py: Python<'_>,
+    na: usize,
+    nb: usize,
+    f: impl FnOnce() -> T + Send,
+) -> T {
+    if (na as u128) * (nb as u128) > GIL_RELEASE_CELLS {
+        py.detach(f)
+    } else {
+        f()
+    }
 }
 
 /// |LCS(a, b)| of two strings (one symbol per character).
 #[pyfunction]
-fn lcs_len_str(a: &str, b: &str) -> usize {
-    lcs::lcs_len_str(a, b)
+fn lcs_len_str(py: Python<'_>, a: &str, b: &str) -> usize {
+    detach_if_long(py, a.len(), b.len(), || lcs::lcs_len_str(a, b))
 }
 
 /// `lcs_len_any`'s docstring with its text signature, as the fast-call entry shows it.
@@ -456,13 +480,18 @@ pts._validate.as_symbols.";
 #[pyfunction]
 fn lcs_len_any(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>) -> PyResult<usize> {
     if let (Ok(sa), Ok(sb)) = (a.cast::<PyString>(), b.cast::<PyString>()) {
-        return Ok(lcs::lcs_len_str(sa.to_str()?, sb.to_str()?));
+        let (sa, sb) = (sa.to_str()?, sb.to_str()?);
+        return Ok(detach_if_long(py, sa.len(), sb.len(), || {
+            lcs::lcs_len_str(sa, sb)
+        }));
     }
     let as_symbols = py.import("pts._validate")?.getattr("as_symbols")?;
     let aa: PyReadonlyArray1<'_, i64> = as_symbols.call1((a, "a"))?.extract()?;
     let bb: PyReadonlyArray1<'_, i64> = as_symbols.call1((b, "b"))?.extract()?;
     let (a, b, _) = symbol_pair(&aa, &bb, ["a", "b"])?;
-    Ok(lcs::lcs_len(&a, &b))
+    Ok(detach_if_long(py, a.len(), b.len(), || {
+        lcs::lcs_len(&a, &b)
+    }))
 }
 
 /// The `METH_FASTCALL` entry point of `lcs_len_any` (`pts.lcs_len`): two positional `str` are
@@ -498,7 +527,18 @@ unsafe extern "C" fn lcs_len_fastcall(
                 std::str::from_utf8_unchecked(std::slice::from_raw_parts(pa.cast(), na as usize)),
                 std::str::from_utf8_unchecked(std::slice::from_raw_parts(pb.cast(), nb as usize)),
             );
-            if let Ok(n) = std::panic::catch_unwind(|| lcs::lcs_len_str(sa, sb)) {
+            let run = || std::panic::catch_unwind(|| lcs::lcs_len_str(sa, sb));
+            let result = if (na as u128) * (nb as u128) > GIL_RELEASE_CELLS {
+                // SAFETY: the thread holds the GIL here; the buffers stay valid without it (the
+                // caller keeps the strings alive) and nothing below touches Python objects.
+                let state = ffi::PyEval_SaveThread();
+                let r = run();
+                ffi::PyEval_RestoreThread(state);
+                r
+            } else {
+                run()
+            };
+            if let Ok(n) = result {
                 return ffi::PyLong_FromSize_t(n);
             }
         }
@@ -619,11 +659,14 @@ fn lcs_matrix<'py>(
 /// |LCS(reference, current)| / |reference| (paper eq. 11).
 #[pyfunction]
 fn similarity_pts(
+    py: Python<'_>,
     reference: PyReadonlyArray1<'_, i64>,
     current: PyReadonlyArray1<'_, i64>,
 ) -> PyResult<f64> {
     let (r, c, _) = symbol_pair(&reference, &current, ["reference", "current"])?;
-    Ok(lcs::similarity_pts(&r, &c)?)
+    Ok(detach_if_long(py, r.len(), c.len(), || {
+        lcs::similarity_pts(&r, &c)
+    })?)
 }
 
 /// (symbols, positions, exact) of an MLCS.

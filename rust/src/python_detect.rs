@@ -27,11 +27,13 @@ fn count(v: i64, name: &str, min: i64) -> PyResult<usize> {
 /// Change points of a samples × channels array: (joint change points, per-channel change
 /// points, multi-scale scores N × C). See `pts.detect`.
 #[pyfunction]
-#[pyo3(name = "detect", signature = (x, *, window=8, min_size=None, order=1, beta=1.5, products=true))]
+#[allow(clippy::too_many_arguments)] // one keyword per DetectParams field, as Python sees them
+#[pyo3(name = "detect", signature = (x, *, window=8, columns=None, min_size=None, order=1, beta=1.5, products=true))]
 fn py_detect<'py>(
     py: Python<'py>,
     x: PyReadonlyArray2<'py, f64>,
     window: i64,
+    columns: Option<i64>,
     min_size: Option<i64>,
     order: i64,
     beta: f64,
@@ -39,6 +41,7 @@ fn py_detect<'py>(
 ) -> PyResult<DetectOut<'py>> {
     let params = DetectParams {
         window: count(window, "window", 2)?,
+        columns: columns.map(|c| count(c, "columns", 1)).transpose()?,
         min_size: min_size.map(|m| count(m, "min_size", 1)).transpose()?,
         order: count(order, "order", 0)?,
         beta,

@@ -2,7 +2,7 @@
 //! of its neighbourhood.
 //!
 //! Scale ladder: the series and its block averages by 2, 4, 8, … (an anti-aliased pyramid), each
-//! scored by RSST with n_r = n_c = `window` while it holds 8 windows, so the effective windows
+//! scored by RSST with n_r = `window`, n_c = `columns` while it holds 8 windows, so the effective windows
 //! are `window`·2^k samples, from `window` up to about an eighth of the series. A level costs
 //! half the one below it, so the ladder costs about twice the finest RSST. The score at a level
 //! is RSST's preliminary score x̂ (the subspace angle) times the filter |Δμ| + |Δs| of the level's
@@ -28,12 +28,13 @@ pub(crate) fn propose(
     x: &[f64],
     cost: &ArCost,
     window: usize,
+    columns: usize,
     min_size: usize,
 ) -> Result<(Vec<f64>, Vec<Candidate>)> {
     let n = x.len();
     let mut score = vec![0.0; n];
     let mut out = Vec::new();
-    let params = RsstParams::new(window, window);
+    let params = RsstParams::new(window, columns);
     let peaks = PeakParams {
         window,
         threshold: 0.0,
@@ -120,9 +121,13 @@ fn best_split(
 
 /// `x` minus its median, divided by its standard deviation (unchanged if constant).
 pub(crate) fn standardised(x: &[f64]) -> Vec<f64> {
-    let mut sorted = x.to_vec();
-    sorted.sort_unstable_by(f64::total_cmp);
-    let med = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+    let mut scratch = x.to_vec();
+    let med = if scratch.is_empty() {
+        0.0
+    } else {
+        let mid = scratch.len() / 2;
+        *scratch.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
     let n = x.len().max(1) as f64;
     let mean = x.iter().sum::<f64>() / n;
     let sd = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();

@@ -18,8 +18,10 @@ use ar_cost::{ArCost, MAX_ORDER};
 /// Options of [`detect`]; [`DetectParams::default`] is what `pts.detect` uses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DetectParams {
-    /// RSST n_r = n_c at the finest level of the ladder (≥ 2).
+    /// RSST n_r (and the filter's window) at the finest level of the ladder (≥ 2).
     pub window: usize,
+    /// RSST n_c (≥ 1); `None`: window / 2 (half the work of n_c = n_r, measured no worse).
+    pub columns: Option<usize>,
     /// Fewest samples in a segment (≥ 2·(order + 2)); `None`: 2·window.
     pub min_size: Option<usize>,
     /// AR order of the segment model (0 ..= 6).
@@ -34,6 +36,7 @@ impl Default for DetectParams {
     fn default() -> Self {
         DetectParams {
             window: 8,
+            columns: None,
             min_size: None,
             order: 1,
             beta: 1.5,
@@ -43,6 +46,11 @@ impl Default for DetectParams {
 }
 
 impl DetectParams {
+    /// The RSST n_c in effect.
+    pub fn columns(&self) -> usize {
+        self.columns.unwrap_or((self.window / 2).max(1))
+    }
+
     /// The segment length floor in effect.
     pub fn min_size(&self) -> usize {
         self.min_size.unwrap_or(2 * self.window)
@@ -55,6 +63,9 @@ impl DetectParams {
                 "window must be >= 2, got {}",
                 self.window
             )));
+        }
+        if self.columns() < 1 {
+            return Err(Error::invalid("columns must be >= 1"));
         }
         if self.order > MAX_ORDER {
             return Err(Error::invalid(format!(
@@ -132,7 +143,7 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
     let mut cands = Vec::with_capacity(chans.len());
     for (j, (x, c)) in chans.iter().zip(&costs).enumerate() {
         if n >= 2 * min_size && n >= 8 * params.window {
-            let (s, cs) = candidates::propose(x, c, params.window, min_size)?;
+            let (s, cs) = candidates::propose(x, c, params.window, params.columns(), min_size)?;
             if j < d_in {
                 scores.push(s);
             }

@@ -147,8 +147,10 @@ impl BlockSolver {
     /// through their n_c × n_c Gram matrix BᵀB in exact mode ([`Lifted`]).
     pub(crate) fn for_params(p: &RsstParams) -> Self {
         let mut s = Self::new(p.n_r, p.n_c);
-        // Fast mode solves the blocks it cannot vouch for exactly, by the same route.
-        if p.n_r <= SMALL_LIMIT {
+        // Fast mode solves the blocks it cannot vouch for exactly, by the same route. The
+        // route depends on the smaller side: a tall block (n_r > 64, few columns) is solved
+        // through BᵀB, not a dense n_r × n_r eigenproblem (≈ 1000× the work at 65 × 1).
+        if p.n_r.min(p.n_c) <= SMALL_LIMIT && (p.n_r <= SMALL_LIMIT || p.n_c < p.n_r) {
             if p.n_c < p.n_r {
                 s.lifted = Some(Box::new(Lifted::new(p.n_r, p.n_c)));
                 s.small = Some(SmallEigen::new(p.n_c));
@@ -216,7 +218,30 @@ impl BlockSolver {
 
     /// [`BlockSolver::decompose`] of the block at `x[k..]` whose position in its series is
     /// `id` (the stream passes each block as its own buffer: k = 0, id = block number).
+    ///
+    /// A block whose eigenproblem does not converge at the series' scale (a signal decaying
+    /// towards zero leaves Gram entries near the subnormal range, where QL's convergence test
+    /// underflows) is solved again at its own scale ([`decompose_rescaled`]).
     pub(crate) fn decompose_at(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        id: usize,
+        scale: f64,
+        params: &RsstParams,
+        out: &mut BlockFeatures,
+    ) -> Result<()> {
+        match self.decompose_at_raw(x, k, id, scale, params, out) {
+            Err(Error::Numerical(_)) => {
+                self.reset();
+                decompose_rescaled(x, k, scale, params, out)
+            }
+            r => r,
+        }
+    }
+
+    /// [`BlockSolver::decompose_at`] without the rescaled retry.
+    fn decompose_at_raw(
         &mut self,
         x: &[f64],
         k: usize,
@@ -422,7 +447,30 @@ impl BlockSolver {
 
     /// [`BlockSolver::decompose_batch`] of the blocks at `x[k..]` whose positions in their
     /// series are `id`, `id + 1`, … (the stream passes them as their own buffer: k = 0).
+    /// A batch that does not converge is solved block by block at each block's own scale.
     pub(crate) fn decompose_batch_at(
+        &mut self,
+        x: &[f64],
+        k: usize,
+        id: usize,
+        scale: f64,
+        params: &RsstParams,
+        outs: &mut [BlockFeatures],
+    ) -> Result<()> {
+        match self.decompose_batch_at_raw(x, k, id, scale, params, outs) {
+            Err(Error::Numerical(_)) => {
+                self.reset();
+                for (j, out) in outs.iter_mut().enumerate() {
+                    decompose_rescaled(x, k + j, scale, params, out)?;
+                }
+                Ok(())
+            }
+            r => r,
+        }
+    }
+
+    /// [`BlockSolver::decompose_batch_at`] without the rescaled retry.
+    fn decompose_batch_at_raw(
         &mut self,
         x: &[f64],
         k: usize,
@@ -440,7 +488,7 @@ impl BlockSolver {
             return self.decompose_fast_batch(x, k, id, rank, scale, params, outs);
         }
         for (j, out) in outs.iter_mut().enumerate() {
-            self.decompose_at(x, k + j, id + j, scale, params, out)?;
+            self.decompose_at_raw(x, k + j, id + j, scale, params, out)?;
         }
         Ok(())
     }
@@ -1066,6 +1114,33 @@ pub(crate) fn choose_l(sigma: &[f64], rule: LRule, l_max: Option<usize>) -> usiz
         Some(m) => l.min(m).max(1),
         None => l,
     }
+}
+
+/// The block at `x[k..]` (x already divided by `scale`) divided again by the power of two at
+/// or below its own largest magnitude, solved by a fresh faer solver, its singular values scaled
+/// back by both factors. The vectors do not depend on the scale; only σ (the degenerate test,
+/// the weights) does, and it is scaled back exactly.
+fn decompose_rescaled(
+    x: &[f64],
+    k: usize,
+    scale: f64,
+    params: &RsstParams,
+    out: &mut BlockFeatures,
+) -> Result<()> {
+    let span = params.n_r + params.n_c - 1;
+    let block = &x[k..(k + span).min(x.len())];
+    let max = block.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let own = if max >= f64::MIN_POSITIVE {
+        super::pow2_at_or_below(max)
+    } else if max > 0.0 {
+        2f64.powi(-600) // subnormal samples: × 2^600 is exact and normal
+    } else {
+        1.0
+    };
+    let local: Vec<f64> = block.iter().map(|v| v / own).collect();
+    // faer's dense solver (LAPACK's safeguards against underflow), not the small QL ones.
+    let mut solver = BlockSolver::with_solver(params.n_r, params.n_c, false);
+    solver.decompose_at_raw(&local, 0, 0, scale * own, params, out)
 }
 
 #[cfg(test)]
