@@ -86,3 +86,14 @@ def test_robust_similarity_is_symmetric_tolerant_in_time_and_its_reference_the_m
     assert np.allclose(m, m.T) and np.allclose(np.diag(m), 1.0)
     with pytest.raises(ValueError, match="unknown variant"):
         pts.similarity(encs[0], encs[1], variant="nope")
+
+
+def test_same_channel_changes_close_in_time_are_one_burst():
+    groups = variants.merge_bursts(np.array([10, 30, 40, 300, 320, 900]), 1000)  # gap 50 samples
+    assert [g.tolist() for g in groups] == [[10, 30, 40], [300, 320], [900]]
+    rng = np.random.default_rng(5)
+    x = rng.normal(scale=0.2, size=(1000, 1))
+    for k, start in enumerate(range(200, 400, 40)):  # a train of pulls: up, down, up, ...
+        x[start:start + 20, 0] += 3.0 if k % 2 == 0 else -3.0
+    enc = pts.encode(x, variant="robust")
+    assert len(enc) <= 4, enc.string  # the train is one change (and its segment), not ten

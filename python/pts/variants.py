@@ -37,6 +37,7 @@ STATES = ("n", "w", "s")  # a segment's dynamics: lag-1 autocorrelation < 0.5, <
 STATE_EDGES = (0.5, 0.9)
 LEVEL_FRACTION = 0.25  # |Δμ| below this many pooled sds: a change of spread or dynamics ("~")
 TIME_TOLERANCE = 0.15  # of the motion's duration
+BURST_GAP = 0.05  # same-channel changes closer than this fraction of the duration are one burst
 
 
 def resolve(variant: str) -> str:
@@ -51,6 +52,19 @@ def resolve(variant: str) -> str:
     if name not in VARIANTS:
         raise ValueError(f"unknown variant {variant!r}; known: {list(VARIANTS) + list(ALIASES)}")
     return name
+
+
+def merge_bursts(cps: IntArray, n: int) -> list[IntArray]:
+    """Groups of one channel's change points (sorted) where each is within ``BURST_GAP·n``
+    samples of the previous: an oscillation train (a teacher's pulls) is one event."""
+    gap = BURST_GAP * n
+    groups: list[list[int]] = []
+    for t in cps.tolist():
+        if groups and t - groups[-1][-1] < gap:
+            groups[-1].append(int(t))
+        else:
+            groups.append([int(t)])
+    return [np.asarray(g, np.int64) for g in groups]
 
 
 def change_kinds(x: np.ndarray, cps: IntArray) -> IntArray:
@@ -105,10 +119,23 @@ def encode_robust(recording: Any, specs: Sequence[Any] | None, channel_names: Se
                         np.zeros((0, d)), symbols)
     res = detect(x, full=True)
     codes, times, per = [], [], []
-    for j, cps in enumerate(res.per_channel):
-        kinds = change_kinds(x[:, j], cps)
-        states = segment_states(x[:, j], cps)
-        starts = np.concatenate([[0], cps]).astype(np.int64)
+    for j, cps_all in enumerate(res.per_channel):
+        bursts = merge_bursts(cps_all, n)
+        # A burst is one change: from the segment before its first change point to the one
+        # after its last (its direction), "~" when it rises and falls within.
+        firsts = np.array([b[0] for b in bursts], np.int64)
+        lasts = np.array([b[-1] for b in bursts], np.int64)
+        kinds = np.zeros(len(bursts), np.int64)
+        for i, b in enumerate(bursts):
+            inner = change_kinds(x[:, j], b)
+            if len(b) == 1:
+                kinds[i] = inner[0]
+            else:
+                k = set(inner.tolist()) - {2}
+                kinds[i] = k.pop() if len(k) == 1 else 2
+        cps = firsts
+        states = segment_states(x[:, j], lasts)
+        starts = np.concatenate([[0], firsts]).astype(np.int64)
         # Each change's direction, then the dynamics of the segment it opens (t = 0 included).
         codes.append(np.concatenate([per_ch * j + kinds, per_ch * j + len(KINDS) + states]))
         times.append(np.concatenate([cps, starts]))
