@@ -39,19 +39,29 @@ class Mlcs:
         return int(self.codes.size)
 
 
-def mlcs(seqs: Any, *, max_front: int = 20_000) -> Mlcs:
+def mlcs(seqs: Any, *, max_front: int = 20_000, max_seconds: float | None = 10.0) -> Mlcs:
     """The longest common subsequence of all ``seqs`` (str, integer arrays or Encodings).
 
     Exact (dominant-point search) while no search level exceeds ``max_front`` points — ample
     for ten PTSs of about fifty symbols (≈ 1 ms); beyond, a beam search (``exact=False``).
+    After ``max_seconds`` (``None``: no bound) every further level keeps at most 64 points, so
+    the search ends soon after (``exact=False``). Ctrl-C stops it (KeyboardInterrupt).
 
     Raises:
-        ValueError: no sequences, negative symbols, ``max_front < 1``.
+        ValueError: no sequences, negative symbols, ``max_front < 1``, ``max_seconds < 0``.
     """
     lists = as_symbol_list(seqs, "seqs")
     if not lists:
         raise ValueError("mlcs needs at least one sequence")
-    codes, positions, exact = _core.mlcs(lists, max_front=check_int(max_front, "max_front", 1))
+    if max_seconds is not None:
+        if isinstance(max_seconds, bool) or not isinstance(max_seconds, (int, float)):
+            raise TypeError(f"max_seconds must be a number or None, got {type(max_seconds).__name__}")
+        if not (max_seconds >= 0 and max_seconds != float("inf")):
+            raise ValueError(f"max_seconds must be a finite number >= 0 or None, got {max_seconds}")
+    codes, positions, exact = _core.mlcs(
+        lists, max_front=check_int(max_front, "max_front", 1),
+        max_seconds=None if max_seconds is None else float(max_seconds),
+    )
     return Mlcs(codes, positions, bool(exact))
 
 

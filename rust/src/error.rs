@@ -12,6 +12,8 @@ pub enum Error {
     InvalidArgument(String),
     /// A matrix decomposition failed to converge (only possible for pathological input).
     Numerical(String),
+    /// The host asked a long computation to stop (Ctrl-C; see [`crate::interrupt`]).
+    Interrupted,
 }
 
 /// Shorthand for results of the core.
@@ -29,6 +31,7 @@ impl fmt::Display for Error {
         match self {
             Error::InvalidArgument(m) => f.write_str(m),
             Error::Numerical(m) => write!(f, "numerical failure: {m}"),
+            Error::Interrupted => f.write_str("interrupted"),
         }
     }
 }

@@ -8,6 +8,7 @@ pub mod detect;
 pub mod dtw;
 pub mod encode;
 pub mod error;
+pub mod interrupt;
 pub mod lcs;
 pub mod lcs_timed;
 pub mod mlcs;

@@ -12,6 +12,9 @@
 //! search whose result is a common subsequence, possibly shorter, flagged `exact = false`.
 
 use std::collections::HashMap;
+use std::time::{Duration, Instant};
+
+use crate::interrupt::Checker;
 
 use crate::error::{Error, Result};
 
@@ -75,26 +78,53 @@ impl Successors {
     }
 }
 
-/// Keeps the points not dominated by another (≤ in every coordinate); duplicates once.
-/// The result is sorted by position sum (earliest first).
-fn minima<T>(points: Vec<(Vec<u32>, T)>) -> Vec<(Vec<u32>, T)> {
+/// Points (positions per sequence) with a payload each.
+type Points<T> = Vec<(Vec<u32>, T)>;
+
+/// The earliest `limit` points not dominated by another (≤ in every coordinate; duplicates
+/// once), sorted by position sum, and whether more than `limit` exist. Checks for interrupts
+/// every 1024 points.
+fn minima<T>(
+    points: Vec<(Vec<u32>, T)>,
+    limit: usize,
+    interrupt: &mut Checker,
+) -> Result<(Points<T>, bool)> {
     let mut pts = points;
     // Sorting by sum puts every dominator before what it dominates (stable: ties keep order).
     pts.sort_by_key(|(p, _)| p.iter().map(|&v| v as u64).sum::<u64>());
-    let mut keep: Vec<(Vec<u32>, T)> = Vec::with_capacity(pts.len());
-    'next: for (p, parent) in pts {
+    let mut keep: Vec<(Vec<u32>, T)> = Vec::with_capacity(pts.len().min(limit));
+    'next: for (i, (p, parent)) in pts.into_iter().enumerate() {
+        if i % 1024 == 0 {
+            interrupt.check()?;
+        }
         for (q, _) in &keep {
             if q.iter().zip(&p).all(|(a, b)| a <= b) {
                 continue 'next;
             }
         }
+        if keep.len() == limit {
+            return Ok((keep, true)); // a dominant point beyond the limit: the level is cut
+        }
         keep.push((p, parent));
     }
-    keep
+    Ok((keep, false))
 }
+
+/// Points per level once the time bound of [`mlcs_bounded`] has passed.
+pub const BEAM_AFTER_DEADLINE: usize = 64;
 
 /// The MLCS of `seqs` (at least one sequence), with at most `max_front` points per level.
 pub fn mlcs(seqs: &[&[u32]], max_front: usize) -> Result<Mlcs> {
+    mlcs_bounded(seqs, max_front, None)
+}
+
+/// [`mlcs`] within a time bound: once `deadline` has passed since the start, every further
+/// level keeps at most [`BEAM_AFTER_DEADLINE`] points (a narrow beam search, `exact = false`),
+/// so the search ends in about the time of that many levels more. Interruptible (see
+/// [`crate::interrupt`]).
+pub fn mlcs_bounded(seqs: &[&[u32]], max_front: usize, deadline: Option<Duration>) -> Result<Mlcs> {
+    let started = Instant::now();
+    let mut interrupt = Checker::default();
     if seqs.is_empty() {
         return Err(Error::invalid("mlcs needs at least one sequence"));
     }
@@ -148,10 +178,16 @@ pub fn mlcs(seqs: &[&[u32]], max_front: usize) -> Result<Mlcs> {
     }
     let mut last_level: Vec<usize> = Vec::new();
     while !cand.is_empty() {
-        let mut kept = minima(std::mem::take(&mut cand));
-        if kept.len() > max_front {
+        let late = deadline.is_some_and(|d| started.elapsed() >= d);
+        let limit = if late {
+            max_front.min(BEAM_AFTER_DEADLINE)
+        } else {
+            max_front
+        };
+        // Sorted by position sum: a cut level keeps its earliest points.
+        let (kept, cut) = minima(std::mem::take(&mut cand), limit, &mut interrupt)?;
+        if cut {
             exact = false;
-            kept.truncate(max_front); // sorted by position sum: keep the earliest points
         }
         last_level.clear();
         for (p, (c, parent)) in kept {

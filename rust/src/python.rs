@@ -5,7 +5,7 @@
 
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::ffi;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
@@ -24,8 +24,18 @@ use crate::similarity;
 
 impl From<Error> for PyErr {
     fn from(e: Error) -> PyErr {
-        PyValueError::new_err(e.to_string())
+        match e {
+            Error::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
+            e => PyValueError::new_err(e.to_string()),
+        }
     }
+}
+
+/// The core's interrupt hook ([`crate::interrupt`]): runs Python's signal handlers (taking
+/// the GIL for it); an exception from them (KeyboardInterrupt on Ctrl-C) means stop. Only the
+/// main thread sees signals, so computations on worker threads run to the end.
+fn python_interrupted() -> bool {
+    Python::attach(|py| py.check_signals().is_err())
 }
 
 fn count(v: i64, name: &str) -> PyResult<usize> {
@@ -302,6 +312,7 @@ fn encode_many<'py>(
         .enumerate()
         .map(|(i, (enc, (_, n)))| match enc {
             Ok(enc) => Ok(encode_out(py, enc, *n)),
+            Err(Error::Interrupted) => Err(Error::Interrupted.into()),
             Err(e) => Err(PyValueError::new_err(format!("recording {i}: {e}"))),
         })
         .collect()
@@ -674,17 +685,27 @@ type MlcsOut<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray2<i64>>, bool)
 
 /// MLCS of k int64 symbol arrays: (symbols, positions (len × k), exact).
 #[pyfunction]
-#[pyo3(signature = (seqs, *, max_front=20_000))]
+#[pyo3(signature = (seqs, *, max_front=20_000, max_seconds=None))]
 fn mlcs<'py>(
     py: Python<'py>,
     seqs: Vec<PyReadonlyArray1<'py, i64>>,
     max_front: i64,
+    max_seconds: Option<f64>,
 ) -> PyResult<MlcsOut<'py>> {
     let refs: Vec<&PyReadonlyArray1<'_, i64>> = seqs.iter().collect();
     let (v, inverse) = symbol_sets(&refs, &|i| format!("seqs[{i}]"))?;
     let max_front = count(max_front, "max_front")?;
     let k = v.len();
-    let m = py.detach(|| crate::mlcs::mlcs(&as_refs(&v), max_front))?;
+    let deadline = match max_seconds {
+        None => None,
+        Some(s) if s.is_finite() && s >= 0.0 => Some(std::time::Duration::from_secs_f64(s)),
+        Some(s) => {
+            return Err(PyValueError::new_err(format!(
+                "max_seconds must be a finite number >= 0 or None, got {s}"
+            )))
+        }
+    };
+    let m = py.detach(|| crate::mlcs::mlcs_bounded(&as_refs(&v), max_front, deadline))?;
     let symbols: Vec<i64> = match inverse {
         Some(inv) => m.symbols.iter().map(|&c| inv[c as usize]).collect(),
         None => m.symbols.iter().map(|&c| i64::from(c)).collect(),
@@ -879,6 +900,7 @@ fn codes_times(py: Python<'_>, c: Vec<u32>, t: Vec<usize>) -> CodesTimes<'_> {
 /// The native core of pts (Rust). Use the `pts` package, which validates and documents it.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    crate::interrupt::set_hook(python_interrupted);
     m.add_function(wrap_pyfunction!(py_rsst, m)?)?;
     m.add_function(wrap_pyfunction!(find_transitions, m)?)?;
     m.add_class::<PyChannelSpec>()?;

@@ -41,7 +41,9 @@ pub(crate) fn propose(
     };
     let mut level = standardised(x);
     let mut scale = 1usize;
+    let mut interrupt = crate::interrupt::Checker::default();
     while level.len() >= 8 * window && level.len() >= params.min_len() {
+        interrupt.check()?;
         let s = level_score(&level, &params, window)?;
         let max = s.iter().copied().fold(0.0, f64::max);
         if max > 0.0 {

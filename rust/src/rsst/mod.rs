@@ -128,10 +128,12 @@ pub(crate) fn preliminary_where(
         let mut solver = BlockSolver::for_params(p);
         let mut past_solver = BlockSolver::for_params(p);
         let (mut past, mut fut) = (BlockFeatures::default(), BlockFeatures::default());
+        let mut interrupt = crate::interrupt::Checker::default();
         for t in t_min..=t_max {
             if needed.is_some_and(|m| !m[t]) {
                 continue;
             }
+            interrupt.check()?;
             let kf = (t as isize + p.g) as usize;
             past_solver.decompose(x, t - span, scale, p, &mut past)?;
             solver.decompose(x, kf, scale, p, &mut fut)?;
@@ -177,6 +179,7 @@ fn scan_with_ring(
         })
     };
     let mut decomposed_upto = 0; // next block index to decompose
+    let mut interrupt = crate::interrupt::Checker::default();
     for t in t_min..=t_max {
         if needed.is_some_and(|m| !m[t]) {
             continue;
@@ -198,6 +201,7 @@ fn scan_with_ring(
             for (j, f) in batch.iter_mut().take(count).enumerate() {
                 *f = std::mem::take(&mut ring[(k + j) % ring_len]);
             }
+            interrupt.check()?;
             solver.decompose_batch(x, k, scale, p, &mut batch[..count])?;
             for (j, f) in batch.into_iter().take(count).enumerate() {
                 ring[(k + j) % ring_len] = f;
