@@ -1,6 +1,6 @@
 """Small, deliberately naive reference implementations of the pts core.
 
-Written straight from ``shared/docs/rsst.md`` and ``docs/api.md``; they share no code or approach
+Written straight from ``docs/rsst.md`` and ``docs/api.md``; they share no code or approach
 with the Rust core (plain loops, one ``np.linalg.svd`` per Hankel block, textbook dynamic
 programming).  Speed is irrelevant here, readability is everything.
 

@@ -94,7 +94,7 @@ def rsst_options(
 def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArray:
     """Robust singular spectrum transformation: a change score for every sample of ``x``.
 
-    Implements ``shared/docs/rsst.md`` exactly (the paper's Algorithm 2 made precise).
+    Implements ``docs/rsst.md`` exactly (the paper's Algorithm 2 made precise).
 
     Args:
         x: the series, shape ``(N,)``, any real dtype; converted to float64. Must be finite.
