@@ -261,6 +261,17 @@ def run_experiment(command: str, kept: str, backend: Any, job: Callable[[Any], o
     return 0
 
 
+VARIANT_CHOICES = ("paper", "robust", "recommended")
+
+
+def add_variant_argument(p: argparse.ArgumentParser) -> None:
+    """``--variant NAME``: the PTS variant of an experiment (:mod:`pts.variants`; default paper)."""
+    p.add_argument("--variant", choices=VARIANT_CHOICES, default="paper", metavar="NAME",
+                   help="PTS variant (pts.variants): paper (default: the paper's PTS), robust, or "
+                   "recommended (an alias of robust). It picks the reference, the PTS sub-goal reward, "
+                   "and the PTS similarities and lengths of Fig. 12 and Table IV")
+
+
 def add_force_argument(p: argparse.ArgumentParser) -> None:
     """``--force``: replace results of other parameters in ``--out`` (else a usage error)."""
     p.add_argument("--force", action="store_true",

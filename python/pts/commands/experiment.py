@@ -6,7 +6,10 @@ import argparse
 import dataclasses
 from typing import Any
 
-from ._common import add_backend_arguments, add_force_argument, backend_from_args, output_folder, run_experiment, seed
+from ._common import (
+    add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, output_folder, run_experiment,
+    seed,
+)
 
 
 def _situp(args: argparse.Namespace) -> int:
@@ -17,7 +20,7 @@ def _situp(args: argparse.Namespace) -> int:
     backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
     output_folder("experiment situp", args.out)
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
-    p = dataclasses.replace(p, online=args.online, **({} if args.runs is None else {"runs": args.runs}))
+    p = dataclasses.replace(p, online=args.online, variant=args.variant, **({} if args.runs is None else {"runs": args.runs}))
     return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b, force=args.force))
 
 
@@ -41,6 +44,7 @@ def register(subparsers: Any) -> None:
     s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_variant_argument(s)
     add_force_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_situp)

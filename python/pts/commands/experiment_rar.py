@@ -10,7 +10,7 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import EXIT_USAGE, add_force_argument, experiment_subparsers, output_folder, seed
+from ._common import EXIT_USAGE, add_force_argument, add_variant_argument, experiment_subparsers, output_folder, seed
 
 
 def _rar(args: argparse.Namespace) -> int:
@@ -23,7 +23,9 @@ def _rar(args: argparse.Namespace) -> int:
         if v is not None and v < 1:
             raise SystemExit(f"pts experiment rar: --{name.replace('_', '-')} must be >= 1, got {v}")
     p = RarParams.quick(args.seed) if args.quick else RarParams(seed=args.seed)
-    kw = {k: v for k, v in (("n_trials", args.trials), ("random_per_length", args.random_per_length)) if v is not None}
+    kw: dict[str, Any] = {k: v for k, v in (("n_trials", args.trials), ("random_per_length", args.random_per_length))
+                          if v is not None}
+    kw["variant"] = args.variant
     from ..experiments.folder import FolderBusy, ParamsMismatch
 
     output_folder("experiment rar", args.out)
@@ -52,5 +54,6 @@ def register(subparsers: Any) -> None:
     s.add_argument("--random-per-length", type=int, default=None,
                    help="random strings per length (default 200; 50 with --quick)")
     s.add_argument("--quick", action="store_true", help="smoke version: 3 demonstrations, 2 SS, 2 RAR trials")
+    add_variant_argument(s)
     add_force_argument(s)
     s.set_defaults(func=_rar)

@@ -11,7 +11,7 @@ import dataclasses
 from typing import Any
 
 from ._common import (
-    add_backend_arguments, add_force_argument, backend_from_args, experiment_subparsers, output_folder, run_experiment,
+    add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, experiment_subparsers, output_folder, run_experiment,
     seed,
 )
 
@@ -26,7 +26,7 @@ def _walk(args: argparse.Namespace) -> int:
         if v is not None and v < 1:
             raise SystemExit(f"pts experiment walk: --{name.replace('_', '-')} must be >= 1, got {v}")
     p = WalkParams.quick(args.seed) if args.quick else WalkParams(seed=args.seed)
-    kw: dict[str, Any] = {"online": args.online}
+    kw: dict[str, Any] = {"online": args.online, "variant": args.variant}
     if args.runs is not None:
         kw["runs"] = args.runs
     if args.max_episodes is not None:
@@ -63,6 +63,7 @@ def register(subparsers: Any) -> None:
     s.add_argument("--quick", action="store_true", help="smoke version: 1 run per reward, 3 + 1 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_variant_argument(s)
     add_force_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_walk)

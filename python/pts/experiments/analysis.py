@@ -62,14 +62,20 @@ def _paired(used: list[int], base: list[int]) -> dict[str, int]:
 
 
 def similarities(demo: DemoPhase, motion: np.ndarray) -> dict[str, float]:
-    """ED, TW and PTS similarity of a whole motion (samples × Table I channels) to the reference."""
+    """ED, TW and PTS similarity of a whole motion (samples × Table I channels) to the reference;
+    PTS (and its ``length``) in the demonstration phase's variant (:attr:`DemoPhase.variant`)."""
     ref = demo.demos[demo.reference]
-    codes = encode(motion, demo.specs, channel_names=demo.channels).codes
+    if demo.variant == "paper":
+        codes = encode(motion, demo.specs, channel_names=demo.channels).codes
+        pts_sim, n = similarity_pts(demo.reference_codes, codes), codes.size
+    else:
+        enc = demo.encode(motion)
+        pts_sim, n = demo.similarity(enc), len(enc.codes)
     return {
         "ED": similarity_ed(ref, motion, c_e=demo.c_e),
         "TW": similarity_tw(ref, motion, c_t=demo.c_t),
-        "PTS": similarity_pts(demo.reference_codes, codes),
-        "length": float(codes.size),
+        "PTS": pts_sim,
+        "length": float(n),
     }
 
 

@@ -2,7 +2,8 @@
 
 N_dm teacher-supported sit-ups from the simulator, their PTS under the Table I specs
 (simulation column), the reference by eq. (1), and the sub-goals g^E, g^T, g^P of eqs.
-(9)–(11) built on the reference, with c^E, c^T calibrated on the demonstrations.
+(9)–(11) built on the reference, with c^E, c^T calibrated on the demonstrations. With another
+PTS variant (:mod:`pts.variants`), the PTS, the reference rule and g^P are that variant's.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 
 from ..encoding import Encoding, encode
 from ..learn import EuclideanSubGoal, PTSSubGoal, SubGoal, TimeWarpSubGoal, calibrate_scales
-from ..sequences import select_reference
+from ..sequences import select_reference, similarity_pts
 from ..spec import SensorSpec
 
 
@@ -47,9 +48,11 @@ class DemoPhase:
         channels: the spec channels, in spec order (the ED/TW sub-goal channels too).
         demos: each demonstration's spec channels, float64 (N_j, 11), sensor units, 200 Hz.
         encodings: each demonstration's PTS.
-        reference: i^r of eq. (1); lcs_scores: its per-demo LCS sums, (N_dm,).
+        reference: i^r of eq. (1) (another variant: that variant's rule); lcs_scores: the
+            per-demo scores of the rule (eq. 1: LCS sums), (N_dm,).
         c_e, c_t: the calibrated scales; calibration: the distances behind them.
         seconds: wall time of the simulation and of the encoding.
+        variant: the PTS variant of ``encodings``, the reference and g^P (``paper``: the paper's).
     """
 
     specs: tuple[SensorSpec, ...]
@@ -62,6 +65,7 @@ class DemoPhase:
     c_t: float
     calibration: dict[str, Any]
     seconds: dict[str, float]
+    variant: str = "paper"
 
     @property
     def reference_codes(self) -> np.ndarray:
@@ -78,12 +82,26 @@ class DemoPhase:
         if kind == "TW":
             return TimeWarpSubGoal(ref, self.c_t, self.channels)
         if kind == "PTS":
-            return PTSSubGoal(self.reference_codes, self.specs)
+            if self.variant == "paper":
+                return PTSSubGoal(self.reference_codes, self.specs)
+            return PTSSubGoal(self.encodings[self.reference], self.specs, variant=self.variant)
         raise ValueError(f"reward must be one of none, PTS, ED, TW; got {kind!r}")
 
+    def encode(self, motion: np.ndarray) -> Encoding:
+        """The PTS of a motion (samples × the spec channels, in spec order) in this phase's variant."""
+        return encode(motion, self.specs, channel_names=self.channels, variant=self.variant)
+
+    def similarity(self, enc: Encoding) -> float:
+        """The PTS similarity of ``enc`` (an encoding of this phase's variant) to the reference."""
+        if self.variant == "paper":
+            return float(similarity_pts(self.reference_codes, enc.codes))
+        from ..variants import similarity
+
+        return similarity(self.encodings[self.reference], enc, variant=self.variant)
+
     def summary(self) -> dict[str, Any]:
-        """JSON-ready description (no raw samples)."""
-        return {
+        """JSON-ready description (no raw samples); ``variant`` only when it is not ``paper``."""
+        return ({} if self.variant == "paper" else {"variant": self.variant}) | {
             "n_demos": len(self.demos),
             "reference": self.reference,
             "lcs_scores": self.lcs_scores.tolist(),
@@ -100,12 +118,13 @@ class DemoPhase:
 
 
 def demonstration_phase(
-    n_demos: int, seed: int, *, c_e: float | None = None, c_t: float | None = None
+    n_demos: int, seed: int, *, c_e: float | None = None, c_t: float | None = None, variant: str = "paper"
 ) -> DemoPhase:
     """Run N_dm TS sit-ups (``pts.sim.demonstrate``), encode them, select the reference (eq. 1).
 
     Args:
         c_e, c_t: override the calibrated scales of g^E, g^T.
+        variant: the PTS variant (:mod:`pts.variants`) of the encodings, the reference rule and g^P.
 
     Raises:
         RuntimeError: if a demonstration did not sit the robot up.
@@ -121,16 +140,21 @@ def demonstration_phase(
     if failed:
         raise RuntimeError(f"TS demonstrations {failed} did not sit up; the simulator is not ready")
     demos = [r.columns(list(channels)) for r in recs]
-    phase = from_recordings(demos, specs, c_e=c_e, c_t=c_t)
+    phase = from_recordings(demos, specs, c_e=c_e, c_t=c_t, variant=variant)
     phase.seconds["simulate"] = t_sim
     return phase
 
 
 def from_recordings(
-    demos: Sequence[np.ndarray], specs: Sequence[SensorSpec], *, c_e: float | None = None, c_t: float | None = None
+    demos: Sequence[np.ndarray], specs: Sequence[SensorSpec], *, c_e: float | None = None, c_t: float | None = None,
+    variant: str = "paper",
 ) -> DemoPhase:
     """Representation phase on given demonstrations (each (N_j, len(specs)): the spec channels in
-    spec order, sensor units): encode, select the reference by eq. (1), calibrate c^E, c^T."""
+    spec order, sensor units): encode, select the reference by eq. (1) (another ``variant``: by
+    its rule, :func:`pts.variants.select_reference`), calibrate c^E, c^T."""
+    from ..variants import resolve
+
+    variant = resolve(variant)
     specs = tuple(specs)
     channels = tuple(str(s.channel) for s in specs)
     t0 = time.perf_counter()
@@ -138,8 +162,14 @@ def from_recordings(
     for d in arrays:
         if d.ndim != 2 or d.shape[1] != len(specs):
             raise ValueError(f"each demonstration must be (samples, {len(specs)}), got {d.shape}")
-    encodings = tuple(encode(d, specs, channel_names=channels) for d in arrays)
-    ref, scores = select_reference([e.codes for e in encodings])
+    if variant == "paper":
+        encodings = tuple(encode(d, specs, channel_names=channels) for d in arrays)
+        ref, scores = select_reference([e.codes for e in encodings])
+    else:
+        from ..variants import select_reference as select_variant
+
+        encodings = tuple(encode(d, specs, channel_names=channels, variant=variant) for d in arrays)
+        ref, scores = select_variant(encodings, variant=variant)
     t_enc = time.perf_counter() - t0
     t0 = time.perf_counter()
     if len(arrays) > 1:
@@ -152,5 +182,5 @@ def from_recordings(
         lcs_scores=np.asarray(scores), c_e=float(cal["c_e"] if c_e is None else c_e),
         c_t=float(cal["c_t"] if c_t is None else c_t),
         calibration={"ed_distances": cal["ed_distances"], "tw_distances": cal["tw_distances"]},
-        seconds={"simulate": 0.0, "encode": t_enc, "calibrate": t_cal},
+        seconds={"simulate": 0.0, "encode": t_enc, "calibrate": t_cal}, variant=variant,
     )

@@ -38,6 +38,18 @@ class RarParams:
     n_ss: int = 10             # SS {a1, a1} sit-ups, for the SS rows
     random_lengths: tuple[int, ...] = RANDOM_LENGTHS
     random_per_length: int = 200
+    variant: str = "paper"     # the PTS variant (pts.variants): encodings, reference rule, Fig. 12c, Table IV
+
+    def __post_init__(self) -> None:
+        from ..variants import resolve
+
+        object.__setattr__(self, "variant", resolve(self.variant))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready parameters; ``variant`` only when it is not ``paper``."""
+        from .situp import variant_dict
+
+        return variant_dict(asdict(self) | {"random_lengths": list(self.random_lengths)})
 
     @classmethod
     def quick(cls, seed: int = 0) -> RarParams:
@@ -68,6 +80,12 @@ def _codes(demo: DemoPhase, motions: list[np.ndarray]) -> list[np.ndarray]:
     return [encode(m, demo.specs, channel_names=demo.channels).codes for m in motions]
 
 
+def _string(demo: DemoPhase, motion: np.ndarray) -> str:
+    if demo.variant == "paper":
+        return encode(motion, demo.specs, channel_names=demo.channels).string
+    return demo.encode(motion).string
+
+
 def run_rar(
     out: Path | str, params: RarParams | None = None, *, progress: Callable[[str], None] = _print,
     force: bool = False,
@@ -82,7 +100,7 @@ def run_rar(
     p = params or RarParams()
     out = Path(out)
     with locked(out):
-        claim(out, "rar", asdict(p) | {"random_lengths": list(p.random_lengths)}, force=force)
+        claim(out, "rar", p.to_dict(), force=force)
         return _run(out, p, progress)
 
 
@@ -90,8 +108,8 @@ def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, 
     from ..sim.rar import roll_and_rise
 
     t0 = time.perf_counter()
-    progress(f"demonstration phase: {p.n_demos} TS sit-ups ...")
-    demo = demonstration_phase(p.n_demos, p.seed)
+    progress(f"demonstration phase: {p.n_demos} TS sit-ups ..." + ("" if p.variant == "paper" else f" (PTS variant {p.variant})"))
+    demo = demonstration_phase(p.n_demos, p.seed, variant=p.variant)
     progress(f"{p.n_ss} SS sit-ups, {p.n_trials} roll-and-rise trials ...")
     ss = ss_situps(p.n_ss, p.seed, demo.channels)
     recs = roll_and_rise(p.n_trials, p.seed)
@@ -101,6 +119,47 @@ def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, 
     lengths = {"TS": [len(e) for e in demo.encodings], "SS": [int(x) for x in f["groups"]["SS"]["length"]],
                "RAR": [int(x) for x in f["groups"]["RAR"]["length"]]}
     t4 = rar_analysis.table_iv(lengths)
+    if demo.variant == "paper":
+        mixes, random, matched, paper_model = _random_strings(demo, f, ss, rar, p)
+    else:  # the random-string test is of eq. (11)'s |LCS| / |o_r|, the paper variant's similarity
+        mixes, random, matched, paper_model = {}, {}, [], None
+    t_an = time.perf_counter() - t0 - t_sim
+    figs: list[str] = []
+    if figures.available():
+        rar_figures.fig12c(f, out / "rar_fig12c.png")
+        figs = ["rar_fig12c.png"]
+        if random:
+            rar_figures.similarity_vs_length(f, random, out / "rar_similarity_vs_length.png")
+            figs.append("rar_similarity_vs_length.png")
+    else:
+        progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
+    results: dict[str, Any] = {
+        "version": __version__, "variant": p.variant, "params": p.to_dict(),
+        "trials": {"n": len(recs), "successful": sum(r.success for r in recs),
+                   "lean_deg": [float(r.meta["lean_deg"]) for r in recs],
+                   "switch_times": [r.meta["switch_times"] for r in recs],
+                   "samples": [len(r) for r in recs],
+                   "pts": [_string(demo, m) for m in rar]},
+        "reference": {"index": demo.reference, "pts": demo.encodings[demo.reference].string},
+        "fig12c": f, "table_iv": t4, "random": random, "length_matched": matched,
+        "paper_length_model": paper_model,
+        "symbol_mix": {k: v.tolist() for k, v in mixes.items()},
+        "timing": {"simulate_s": t_sim, "analysis_s": t_an, "wall_s": time.perf_counter() - t0},
+    }
+    results["notes"] = notes(results)
+    rar_report.write_tables(out, f, t4, random)
+    rar_report.write_report(out, results, figs)
+    progress(rar_report.fig12c_markdown(f))
+    progress(rar_report.table_iv_markdown(t4))
+    progress(f"report: {out / 'rar.md'}")
+    return results
+
+
+def _random_strings(
+    demo: DemoPhase, f: dict[str, Any], ss: list[np.ndarray], rar: list[np.ndarray], p: RarParams,
+) -> tuple[dict[str, np.ndarray], dict[str, Any], list[dict[str, Any]], dict[str, Any]]:
+    """The paper's explanation of RAR's PTS similarity, measured (eq. 11): symbol mixes, random
+    strings of growing length, each motion next to random strings of its length, a length-only model."""
     n_sym = len(demo.specs)
     ts_codes = [e.codes for j, e in enumerate(demo.encodings) if j != demo.reference]
     mixes = {"TS": rar_analysis.symbol_frequencies(ts_codes, n_sym),
@@ -119,35 +178,7 @@ def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, 
     # The paper's lengths under a length-only model: TS reference 35, SS 29, RAR 46 symbols
     paper_model = rar_analysis.length_only_model(35, (29, 35, 46, 60, 80, 100, 120, 150), n_symbols=n_sym,
                                                  seed=p.seed)
-    t_an = time.perf_counter() - t0 - t_sim
-    figs: list[str] = []
-    if figures.available():
-        rar_figures.fig12c(f, out / "rar_fig12c.png")
-        rar_figures.similarity_vs_length(f, random, out / "rar_similarity_vs_length.png")
-        figs = ["rar_fig12c.png", "rar_similarity_vs_length.png"]
-    else:
-        progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
-    par = asdict(p) | {"random_lengths": list(p.random_lengths)}
-    results: dict[str, Any] = {
-        "version": __version__, "params": par,
-        "trials": {"n": len(recs), "successful": sum(r.success for r in recs),
-                   "lean_deg": [float(r.meta["lean_deg"]) for r in recs],
-                   "switch_times": [r.meta["switch_times"] for r in recs],
-                   "samples": [len(r) for r in recs],
-                   "pts": [encode(m, demo.specs, channel_names=demo.channels).string for m in rar]},
-        "reference": {"index": demo.reference, "pts": demo.encodings[demo.reference].string},
-        "fig12c": f, "table_iv": t4, "random": random, "length_matched": matched,
-        "paper_length_model": paper_model,
-        "symbol_mix": {k: v.tolist() for k, v in mixes.items()},
-        "timing": {"simulate_s": t_sim, "analysis_s": t_an, "wall_s": time.perf_counter() - t0},
-    }
-    results["notes"] = notes(results)
-    rar_report.write_tables(out, f, t4, random)
-    rar_report.write_report(out, results, figs)
-    progress(rar_report.fig12c_markdown(f))
-    progress(rar_report.table_iv_markdown(t4))
-    progress(f"report: {out / 'rar.md'}")
-    return results
+    return mixes, random, matched, paper_model
 
 
 def notes(results: dict[str, Any]) -> list[str]:
@@ -165,7 +196,7 @@ def notes(results: dict[str, Any]) -> list[str]:
     if rar_m is not None and ts_m is not None:
         out.append(f"- Table IV: RAR PTS {rar_m:.2f} vs TS {ts_m:.2f} symbols (paper 45.67 vs 35.39): RAR is "
                    f"{'longer' if rar_m > ts_m else 'not longer'}; the reference has {f['reference_length']}.")
-    rnd = results["random"]["uniform"]
+    rnd = results["random"].get("uniform", {"mean": []})
     if len(rnd["mean"]) > 1:
         inc = all(b >= a - 0.02 for a, b in zip(rnd["mean"], rnd["mean"][1:]))
         out.append(f"- Random strings: mean similarity {rnd['mean'][0]:.2f} at length {rnd['lengths'][0]} to "

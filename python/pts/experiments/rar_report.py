@@ -96,7 +96,7 @@ def write_tables(out: Path, f: dict[str, Any], t4: dict[str, Any], random: dict[
         for name, r in random.items():
             for i, L in enumerate(r["lengths"]):
                 w.writerow([name, L, r["mean"][i], r["std"][i], r["min"][i], r["max"][i], r["per_length"]])
-    (out / "rar_random.md").write_text(random_markdown(random))
+    (out / "rar_random.md").write_text(random_markdown(random) if random else RANDOM_NOT_RUN + "\n")
 
 
 def section(results: dict[str, Any], figures: list[str]) -> str:
@@ -105,12 +105,36 @@ def section(results: dict[str, Any], figures: list[str]) -> str:
     rar = results["trials"]
     lines = [
         "## Roll-and-rise (paper Sec. IV-3, Fig. 12c, Table IV)", "",
-        f"{rar['n']} scripted RAR trials (seed {results['params']['seed']}), {rar['successful']} ended sitting "
+        _variant_line(results) + f"{rar['n']} scripted RAR trials (seed {results['params']['seed']}), "
+        f"{rar['successful']} ended sitting "
         f"(final lean {_rng(rar['lean_deg'])} deg; sitting is −20 … +30). Compared with the TS sit-up reference "
         f"(|o_r| = {f['reference_length']} symbols) together with {len(f['groups']['TS']['PTS'])} TS demonstrations and "
         f"{len(f['groups'].get('SS', {}).get('PTS', []))} SS {{a1, a1}} sit-ups.", "",
         "### Fig. 12(c): similarity to the TS sit-up reference", "", fig12c_markdown(f),
         "### Table IV: PTS lengths", "", table_iv_markdown(t4),
+    ]
+    if not rnd:
+        lines += [RANDOM_NOT_RUN, ""]
+    else:
+        lines += _random_section(results, rnd)
+    lines += results.get("notes", [])
+    if figures:
+        lines += [""] + [f"![{x}]({x})" for x in figures]
+    return "\n".join(lines) + "\n"
+
+
+RANDOM_NOT_RUN = ("The random-string test (the paper's explanation of RAR's high g^P = |LCS(o_r, o_c)| / |o_r|) "
+                  "measures eq. (11), the `paper` variant's similarity; it is not run under another variant.")
+
+
+def _variant_line(results: dict[str, Any]) -> str:
+    v = results.get("variant", "paper")
+    return "" if v == "paper" else (f"PTS variant `{v}` (pts.variants): the reference, the PTS similarities and "
+                                    "the PTS lengths are that variant's. ")
+
+
+def _random_section(results: dict[str, Any], rnd: dict[str, Any]) -> list[str]:
+    lines = [
         "### The paper's explanation: random transition strings of growing length", "",
         f"Mean PTS similarity (eq. 11) to the reference of {rnd[next(iter(rnd))]['per_length']} random strings per "
         "length (uniform: each transition at any of the 11 Table I sensors; RAR mix: sensors drawn with the RAR "
@@ -124,10 +148,7 @@ def section(results: dict[str, Any], figures: list[str]) -> str:
                   "| motion length | " + " | ".join(str(x) for x in pm["lengths"]) + " |",
                   "|---|" + "---|" * len(pm["lengths"]),
                   "| g^P | " + " | ".join(f"{v:.3f}" for v in pm["mean"]) + " |", ""]
-    lines += results.get("notes", [])
-    if figures:
-        lines += [""] + [f"![{x}]({x})" for x in figures]
-    return "\n".join(lines) + "\n"
+    return lines
 
 
 def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None:

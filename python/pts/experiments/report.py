@@ -169,6 +169,26 @@ def subgoals_markdown(res: dict[str, Any]) -> str:
     return md(res)
 
 
+def variant_line(results: dict[str, Any]) -> str:
+    """The report's statement of the PTS variant its PTS numbers use (:mod:`pts.variants`)."""
+    v = results.get("variant", "paper")
+    if v == "paper":
+        return ("PTS variant: `paper` (the paper's PTS: Table I RSST peaks, reference by eq. (1), "
+                "g^P = |LCS(o_r, o_c)| / |o_r|).")
+    return (f"PTS variant: `{v}` (pts.variants): the PTS of every motion, the reference rule, g^P of the PTS "
+            f"learning runs, Fig. 12's PTS similarities and Table IV's lengths are the `{v}` variant's; ED and TW "
+            "are measured on the reference it selects.")
+
+
+def pts_bound_note(variant: str, ss_lengths: list[int], n_ref: int) -> str:
+    """Under ``paper``, the bound |o_c| / |o_r| on g^P; under ``robust``, the symmetric form's bound."""
+    if variant == "paper":
+        return (f"g^P = |LCS(o_r, o_c)| / |o_r| is at most |o_c| / |o_r|: with |o_r| = {n_ref} and SS "
+                f"PTS of {_range(ss_lengths)} symbols, an SS sit-up can score at most {_bound(ss_lengths, n_ref)}.")
+    return (f"g^P = 2·|LCS_τ(o_r, o_c)| / (|o_r| + |o_c|) is at most 2·min(|o_r|, |o_c|) / (|o_r| + |o_c|): "
+            f"|o_r| = {n_ref}, SS PTS of {_range(ss_lengths)} symbols.")
+
+
 def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None:
     """``results.json`` and ``report.md`` (tables, figures, disagreements with the paper)."""
     write_json(out / "results.json", results)
@@ -180,14 +200,13 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
         f"{d['n_demos']} TS demonstrations, reference i^r = {d['reference']}. "
         f"Wall time {results['timing']['wall_s']:.1f} s.", "",
         "The simulated robot is not the paper's: numbers are measured here, not copied.", "",
+        variant_line(results), "",
         "## Table III: learning the SS sit-up", "", table_iii_markdown(rows),
         "avg speed counts a failed run as the episode limit; the paper does not say how it counted them.", "",
         "## Fig. 12(a): similarity to the reference, TS boundary", "", fig12a_markdown(rob),
         f"{rob['n_ts']} TS demonstrations (reference excluded), {rob['n_ss']} distinct SS sit-ups (the successful "
         "streaks that ended the converged runs).", "",
-        f"g^P = |LCS(o_r, o_c)| / |o_r| is at most |o_c| / |o_r|: with |o_r| = {d['pts_lengths'][d['reference']]} and SS "
-        f"PTS of {_range(rob['ss_lengths'])} symbols, an SS sit-up can score at most "
-        f"{_bound(rob['ss_lengths'], d['pts_lengths'][d['reference']])}.", "",
+        pts_bound_note(results.get("variant", "paper"), rob["ss_lengths"], d["pts_lengths"][d["reference"]]), "",
         "## Table IV: PTS lengths", "", table_iv_markdown(t4), "",
         "## Where the results disagree with the paper", "",
     ]

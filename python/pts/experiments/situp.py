@@ -46,6 +46,12 @@ class SitUpParams:
     q: QConfig = QConfig()
     run: RunConfig = RunConfig()
     online: bool = False  # the paper updates offline, at the end of each episode
+    variant: str = "paper"  # the PTS variant (pts.variants): encodings, reference rule, g^P, Fig. 12a, Table IV
+
+    def __post_init__(self) -> None:
+        from ..variants import resolve
+
+        object.__setattr__(self, "variant", resolve(self.variant))
 
     @classmethod
     def quick(cls, seed: int = 0) -> SitUpParams:
@@ -53,10 +59,14 @@ class SitUpParams:
         return cls(runs=2, seed=seed, n_demos=3)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready parameters."""
-        d = asdict(self)
-        d["rewards"] = list(self.rewards)
-        return d
+        """JSON-ready parameters; ``variant`` only when it is not ``paper`` (so the paper's
+        parameters, and the folders holding its runs, stay as they were)."""
+        return variant_dict(asdict(self) | {"rewards": list(self.rewards)})
+
+
+def variant_dict(d: dict[str, Any]) -> dict[str, Any]:
+    """Parameters ``d`` without ``variant`` where it is ``paper``."""
+    return {k: v for k, v in d.items() if not (k == "variant" and v == "paper")}
 
 
 def unique(recordings: list[np.ndarray]) -> list[np.ndarray]:
@@ -121,8 +131,8 @@ def claim_runs(out: Path, params: dict[str, Any], force: bool) -> None:
 def _run(out: Path, p: SitUpParams, workers: int | None, backend: Backend | None,
          progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
-    progress(f"demonstration phase: {p.n_demos} TS sit-ups ...")
-    demo = demonstration_phase(p.n_demos, p.seed)
+    progress(f"demonstration phase: {p.n_demos} TS sit-ups ..." + ("" if p.variant == "paper" else f" (PTS variant {p.variant})"))
+    demo = demonstration_phase(p.n_demos, p.seed, variant=p.variant)
     progress(f"  reference i^r = {demo.reference}, PTS lengths {[len(e) for e in demo.encodings]}, "
              f"c^E = {demo.c_e:.3g}, c^T = {demo.c_t:.3g}")
     # A finished run is reused only under the same parameters, code version and demonstrations.
@@ -160,7 +170,7 @@ def _finish(
         progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
     t_fig = time.perf_counter() - t0
     results = {
-        "version": __version__, "params": p.to_dict(), "key": key,
+        "version": __version__, "variant": p.variant, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
         "demonstrations": demo.summary(),
         "table_iii": rows, "fig12a": rob, "table_iv": t4, "shaping_usage": usage, "subgoals": goals,

@@ -25,7 +25,7 @@ from .figures import available as figures_available
 from .learning_phase import learning_phase
 from .runs import run_seed
 from .folder import locked
-from .situp import claim_runs, default_workers, unique
+from .situp import claim_runs, default_workers, unique, variant_dict
 from .store import RunStore, params_key
 from .walk_demonstration import WalkDemos, walk_demonstration_phase
 from .walk_noise import noisy_walks
@@ -51,8 +51,12 @@ class WalkParams:
     noise_successes: int = 10
     noise_failures: int = 10
     noise_max_tries: int = 400
+    variant: str = "paper"  # the PTS variant (pts.variants): encodings, reference rule, g^P, Fig. 12b, Table IV
 
     def __post_init__(self) -> None:
+        from ..variants import resolve
+
+        object.__setattr__(self, "variant", resolve(self.variant))
         if self.runs < 1 or self.n_demos < 2 or self.n_bad < 0:
             raise ValueError(f"need runs >= 1, n_demos >= 2, n_bad >= 0; got {self.runs}, {self.n_demos}, {self.n_bad}")
         bad = [r for r in self.rewards if r not in ("none", "PTS", "ED", "TW")]
@@ -66,10 +70,8 @@ class WalkParams:
                    noise_successes=3, noise_failures=3, noise_max_tries=60)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready parameters."""
-        d = asdict(self)
-        d["rewards"] = list(self.rewards)
-        return d
+        """JSON-ready parameters; ``variant`` only when it is not ``paper``."""
+        return variant_dict(asdict(self) | {"rewards": list(self.rewards)})
 
 
 def _print(msg: str) -> None:
@@ -104,7 +106,9 @@ def _run(out: Path, p: WalkParams, workers: int | None, backend: Any,
          progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
     progress(f"demonstration phase: {p.n_demos} TS walks with good support, {p.n_bad} with bad support ...")
-    demos = walk_demonstration_phase(p.n_demos, p.n_bad, p.seed)
+    if p.variant != "paper":
+        progress(f"  PTS variant {p.variant}")
+    demos = walk_demonstration_phase(p.n_demos, p.n_bad, p.seed, variant=p.variant)
     ph = demos.phase
     progress(f"  reference i^r = {ph.reference}, PTS lengths {[len(e) for e in ph.encodings]}, "
              f"c^E = {ph.c_e:.3g}, c^T = {ph.c_t:.3g}, bad support completed: {list(demos.bad_success)}")
@@ -136,7 +140,10 @@ def _finish(
     t0 = time.perf_counter()
     rob = walk_analysis.robustness_walk(demos, {"bad": demos.bad, "ss": nw.successes, "failure": nw.failures})
     streaks = unique([rec for r in p.rewards for k in range(p.runs) for rec in store.recordings(r, k)])
-    ss_lengths = [int(encode(m, ph.specs, channel_names=ph.channels).codes.size) for m in streaks]
+    if ph.variant == "paper":
+        ss_lengths = [int(encode(m, ph.specs, channel_names=ph.channels).codes.size) for m in streaks]
+    else:
+        ss_lengths = [len(ph.encode(m).codes) for m in streaks]
     t4 = walk_analysis.table_iv_walk(demos, ss_lengths)
     t_analysis = time.perf_counter() - t0
     figs: list[str] = []
@@ -154,7 +161,7 @@ def _finish(
     sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
     episodes = sum(r["episodes"] for rs in runs.values() for r in rs)
     results = {
-        "version": __version__, "task": "walk", "params": p.to_dict(), "key": key,
+        "version": __version__, "task": "walk", "variant": p.variant, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
         "demonstrations": demos.summary(),
         "table_iii_walk": rows, "fig12b": rob, "table_iv_walk": t4,

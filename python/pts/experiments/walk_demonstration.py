@@ -50,11 +50,14 @@ def walk_specs() -> list:
     return list(table_i("walk", "sim"))
 
 
-def walk_demonstration_phase(n_demos: int, n_bad: int, seed: int, *, max_tries: int | None = None) -> WalkDemos:
+def walk_demonstration_phase(n_demos: int, n_bad: int, seed: int, *, max_tries: int | None = None,
+                             variant: str = "paper") -> WalkDemos:
     """``n_demos`` successful good-support TS walks and ``n_bad`` bad-support ones, reproducible from ``seed``.
 
     Good-support walk k uses child k of ``SeedSequence(seed)`` (``pts.sim.demonstrate``); a walk that
     fails (falls) is left out and the next child is used, up to ``max_tries`` (default 2 · n_demos).
+
+    ``variant``: the PTS variant (:mod:`pts.variants`) of the encodings, the reference rule and g^P.
 
     Raises:
         RuntimeError: if fewer than ``n_demos`` of ``max_tries`` good-support walks succeed.
@@ -81,7 +84,7 @@ def walk_demonstration_phase(n_demos: int, n_bad: int, seed: int, *, max_tries: 
     discarded = tuple(i for i in range(ok[-1] + 1) if i not in ok)
     bad_recs = sim.demonstrate("walk", n=n_bad, seed=seed + 1, support="bad") if n_bad else []
     t_sim = time.perf_counter() - t0
-    phase = from_recordings([recs[i].columns(channels) for i in ok], specs)
+    phase = from_recordings([recs[i].columns(channels) for i in ok], specs, variant=variant)
     phase.seconds["simulate"] = t_sim
     return WalkDemos(
         phase=phase,

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from . import walk_paper
-from .report import report_tail, write_speed_table_csv, write_table_iv_csv
+from .report import report_tail, variant_line, write_speed_table_csv, write_table_iv_csv
 from .store import write_json
 
 
@@ -118,13 +118,15 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
         f"episodes, {p['run']['n_consecutive']} successes in a row converge), {d['n_demos']} TS walks with good support "
         f"(reference i^r = {d['reference']}), {d['n_bad']} with bad support. Wall time {results['timing']['wall_s']:.1f} s.", "",
         "The simulated robot is not the paper's: numbers are measured here, not copied.", "",
+        variant_line(results), "",
         "## Table III(b): learning the SS walk", "", table_iii_walk_markdown(rows),
         "avg speed counts a failed run as the episode limit; the paper's 390 / 477 are most likely averages over "
         "the converged runs. The paper ran no ED or TW walk learning.", "",
         "## Fig. 12(b): similarity to the reference TS walk", "", fig12b_markdown(rob),
         f"SS walks: the learned sequence {nw['actions']} with N(0, {p['noise_sigma_deg']}°) added to every commanded "
         f"joint angle; {nw['tries']} walks simulated for {nw['n_success']} successes and {nw['n_failure']} failures.", "",
-        f"g^P is at most |o_c| / |o_r| with |o_r| = {ref_len}.", "",
+        (f"g^P is at most |o_c| / |o_r| with |o_r| = {ref_len}." if results.get("variant", "paper") == "paper" else
+         f"g^P = 2·|LCS_τ(o_r, o_c)| / (|o_r| + |o_c|), |o_r| = {ref_len}."), "",
         "## Table IV: PTS lengths (walk columns)", "", table_iv_walk_markdown(t4), "",
         "## Where the results disagree with the paper", "",
     ]

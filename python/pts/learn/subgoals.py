@@ -113,26 +113,52 @@ class PTSSubGoal:
     """g^P, eq. (11): |LCS(o_r, o_c(t))| / |o_r|, o_c(t) the PTS of the recording's prefix.
 
     One RSST per channel per episode (:func:`pts.encode_prefixes`), whatever the number of ends.
+    With another PTS variant (:mod:`pts.variants`), g^P = ``variants.similarity(o_r, o_c(t))``,
+    each prefix encoded with that variant.
 
     Args:
-        reference: o_r, the reference PTS codes (int, non-empty), encoded with ``specs``.
+        reference: o_r: for ``variant="paper"`` the reference PTS codes (int, non-empty), encoded
+            with ``specs``; for another variant the reference :class:`~pts.Encoding` of that variant.
         specs: the sensor specs (their ``channel`` names or indices refer to the episode's recording).
+        variant: the PTS variant (``paper``, ``robust``, ``recommended``).
     """
 
     name = "PTS"
 
-    def __init__(self, reference: Any, specs: Sequence[SensorSpec]) -> None:
+    def __init__(self, reference: Any, specs: Sequence[SensorSpec], *, variant: str = "paper") -> None:
+        from ..variants import resolve
+
+        self.variant = resolve(variant)
+        self.specs = tuple(specs)
+        if self.variant != "paper":
+            if not hasattr(reference, "codes") or not hasattr(reference, "event_times"):
+                raise TypeError(f"variant {self.variant!r} needs the reference Encoding, got {type(reference).__name__}")
+            self.encoding = reference
+            self.reference = np.asarray(reference.codes, dtype=np.int64)
+            return
         self.reference = np.asarray(reference, dtype=np.int64)
         if self.reference.ndim != 1 or self.reference.size == 0:
             raise ValueError(f"the reference PTS must be a non-empty 1-D code array, got shape {self.reference.shape}")
-        self.specs = tuple(specs)
 
     def values(self, recording: Any, ends: Sequence[int], channel_names: Sequence[str] | None = None) -> np.ndarray:
         """g at each prefix end, float64 ``(len(ends),)``; NaN for an empty prefix."""
         ends = [int(e) for e in ends]
         x = np.asarray(recording, dtype=np.float64)
         names = None if channel_names is None else list(channel_names)
+        if self.variant != "paper":
+            return self._variant_values(x, ends, names)
         codes = encode_prefixes(x, self.specs, ends, channel_names=names)
         g = lcs_many(self.reference, codes).astype(np.float64) / self.reference.size
         g[np.asarray(ends) == 0] = np.nan
+        return g
+
+    def _variant_values(self, x: np.ndarray, ends: list[int], names: list[str] | None) -> np.ndarray:
+        from ..encoding import encode
+        from ..variants import similarity
+
+        g = np.full(len(ends), np.nan)
+        for i, e in enumerate(ends):
+            if e > 0:
+                enc = encode(x[:e], self.specs, channel_names=names, variant=self.variant)
+                g[i] = similarity(self.encoding, enc, variant=self.variant)
         return g
