@@ -158,3 +158,64 @@ def test_tiny_situp_run_in_process_records_the_variant(tmp_path: Path) -> None:
                     variant="recommended")
     res = run_situp(tmp_path, p, workers=1, progress=lambda m: None)
     assert res["variant"] == "robust" and res["params"]["variant"] == "robust"
+
+
+def test_walk_quick_with_the_robust_variant(tmp_path: Path) -> None:
+    import dataclasses
+
+    from pts.experiments.walk import WalkParams, run_walk
+    from pts.experiments.walk_demonstration import walk_demonstration_phase
+
+    p = dataclasses.replace(WalkParams.quick(), variant="robust")
+    res = run_walk(tmp_path, p, workers=2, progress=lambda m: None)
+    on_disk = json.loads((tmp_path / "results.json").read_text())
+    assert on_disk["variant"] == "robust" and on_disk["params"]["variant"] == "robust"
+    assert "PTS variant: `robust`" in (tmp_path / "report.md").read_text()
+    # The same demonstrations (they do not depend on the variant), encoded and compared directly.
+    d = walk_demonstration_phase(p.n_demos, p.n_bad, p.seed)
+    enc = [pts.encode(x, d.phase.specs, channel_names=d.phase.channels, variant="robust") for x in d.phase.demos]
+    i_r, _ = variants.select_reference(enc, variant="robust")
+    assert res["demonstrations"]["reference"] == i_r
+    good = [variants.similarity(enc[i_r], e, variant="robust") for j, e in enumerate(enc) if j != i_r]
+    bad = [variants.similarity(enc[i_r], pts.encode(x, d.phase.specs, channel_names=d.phase.channels,
+                                                    variant="robust"), variant="robust") for x in d.bad]
+    m = res["fig12b"]["measures"]["PTS"]
+    assert m["values"]["good"] == pytest.approx(good, abs=1e-12)
+    assert m["values"]["bad"] == pytest.approx(bad, abs=1e-12)
+    assert m["boundary"] == pytest.approx(min(good))
+    assert res["table_iv_walk"]["TS"]["mean"] == pytest.approx(np.mean([len(e) for e in enc]))
+
+
+def test_rar_quick_with_the_robust_variant(tmp_path: Path) -> None:
+    import dataclasses
+
+    from pts.experiments.demonstration import demonstration_phase
+    from pts.experiments.rar import RarParams, run_rar, ss_situps
+    from pts.sim.rar import roll_and_rise
+
+    p = dataclasses.replace(RarParams.quick(), variant="robust")
+    res = run_rar(tmp_path, p, progress=lambda m: None)
+    on_disk = json.loads((tmp_path / "rar_results.json").read_text())
+    assert on_disk["variant"] == "robust" and on_disk["params"]["variant"] == "robust"
+    assert on_disk["random"] == {} and "not run under another variant" in (tmp_path / "rar.md").read_text()
+    demo = demonstration_phase(p.n_demos, p.seed)
+    specs, ch = demo.specs, demo.channels
+    enc = [pts.encode(x, specs, channel_names=ch, variant="robust") for x in demo.demos]
+    i_r, _ = variants.select_reference(enc, variant="robust")
+    assert res["reference"]["index"] == i_r
+    ts = [variants.similarity(enc[i_r], e, variant="robust") for j, e in enumerate(enc) if j != i_r]
+    rar = [r.columns(list(ch)) for r in roll_and_rise(p.n_trials, p.seed)]
+    ss = ss_situps(p.n_ss, p.seed, ch)
+    f = res["fig12c"]
+    for name, motions in (("RAR", rar), ("SS", ss)):
+        e = [pts.encode(x, specs, channel_names=ch, variant="robust") for x in motions]
+        assert f["groups"][name]["PTS"] == pytest.approx([variants.similarity(enc[i_r], y, variant="robust")
+                                                          for y in e], abs=1e-12)
+        assert f["groups"][name]["length"] == [len(y) for y in e]
+    assert f["groups"]["TS"]["PTS"] == pytest.approx(ts, abs=1e-12)
+    assert f["boundary"]["PTS"] == pytest.approx(min(ts))
+    # Another variant into the same folder: refused without force.
+    from pts.experiments.folder import ParamsMismatch
+
+    with pytest.raises(ParamsMismatch, match="variant"):
+        run_rar(tmp_path, RarParams.quick(), progress=lambda m: None)
