@@ -20,7 +20,8 @@ def _situp(args: argparse.Namespace) -> int:
     backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
     output_folder("experiment situp", args.out)
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
-    p = dataclasses.replace(p, online=args.online, variant=args.variant, **({} if args.runs is None else {"runs": args.runs}))
+    p = dataclasses.replace(p, online=args.online, variant=args.variant,
+                            **({} if args.runs is None else {"runs": args.runs}))
     return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b, force=args.force))
 
 

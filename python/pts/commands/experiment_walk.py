@@ -11,8 +11,8 @@ import dataclasses
 from typing import Any
 
 from ._common import (
-    add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, experiment_subparsers, output_folder, run_experiment,
-    seed,
+    add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, experiment_subparsers,
+    output_folder, run_experiment, seed,
 )
 
 

@@ -108,7 +108,8 @@ def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, 
     from ..sim.rar import roll_and_rise
 
     t0 = time.perf_counter()
-    progress(f"demonstration phase: {p.n_demos} TS sit-ups ..." + ("" if p.variant == "paper" else f" (PTS variant {p.variant})"))
+    progress(f"demonstration phase: {p.n_demos} TS sit-ups ..."
+             + ("" if p.variant == "paper" else f" (PTS variant {p.variant})"))
     demo = demonstration_phase(p.n_demos, p.seed, variant=p.variant)
     progress(f"{p.n_ss} SS sit-ups, {p.n_trials} roll-and-rise trials ...")
     ss = ss_situps(p.n_ss, p.seed, demo.channels)

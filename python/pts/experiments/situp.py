@@ -131,7 +131,8 @@ def claim_runs(out: Path, params: dict[str, Any], force: bool) -> None:
 def _run(out: Path, p: SitUpParams, workers: int | None, backend: Backend | None,
          progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
-    progress(f"demonstration phase: {p.n_demos} TS sit-ups ..." + ("" if p.variant == "paper" else f" (PTS variant {p.variant})"))
+    progress(f"demonstration phase: {p.n_demos} TS sit-ups ..."
+             + ("" if p.variant == "paper" else f" (PTS variant {p.variant})"))
     demo = demonstration_phase(p.n_demos, p.seed, variant=p.variant)
     progress(f"  reference i^r = {demo.reference}, PTS lengths {[len(e) for e in demo.encodings]}, "
              f"c^E = {demo.c_e:.3g}, c^T = {demo.c_t:.3g}")

@@ -132,7 +132,8 @@ class PTSSubGoal:
         self.specs = tuple(specs)
         if self.variant != "paper":
             if not hasattr(reference, "codes") or not hasattr(reference, "event_times"):
-                raise TypeError(f"variant {self.variant!r} needs the reference Encoding, got {type(reference).__name__}")
+                raise TypeError(f"variant {self.variant!r} needs the reference Encoding, "
+                                f"got {type(reference).__name__}")
             self.encoding = reference
             self.reference = np.asarray(reference.codes, dtype=np.int64)
             return
