@@ -122,3 +122,19 @@ def test_online_variant_runs_and_is_a_different_experiment(tiny: tuple[Path, dic
     on = run_situp(out, dataclasses.replace(TINY, online=True), workers=1, progress=msgs.append, force=True)
     assert not any("resuming" in m for m in msgs)  # online runs are not the offline ones
     assert on["params"]["online"] is True and res["params"]["online"] is False
+
+
+def test_results_carry_statistics_per_reward(tiny: tuple[Path, dict, list[str]]) -> None:
+    from pts.experiments.statistics import reward_statistics
+
+    _, res, _ = tiny
+    st = res["statistics"]
+    assert set(st) == set(res["runs"])
+    for reward, s in st.items():
+        assert {"mean", "median", "ci95_median", "success_rate"} <= set(s)
+        lo, hi = s["ci95_median"]
+        assert lo <= s["median"] <= hi
+        if reward != "none":
+            assert {"wilcoxon_p_vs_none", "median_paired_diff_vs_none"} <= set(s)
+            assert 0.0 <= s["wilcoxon_p_vs_none"] <= 1.0
+    assert st == reward_statistics(res["runs"], res["params"]["run"]["max_episodes"], 14)

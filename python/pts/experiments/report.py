@@ -189,6 +189,19 @@ def pts_bound_note(variant: str, ss_lengths: list[int], n_ref: int) -> str:
             f"|o_r| = {n_ref}, SS PTS of {_range(ss_lengths)} symbols.")
 
 
+def statistics_markdown(stats: dict[str, dict[str, Any]]) -> str:
+    """The statistics of :func:`pts.experiments.statistics.reward_statistics` as a Markdown table."""
+    lines = ["| reward | runs | mean | median | 95 % CI median | success | fast | Δmedian vs none | Wilcoxon p |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for reward, st in stats.items():
+        lo, hi = st["ci95_median"]
+        dm, p = st.get("median_paired_diff_vs_none"), st.get("wilcoxon_p_vs_none")
+        lines.append(f"| {reward} | {st['n']} | {st['mean']:.1f} | {st['median']:.1f} | [{lo:.1f}, {hi:.1f}] | "
+                     f"{st['success_rate']:.2f} | {st['fraction_under']:.2f} | "
+                     f"{'-' if dm is None else f'{dm:+.1f}'} | {'-' if p is None else f'{p:.3g}'} |")
+    return "\n".join(lines) + "\n"
+
+
 def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None:
     """``results.json`` and ``report.md`` (tables, figures, disagreements with the paper)."""
     write_json(out / "results.json", results)
@@ -203,6 +216,10 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
         variant_line(results), "",
         "## Table III: learning the SS sit-up", "", table_iii_markdown(rows),
         "avg speed counts a failed run as the episode limit; the paper does not say how it counted them.", "",
+        "## Statistics: episodes to convergence", "", statistics_markdown(results["statistics"]),
+        "Median with a percentile bootstrap 95 % CI (10,000 resamples); success rate; fraction of runs "
+        "converged within the fast limit; paired with none by seed: the median of (reward − none) "
+        "and the two-sided Wilcoxon signed-rank p.", "",
         "## Fig. 12(a): similarity to the reference, TS boundary", "", fig12a_markdown(rob),
         f"{rob['n_ts']} TS demonstrations (reference excluded), {rob['n_ss']} distinct SS sit-ups (the successful "
         "streaks that ended the converged runs).", "",

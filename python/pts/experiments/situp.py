@@ -22,7 +22,7 @@ import numpy as np
 from .. import __version__
 from ..execution import Backend
 from ..learn import QConfig, RunConfig
-from . import analysis, figures, paper, report
+from . import analysis, figures, paper, report, statistics
 from .demonstration import DemoPhase, demonstration_phase
 from .learning_phase import learning_phase
 from .runs import ENV_ID, run_seed
@@ -154,6 +154,7 @@ def _finish(
     runs = {r: [done[(r, k)] for k in range(p.runs)] for r in p.rewards}
     ss = unique([rec for r in p.rewards for k in range(p.runs) for rec in store.recordings(r, k)])
     rows = analysis.table_iii(runs, p.run.max_episodes)
+    stats = statistics.reward_statistics(runs, p.run.max_episodes, analysis.FAST_EPISODES)
     rob = analysis.robustness(demo, ss)
     t4 = analysis.table_iv(demo, rob["ss_lengths"])
     usage = analysis.shaping_usage(runs)
@@ -174,7 +175,7 @@ def _finish(
         "version": __version__, "variant": p.variant, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
         "demonstrations": demo.summary(),
-        "table_iii": rows, "fig12a": rob, "table_iv": t4, "shaping_usage": usage, "subgoals": goals,
+        "table_iii": rows, "statistics": stats, "fig12a": rob, "table_iv": t4, "shaping_usage": usage, "subgoals": goals,
         "runs": {r: rs for r, rs in runs.items()},
         "timing": {
             "wall_s": time.perf_counter() - t_start,
@@ -192,4 +193,5 @@ def _finish(
     progress("\n" + report.table_iii_markdown(rows))
     progress(report.fig12a_markdown(rob))
     progress(f"report: {out / 'report.md'}")
+    print(statistics.format_statistics(stats), end="", flush=True)  # the result, on stdout
     return results

@@ -20,7 +20,7 @@ from typing import Any
 from .. import __version__
 from ..encoding import encode
 from ..learn import QConfig, RunConfig
-from . import walk_analysis, walk_report
+from . import statistics, walk_analysis, walk_paper, walk_report
 from .figures import available as figures_available
 from .learning_phase import learning_phase
 from .runs import run_seed
@@ -128,6 +128,7 @@ def _finish(
     ph = demos.phase
     runs = {r: [done[(r, k)] for k in range(p.runs)] for r in p.rewards}
     rows = walk_analysis.table_iii_walk(runs, p.run.max_episodes)
+    stats = statistics.reward_statistics(runs, p.run.max_episodes, walk_paper.FAST_EPISODES)
     seq = walk_analysis.learned_sequence(runs, p.run.n_consecutive)
     t0 = time.perf_counter()
     if seq is None:
@@ -164,7 +165,7 @@ def _finish(
         "version": __version__, "task": "walk", "variant": p.variant, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
         "demonstrations": demos.summary(),
-        "table_iii_walk": rows, "fig12b": rob, "table_iv_walk": t4,
+        "table_iii_walk": rows, "statistics": stats, "fig12b": rob, "table_iv_walk": t4,
         "noisy_walks": {"actions": list(seq), "tries": nw.tries, "n_success": len(nw.successes),
                         "n_failure": len(nw.failures), "seeds": [list(s) for s in nw.seeds]},
         "runs": runs,
@@ -187,4 +188,5 @@ def _finish(
     progress("\n" + walk_report.table_iii_walk_markdown(rows))
     progress(walk_report.fig12b_markdown(rob))
     progress(f"report: {out / 'report.md'}")
+    print(statistics.format_statistics(stats), end="", flush=True)  # the result, on stdout
     return results

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from . import walk_paper
-from .report import report_tail, variant_line, write_speed_table_csv, write_table_iv_csv
+from .report import statistics_markdown, report_tail, variant_line, write_speed_table_csv, write_table_iv_csv
 from .store import write_json
 
 
@@ -122,6 +122,9 @@ def write_report(out: Path, results: dict[str, Any], figures: list[str]) -> None
         "## Table III(b): learning the SS walk", "", table_iii_walk_markdown(rows),
         "avg speed counts a failed run as the episode limit; the paper's 390 / 477 are most likely averages over "
         "the converged runs. The paper ran no ED or TW walk learning.", "",
+        "## Statistics: episodes to convergence", "", statistics_markdown(results["statistics"]),
+        "Median with a percentile bootstrap 95 % CI; paired with none by seed: the median of "
+        "(reward − none) and the two-sided Wilcoxon signed-rank p.", "",
         "## Fig. 12(b): similarity to the reference TS walk", "", fig12b_markdown(rob),
         f"SS walks: the learned sequence {nw['actions']} with N(0, {p['noise_sigma_deg']}°) added to every commanded "
         f"joint angle; {nw['tries']} walks simulated for {nw['n_success']} successes and {nw['n_failure']} failures.", "",
