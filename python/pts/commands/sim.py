@@ -1,4 +1,4 @@
-"""``pts teach situp`` and ``pts sim {bench,render,teach}``: the simulator's own tools."""
+"""``pts teach situp`` and ``pts sim {bench,render,teach,export}``: the simulator's own tools."""
 
 from __future__ import annotations
 
@@ -33,9 +33,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.set_defaults(func=_teach)
     s = sub.add_parser(
         "sim",
-        help="the simulator's tools: bench, render, teach (see 'pts sim -h')",
+        help="the simulator's tools: bench, render, teach, export (see 'pts sim -h')",
         description="Runs 'python -m pts.sim ARGS': bench (speed and outcome tables), render "
-        "(PNG strips of a TS and an SS sit-up), teach.",
+        "(PNG strips of a TS and an SS sit-up), teach, export (demonstrations as YARP dumps or files).",
         add_help=False,
     )
     s.add_argument("rest", nargs=argparse.REMAINDER)

@@ -1,4 +1,5 @@
-"""Recordings from and to files: CSV, NPZ and Parquet, chosen by the file's suffix.
+"""Recordings from and to files: CSV, NPZ and Parquet, chosen by the file's suffix, and YARP
+``yarpdatadumper`` folders (:mod:`pts.io.yarp`).
 
 ::
 
@@ -23,7 +24,7 @@ from types import ModuleType
 from typing import Any
 
 from ..recording import Recording
-from . import csv, hugadb, npz, parquet, ts
+from . import csv, hugadb, npz, parquet, ts, yarp
 from ._common import NAN_POLICIES, RecordingFileError
 
 _FORMATS: tuple[ModuleType, ...] = (csv, npz, parquet)
@@ -51,7 +52,8 @@ def load(
     nan: str = "reject",
     **options: Any,
 ) -> Recording:
-    """Read a recording; the format follows the suffix (.csv/.tsv, .npz, .parquet/.pq).
+    """Read a recording; the format follows the suffix (.csv/.tsv, .npz, .parquet/.pq); a
+    ``yarpdatadumper`` folder (or its ``data.log``) is read by :func:`pts.io.yarp.read`.
 
     Args:
         rate_hz: sampling rate (Hz) for files without time stamps.
@@ -59,7 +61,7 @@ def load(
         nan: ``"reject"`` missing/NaN values (default) or ``"interpolate"`` them linearly in time.
         options: format-specific, e.g. ``time_column=`` (CSV, Parquet), ``delimiter=`` (CSV).
     """
-    reader = _format(path)
+    reader: Any = yarp if yarp.is_dump(path) else _format(path)
     try:
         return reader.read(path, rate_hz=rate_hz, channels=channels, nan=nan, **options)
     except (RecordingFileError, ImportError):
@@ -106,4 +108,4 @@ def load_many(
     return out
 
 
-__all__ = ["NAN_POLICIES", "RecordingFileError", "hugadb", "load", "load_many", "save", "suffixes", "ts"]
+__all__ = ["NAN_POLICIES", "RecordingFileError", "hugadb", "load", "load_many", "save", "suffixes", "ts", "yarp"]

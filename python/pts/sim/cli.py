@@ -1,4 +1,4 @@
-"""Command line of the simulator: ``python -m pts.sim {bench,render,teach} ...``.
+"""Command line of the simulator: ``python -m pts.sim {bench,render,teach,export} ...``.
 
 ``pts.cli`` can delegate ``pts sim ...`` / ``pts teach situp`` here via :func:`main`.
 """
@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Parse ``argv`` and run; returns the exit status."""
-    p = argparse.ArgumentParser(prog="python -m pts.sim", description="the simulated iCub")
+    p = argparse.ArgumentParser(prog="pts sim", description="the simulated iCub")
     sub = p.add_subparsers(dest="cmd", required=True)
     b = sub.add_parser("bench", help="measure speed and the SS/TS outcome tables (Markdown)")
     b.add_argument("--seeds", type=int, default=20)
@@ -26,8 +26,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     t.add_argument("task", choices=["situp"])
     t.add_argument("--out", default="situp_demo.npz")
     t.add_argument("--max-s", type=float, default=20.0)
+    e = sub.add_parser("export", help="write teacher-supported demonstrations as files (YARP dumps, NPZ, CSV, Parquet)")
+    e.add_argument("task", choices=["situp", "walk"])
+    e.add_argument("--format", choices=["yarp", "npz", "csv", "parquet"], default="yarp",
+                   help="yarp: one yarpdatadumper folder per iCub port under --out (default); else one file")
+    e.add_argument("--out", default="demo", help="folder (yarp) or file name without suffix (default demo)")
+    e.add_argument("-n", type=int, default=1, help="demonstrations (default 1; more get _00, _01, ... names)")
+    e.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
-    if args.cmd == "bench":
+    if args.cmd == "export":
+        from .export import export
+
+        for path in export(args.task, args.out, fmt=args.format, n=args.n, seed=args.seed):
+            print(path)
+    elif args.cmd == "bench":
         from .bench import main as bench
 
         bench(seeds=args.seeds, demos=args.demos, sweep=args.hip_sweep)
