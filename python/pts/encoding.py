@@ -56,6 +56,8 @@ def _resolve(
     x = as_recording(recording)
     if channel_names is None:
         channel_names = getattr(recording, "channel_names", None)
+    if channel_names is None and hasattr(recording, "columns") and hasattr(recording, "to_numpy"):
+        channel_names = [str(c) for c in recording.columns]  # a pandas DataFrame
     if isinstance(specs, SensorSpec) or not isinstance(specs, Sequence):
         raise TypeError("specs must be a sequence of SensorSpec")
     specs = list(specs)

@@ -139,6 +139,22 @@ class Recording:
             raise ValueError("an array has no clock: pass rate_hz (Hz)")
         return cls(np.asarray(obj), rate_hz=rate_hz, channel_names=tuple(channel_names or ()))
 
+    @classmethod
+    def from_pandas(cls, df: Any, *, rate_hz: float | None = None, time: Any = None) -> Recording:
+        """A Recording of a pandas DataFrame (columns → channels; see :func:`pts._pandas.from_pandas`
+        for the clock: ``time=`` column or stamps, a DatetimeIndex, an index named ``time``, or
+        ``rate_hz``). Needs pandas."""
+        from ._pandas import from_pandas
+
+        return from_pandas(df, rate_hz=rate_hz, time=time)
+
+    def to_pandas(self) -> Any:
+        """This recording as a pandas DataFrame: columns = channels, index = :attr:`times` (s,
+        named ``time``), units and rate in ``attrs``. Needs pandas."""
+        from ._pandas import to_pandas
+
+        return to_pandas(self)
+
     # -- shape and clock ------------------------------------------------------------------
     def __len__(self) -> int:
         return int(self.data.shape[0])
