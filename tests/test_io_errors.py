@@ -136,9 +136,12 @@ def test_unknown_suffix_and_missing_file(tmp_path: Path) -> None:
 
 
 def test_unwritable_names(tmp_path: Path) -> None:
-    bad = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=("a,b",))
+    bad = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=("a [b] c",))
     with pytest.raises(ValueError, match="cannot be written to CSV"):
         io.save(bad, tmp_path / "x.csv")
+    quotable = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=('a, "b"',))  # quoted, csv-style
+    io.save(quotable, tmp_path / "q.csv")
+    assert io.load(tmp_path / "q.csv") == quotable
     for name in ("time", "T", "timestamp"):
         clash = Recording(np.zeros((2, 1)), rate_hz=1, channel_names=(name,))
         for suffix in (".csv", ".parquet"):

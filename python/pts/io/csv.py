@@ -9,12 +9,17 @@ Layout read and written::
 
 Units may instead stand in a second row (``s,deg,N``: a row with no number in it). The time column
 is the one named ``time``, ``t``, ``timestamp`` (or ``time_s``/``time_ms``/…), in s unless its unit
-says ms/us/ns; without one, pass ``rate_hz``. An empty cell is a missing value (NaN). Fields are not quoted CSV: a field may be wrapped in
-double quotes, but may not contain the delimiter.
+says ms/us/ns; without one, pass ``rate_hz``. An empty cell is a missing value (NaN). Fields follow
+the stdlib :mod:`csv` dialect: a quoted field may hold the delimiter or ``""``. A first column
+with no name is pandas' ``to_csv`` index: used as the time if it increases and is not simply
+0, 1, 2, … and no other column is the time, else dropped. A first line that is all numbers is
+data, not a header: the columns are then named ``0``, ``1``, … (e.g. ``time_column="1"``).
+With ``delimiter=" "`` runs of spaces count as one.
 """
 
 from __future__ import annotations
 
+import csv as _csv
 import io
 from collections.abc import Sequence
 from pathlib import Path
@@ -23,7 +28,8 @@ import numpy as np
 
 from .._validate import FloatArray
 from ..recording import Recording
-from ._common import RecordingFileError, build, check_writable_names, find_time_column, join_header, split_header
+from ._common import (TIME_NAMES, RecordingFileError, build, check_writable_names, find_time_column, join_header,
+                      split_header)
 
 SUFFIXES = (".csv", ".tsv")
 
@@ -51,17 +57,30 @@ def _comment_rate(path: str | Path, comments: list[str]) -> float | None:
     return None
 
 
+def _cells(line: str, delim: str) -> list[str]:
+    """One line's fields by the :mod:`csv` rules (quotes; runs of spaces for ``" "``), stripped."""
+    spaces = delim == " "
+    cells = next(_csv.reader([line.strip() if spaces else line], delimiter=delim, skipinitialspace=spaces), [])
+    return [c.strip() for c in cells]
+
+
+def _index_time(col: FloatArray) -> bool:
+    """Whether pandas' unnamed index column holds time stamps (increasing, not 0, 1, 2, …)."""
+    if np.isnan(col).any() or (np.diff(col) <= 0).any():
+        return False
+    return not np.array_equal(col, np.arange(col.size, dtype=np.float64))
+
+
 def _parse_slow(path: str | Path, body: list[tuple[int, str]], n_cols: int, delim: str, names: list[str]) -> FloatArray:
     """Cell-by-cell parse: empty cells are NaN, and any problem is named by line and column."""
     out = np.empty((len(body), n_cols))
     for r, (lineno, line) in enumerate(body):
-        cells = line.split(delim)
+        cells = _cells(line, delim)
         if len(cells) != n_cols:
             raise RecordingFileError(
                 path, f"line {lineno}: {len(cells)} fields, but the header has {n_cols} (ragged row)"
             )
         for c, cell in enumerate(cells):
-            cell = cell.strip().strip('"')
             if not cell:
                 out[r, c] = np.nan
                 continue
@@ -118,11 +137,17 @@ def read(
         rows.append((lineno, line))
     if not rows:
         raise RecordingFileError(path, "no header row (empty file)")
-    header = [c.strip().strip('"') for c in rows[0][1].split(delim)]
-    names, units = (list(t) for t in zip(*(split_header(c) for c in header)))
+    header = _cells(rows[0][1], delim)
     body = rows[1:]
-    if body:
-        cells = [c.strip().strip('"') for c in body[0][1].split(delim)]
+    if header and all(_is_number(c) for c in header):  # no header: the first line is data
+        names, units, body = [str(i) for i in range(len(header))], [""] * len(header), rows
+    else:
+        names, units = (list(t) for t in zip(*(split_header(c) for c in header)))
+    index_col = len(names) > 1 and names[0] in ("", "Unnamed: 0") and all(names[1:])
+    if index_col:
+        names[0] = "\0index"  # pandas' to_csv index, decided on below
+    if body and body is not rows:
+        cells = _cells(body[0][1], delim)
         if any(cells) and not any(_is_number(c) for c in cells):  # a units row
             if len(cells) != len(names):
                 raise RecordingFileError(path, f"line {body[0][0]}: units row has {len(cells)} fields, header {len(names)}")
@@ -130,14 +155,24 @@ def read(
             body = body[1:]
     n_cols = len(names)
     data = np.empty((0, n_cols))
-    if body:
+    text = "\n".join(line for _, line in body)
+    if body and '"' not in text:
         try:  # numpy's C parser for clean files; the slow path names the line of any problem
-            data = np.loadtxt(io.StringIO("\n".join(line for _, line in body)), delimiter=delim,
+            data = np.loadtxt(io.StringIO(text), delimiter=None if delim == " " else delim,
                               dtype=np.float64, ndmin=2, comments="#")
             if data.shape[1] != n_cols:
                 raise ValueError("row width differs from the header")
         except ValueError:
             data = _parse_slow(path, body, n_cols, delim, names)
+    elif body:
+        data = _parse_slow(path, body, n_cols, delim, names)
+    if index_col:
+        named = [n for n in names[1:] if n.lower() in TIME_NAMES] or time_column is not None
+        if not named and _index_time(data[:, 0]):
+            names[0], units[0], time_column = "time", "s", "time"
+        else:
+            data, names, units = data[:, 1:], names[1:], units[1:]
+        n_cols = len(names)
     ti, scale = find_time_column(path, names, units, time_column)
     rate = rate_hz if rate_hz is not None else _comment_rate(path, comments)
     time = None
@@ -155,10 +190,13 @@ def write(rec: Recording, path: str | Path, *, delimiter: str | None = None) -> 
     The delimiter defaults to ``","`` (tab for ``.tsv``)."""
     delim = delimiter or _delimiter(path)
     for n in rec.channel_names:
-        if delim in n or "\n" in n or "[" in n or '"' in n or n.startswith("#"):
-            raise ValueError(f"channel name {n!r} cannot be written to CSV ({delim!r}, '[', '\"', newline, leading '#')")
+        if "\n" in n or "\r" in n or "[" in n or n.startswith("#") or n != n.strip():
+            raise ValueError(f"channel name {n!r} cannot be written to CSV ('[', newline, leading '#' or spaces)")
     check_writable_names(rec.channel_names)
-    header = delim.join([join_header("time", "s")] + [join_header(n, u) for n, u in zip(rec.channel_names, rec.units)])
+    cells = [join_header("time", "s")] + [join_header(n, u) for n, u in zip(rec.channel_names, rec.units)]
+    buf = io.StringIO()
+    _csv.writer(buf, delimiter=delim, lineterminator="").writerow(cells)  # quotes what needs it
+    header = buf.getvalue()
     table = np.column_stack([rec.times, rec.data]) if len(rec) else np.empty((0, rec.n_channels + 1))
     with open(path, "w", encoding="utf-8", newline="\n") as fh:
         if rec.rate_hz is not None:
