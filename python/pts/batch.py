@@ -110,9 +110,13 @@ def encode_many(
     # Chunks of recordings, one core call each (one GIL release per chunk, not per
     # recording), on `workers` threads: one thread's Python work (resolving inputs, building
     # results) overlaps another's encoding.
-    size = 16
+    # At most 16 per chunk, and at least 4 chunks per thread: Ctrl-C (or an error) cancels the
+    # chunks not started and waits only for those running (the core cannot be stopped from a
+    # thread), so a chunk must be a small part of the whole.
+    size = max(1, min(16, math.ceil(n / (4 * workers))))
     results: list[Encoding] = []
-    with ThreadPoolExecutor(max_workers=workers) as pool:
+    pool = ThreadPoolExecutor(max_workers=workers)
+    try:
         futures = [pool.submit(encode_each, recordings[i : i + size], specs, threads=1) for i in range(0, n, size)]
         for start, fut in zip(range(0, n, size), futures):
             try:
@@ -126,6 +130,10 @@ def encode_many(
                 results.append(enc)
                 if progress is not None:
                     progress(len(results), n)
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
     return results
 
 

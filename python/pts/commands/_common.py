@@ -223,10 +223,24 @@ def refuse_input_as_output(command: str, args: argparse.Namespace, output: str |
 
 
 def write_output(text: str, out: str | None) -> None:
-    """``text`` to the file ``out``, or to stdout."""
+    """``text`` to the file ``out`` (atomically: a write cut short by a full disk, Ctrl-C or a
+    crash leaves the previous ``out`` whole, and no temporary file), or to stdout.
+
+    Raises:
+        OSError: naming ``out`` (the data error ``pts NAME: error: OUT: ...``).
+    """
     if out and out != "-":
-        with open(out, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        from pathlib import Path
+
+        from .._atomic import atomic
+
+        try:
+            with atomic(Path(out)) as fh:
+                fh.write(text.encode("utf-8"))
+        except OSError as e:
+            if e.filename is None:
+                e.filename = out
+            raise
     else:
         sys.stdout.write(text)
 

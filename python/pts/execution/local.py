@@ -118,7 +118,8 @@ class _Processes:
         return [self._new() for _ in range(n)]
 
     def submit(self, slot: ProcessPoolExecutor, unit: Any) -> Future[Any]:
-        return slot.submit(worker.run, self.fn, unit)
+        with worker.starting_children():  # an executor starts its process on its first submit
+            return slot.submit(worker.run, self.fn, unit)
 
     def wait(self, handles: Sequence[Future[Any]]) -> list[Future[Any]]:
         done, _ = wait(handles, return_when=FIRST_COMPLETED)

@@ -4,13 +4,15 @@
 unit's resume key; a rerun keeps every line whose key a unit of the new grid has (a torn last
 line from a crash is ignored). The table (``sweep.csv``, and ``sweep.parquet`` with pyarrow)
 has one row per unit of the grid, in grid order, so the same sweep gives the same table
-whatever ran it (``wall_s`` aside).
+whatever ran it (``wall_s`` aside). The table files are replaced atomically: a write cut short
+leaves the previous table whole.
 """
 
 from __future__ import annotations
 
 import csv
 import importlib.util
+import io
 import json
 import os
 from collections.abc import Sequence
@@ -19,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .._atomic import atomic
 from .store import write_json
 
 #: Result columns after the parameters (reward, seed first).
@@ -72,20 +75,28 @@ def columns(names: Sequence[str]) -> list[str]:
 def write_table(out: Path, names: Sequence[str], rows: Sequence[dict[str, Any]]) -> list[str]:
     """``sweep.csv`` (and ``sweep.parquet`` if pyarrow is installed); returns the file names."""
     cols = columns(names)
-    with open(out / "sweep.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(cols)
-        for r in rows:
-            w.writerow(["" if r.get(c) is None else _cell(r.get(c)) for c in cols])
+    _write_csv(out / "sweep.csv", cols, [["" if r.get(c) is None else _cell(r.get(c)) for c in cols] for r in rows])
     files = ["sweep.csv"]
     if importlib.util.find_spec("pyarrow") is not None:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
         table = pa.table({c: [r.get(c) for r in rows] for c in cols})
-        pq.write_table(table, out / "sweep.parquet")
+        with atomic(out / "sweep.parquet") as fh:
+            pq.write_table(table, fh)
         files.append("sweep.parquet")
     return files
+
+
+def _write_csv(path: Path, header: Sequence[str] | None, rows: Sequence[Sequence[Any]]) -> None:
+    """A CSV file, written atomically (an interrupted write leaves the previous table whole)."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf, lineterminator="\n")
+    if header is not None:
+        w.writerow(header)
+    w.writerows(rows)
+    with atomic(path) as fh:
+        fh.write(buf.getvalue().encode("utf-8"))
 
 
 def _cell(v: Any) -> str:
@@ -120,14 +131,11 @@ def summarise(names: Sequence[str], rows: Sequence[dict[str, Any]]) -> list[dict
 def write_summary(out: Path, rows: Sequence[dict[str, Any]]) -> None:
     """``summary.csv``: the rows of :func:`summarise`."""
     if not rows:
-        (out / "summary.csv").write_text("")
+        _write_csv(out / "summary.csv", None, [])
         return
     cols = list(rows[0])
-    with open(out / "summary.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(cols)
-        for r in rows:
-            w.writerow(["" if r[c] is None else (f"{r[c]:.6g}" if isinstance(r[c], float) else r[c]) for c in cols])
+    cells = [["" if r[c] is None else (f"{r[c]:.6g}" if isinstance(r[c], float) else r[c]) for c in cols] for r in rows]
+    _write_csv(out / "summary.csv", cols, cells)
 
 
 def write_meta(out: Path, meta: dict[str, Any]) -> None:
