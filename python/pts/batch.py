@@ -110,10 +110,10 @@ def encode_many(
     # Chunks of recordings, one core call each (one GIL release per chunk, not per
     # recording), on `workers` threads: one thread's Python work (resolving inputs, building
     # results) overlaps another's encoding.
-    # At most 16 per chunk, and at least 4 chunks per thread: Ctrl-C (or an error) cancels the
+    # At most 16 per chunk, and at least 8 chunks per thread: Ctrl-C (or an error) cancels the
     # chunks not started and waits only for those running (the core cannot be stopped from a
     # thread), so a chunk must be a small part of the whole.
-    size = max(1, min(16, math.ceil(n / (4 * workers))))
+    size = max(1, min(16, math.ceil(n / (8 * workers))))
     results: list[Encoding] = []
     pool = ThreadPoolExecutor(max_workers=workers)
     try:
