@@ -40,7 +40,7 @@ fn lcs_benches(c: &mut Criterion) {
     });
     group.throughput(Throughput::Elements((refs.len() * refs.len()) as u64));
     group.bench_function("matrix_200x200_len50", |b| {
-        b.iter(|| lcs_matrix(black_box(&refs), black_box(&refs), Some(1)))
+        b.iter(|| lcs_matrix(black_box(&refs), black_box(&refs), Some(1)).expect("no hook"))
     });
     group.finish();
 }

@@ -20,6 +20,8 @@ LONG = {
     "detect": "x=np.random.default_rng(0).normal(size=(3_000_000, 2)); print('go', flush=True); pts.detect(x)",
     "mlcs": "r=np.random.default_rng(0); s=[r.integers(0, 4, 100) for _ in range(20)]; print('go', flush=True); "
             "pts.mlcs(s, max_seconds=None)",
+    "lcs_matrix": "r=np.random.default_rng(0); s=[r.integers(0, 12, 120) for _ in range(5000)]; print('go', flush=True); "
+                  "pts.lcs_matrix(s)",
 }
 
 
@@ -57,3 +59,9 @@ def test_mlcs_time_bound_gives_a_common_subsequence_soon():
     assert pts.mlcs(small).exact and pts.mlcs(small).codes.tolist() == pts.mlcs(small, max_seconds=None).codes.tolist()
     with pytest.raises(ValueError):
         pts.mlcs(small, max_seconds=-1.0)
+
+
+def test_raw_scores_of_huge_inputs_stay_finite():
+    x = np.random.default_rng(0).normal(size=500) * 1e300
+    y = pts.rsst(x, 10, 10, normalize="none")
+    assert np.isfinite(y).all() and y.max() == np.finfo(float).max

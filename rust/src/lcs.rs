@@ -5,8 +5,10 @@
 //! word. The subsequence itself comes from the textbook dynamic programme (eq. 3).
 
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::{Error, Result};
+use crate::interrupt::Checker;
 
 /// Largest DP table (cells) [`lcs`] builds; beyond it the caller is told to use [`lcs_len`].
 pub const MAX_TRACEBACK_CELLS: usize = 200_000_000;
@@ -632,12 +634,17 @@ impl MultiWord {
 }
 
 /// The |A| × |B| matrix of LCS lengths, row-major, computed on up to `threads` threads
-/// (`None`: every available core; small matrices run on one).
-pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) -> Vec<usize> {
+/// (`None`: every available core; small matrices run on one). Interruptible
+/// ([`crate::interrupt`]): Err(Interrupted) then.
+pub fn lcs_matrix(
+    seqs_a: &[&[u32]],
+    seqs_b: &[&[u32]],
+    threads: Option<usize>,
+) -> Result<Vec<usize>> {
     let (na, nb) = (seqs_a.len(), seqs_b.len());
     let mut out = vec![0usize; na * nb];
     if nb == 0 {
-        return out;
+        return Ok(out);
     }
     // Threads only pay beyond ~10k pairs (spawning costs tens of µs); asking the OS for the
     // core count only when the caller did not say.
@@ -666,24 +673,48 @@ pub fn lcs_matrix(seqs_a: &[&[u32]], seqs_b: &[&[u32]], threads: Option<usize>) 
             }
         }
     };
+    let mut interrupt = Checker::default();
     if threads == 1 {
         for (rows_a, block) in seqs_a.chunks(LANES).zip(out.chunks_mut(LANES * nb)) {
+            interrupt.check()?;
             group(rows_a, block);
         }
-        return out;
+        return Ok(out);
     }
     let rows_per = na.div_ceil(threads).div_ceil(LANES) * LANES;
     let group = &group;
-    std::thread::scope(|scope| {
-        for (rows_a, block) in seqs_a.chunks(rows_per).zip(out.chunks_mut(rows_per * nb)) {
+    // The calling thread takes the first share and checks for interrupts between its groups
+    // (only it sees signals); the workers stop at their next group once it raises `stop`.
+    let stop = AtomicBool::new(false);
+    let stop = &stop;
+    let mut shares = seqs_a.chunks(rows_per).zip(out.chunks_mut(rows_per * nb));
+    let first = shares.next();
+    let interrupted = std::thread::scope(|scope| {
+        for (rows_a, block) in shares {
             scope.spawn(move || {
                 for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
+                    if stop.load(Ordering::Relaxed) {
+                        return;
+                    }
                     group(ra, bl);
                 }
             });
         }
+        if let Some((rows_a, block)) = first {
+            for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
+                if interrupt.check().is_err() {
+                    stop.store(true, Ordering::Relaxed);
+                    return true;
+                }
+                group(ra, bl);
+            }
+        }
+        false
     });
-    out
+    if interrupted {
+        return Err(Error::Interrupted);
+    }
+    Ok(out)
 }
 
 /// g^P of eq. (11): |LCS(reference, current)| / |reference|.
@@ -769,7 +800,7 @@ mod tests {
                 assert_eq!(s.len(), want);
                 let many = lcs_many(&a, &[&b, &a, &b, &b, &b]);
                 assert_eq!(many, vec![want, a.len(), want, want, want]);
-                let m = lcs_matrix(&[&a, &b], &[&b, &a, &b, &a, &b], Some(2));
+                let m = lcs_matrix(&[&a, &b], &[&b, &a, &b, &a, &b], Some(2)).expect("no hook");
                 assert_eq!(m[0], want);
                 assert_eq!(m[5], b.len());
                 assert_eq!(m[6], want);
@@ -797,7 +828,7 @@ mod tests {
             let ar: Vec<&[u32]> = a.iter().map(|v| v.as_slice()).collect();
             let br: Vec<&[u32]> = b.iter().map(|v| v.as_slice()).collect();
             for threads in [Some(1), Some(3)] {
-                let m = lcs_matrix(&ar, &br, threads);
+                let m = lcs_matrix(&ar, &br, threads).expect("no hook");
                 for i in 0..na {
                     for j in 0..nb {
                         assert_eq!(m[i * nb + j], dp_len(&a[i], &b[j]), "{i} {j}");

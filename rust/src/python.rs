@@ -661,7 +661,7 @@ fn lcs_matrix<'py>(
     all.extend(seqs_b);
     let mut a = symbol_lists(&all, "seqs")?;
     let b = a.split_off(n_a);
-    let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b), threads));
+    let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b), threads))?;
     let m = Array2::from_shape_vec((a.len(), b.len()), to_i64(flat))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(m.into_pyarray(py))

@@ -128,7 +128,9 @@ pub(crate) fn log_filtered(xhat: &[f64], x: &[f64], p: &RsstParams) -> Vec<f64> 
 /// The normalised score from ln x̃.
 pub(crate) fn normalize_log(logs: &[f64], p: &RsstParams) -> Vec<f64> {
     match p.normalize {
-        Normalize::None => logs.iter().map(|v| v.exp()).collect(),
+        // Saturated at the largest finite double: a score is never inf (|x| near 1e300 and
+        // the filter's |Δμ|·|Δs| can exceed the range).
+        Normalize::None => logs.iter().map(|v| v.exp().min(f64::MAX)).collect(),
         Normalize::Global => {
             let m = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             if m == f64::NEG_INFINITY {

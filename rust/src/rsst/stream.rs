@@ -292,7 +292,7 @@ impl RsstStream {
                 break;
             }
             let y = match p.normalize {
-                Normalize::None | Normalize::Global => self.logs.get(t).exp(),
+                Normalize::None | Normalize::Global => self.logs.get(t).exp().min(f64::MAX),
                 Normalize::Local => {
                     let h = p.n_r + p.n_c;
                     let hi = t + h;
