@@ -65,3 +65,15 @@ def test_raw_scores_of_huge_inputs_stay_finite():
     x = np.random.default_rng(0).normal(size=500) * 1e300
     y = pts.rsst(x, 10, 10, normalize="none")
     assert np.isfinite(y).all() and y.max() == np.finfo(float).max
+
+
+def test_a_stream_of_huge_samples_scores_as_offline():
+    # The stream cannot scale by max|x| as the offline scan does; blocks whose Gram entries
+    # overflow are solved at their own scale instead.
+    x = np.random.default_rng(0).normal(size=500) * 1e300
+    for normalize in ("none", "local"):
+        s = pts.RsstStream(10, 10, normalize=normalize)
+        got = np.concatenate([s.push(x), s.finish()])
+        want = pts.rsst(x, 10, 10, normalize=normalize)
+        assert np.isfinite(got).all()
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-12)

@@ -109,6 +109,13 @@ pub(crate) struct BlockFeatures {
     pub(crate) degenerate: bool,
 }
 
+impl BlockFeatures {
+    /// Whether the kept singular values and vectors are all finite (not after an overflow).
+    fn is_finite(&self) -> bool {
+        self.sigma.iter().chain(&self.u).all(|v| v.is_finite())
+    }
+}
+
 /// Reusable workspace that decomposes blocks of one size.
 pub(crate) struct BlockSolver {
     n_r: usize,
@@ -233,6 +240,11 @@ impl BlockSolver {
     ) -> Result<()> {
         match self.decompose_at_raw(x, k, id, scale, params, out) {
             Err(Error::Numerical(_)) => {
+                self.reset();
+                decompose_rescaled(x, k, scale, params, out)
+            }
+            Ok(()) if !out.is_finite() => {
+                // Overflowed Gram entries (a stream of samples near 1e300 is not scaled).
                 self.reset();
                 decompose_rescaled(x, k, scale, params, out)
             }
@@ -462,6 +474,15 @@ impl BlockSolver {
                 self.reset();
                 for (j, out) in outs.iter_mut().enumerate() {
                     decompose_rescaled(x, k + j, scale, params, out)?;
+                }
+                Ok(())
+            }
+            Ok(()) if outs.iter().any(|o| !o.is_finite()) => {
+                self.reset();
+                for (j, out) in outs.iter_mut().enumerate() {
+                    if !out.is_finite() {
+                        decompose_rescaled(x, k + j, scale, params, out)?;
+                    }
                 }
                 Ok(())
             }
