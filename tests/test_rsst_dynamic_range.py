@@ -47,9 +47,9 @@ def test_streams_take_tiny_constants(level):
     assert len(p.codes) == 0
 
 
-@pytest.mark.parametrize("n_r, n_c", [(65, 1), (100, 5), (300, 2), (128, 30)])
-def test_tall_blocks_are_solved_through_their_small_gram_matrix(n_r, n_c):
-    # Above n_r = 64 the n_r × n_r route cost ≈ 1000× more (512 × 1 on 1,500 samples: 143 s);
-    # through BᵀB these take milliseconds, with the definition's scores.
+@pytest.mark.parametrize("n_r, n_c", [(65, 1), (100, 5), (300, 2), (128, 30), (65, 65), (100, 100)])
+def test_blocks_above_64_rows_are_solved_by_the_small_solvers(n_r, n_c):
+    # Above n_r = 64 the dense route cost ≈ 1000× more for tall blocks (512 × 1 on 1,500 samples:
+    # 143 s) and 12× at 65 × 65; through BᵀB and the lane solver these take milliseconds.
     x = np.cumsum(np.random.default_rng(n_r).normal(size=1500))
     np.testing.assert_allclose(pts.rsst(x, n_r, n_c), R.rsst(x, n_r, n_c), atol=1e-9)

@@ -25,8 +25,10 @@ use super::lanes::{hankel_grams, LaneEigen, LaneView, TopRule, Want, LANES};
 use super::params::{LRule, Method, RsstParams};
 use crate::error::{Error, Result};
 
-/// Largest n_r decomposed by [`SmallEigen`]; beyond it faer's blocked algorithms win.
-pub(crate) const SMALL_LIMIT: usize = 64;
+/// Largest n_r decomposed by [`SmallEigen`] and the lane solver; beyond it faer's dense solver.
+/// Measured on 1,500 samples: 65 × 65 takes 0.049 s here against 0.669 s through faer; at
+/// 128 × 128 0.42 s, and 129 × 129 (faer) 1.5 s.
+pub(crate) const SMALL_LIMIT: usize = 128;
 
 /// Up to this Gram size the lane solver accumulates every eigenvector ([`Want::All`]);
 /// beyond, it finds the leading l by twisted factorisations ([`Want::Leading`]). Measured
