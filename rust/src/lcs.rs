@@ -633,6 +633,9 @@ impl MultiWord {
     }
 }
 
+/// Columns of B per step of [`lcs_matrix`] between interrupt checks.
+const COLUMNS: usize = 512;
+
 /// The |A| × |B| matrix of LCS lengths, row-major, computed on up to `threads` threads
 /// (`None`: every available core; small matrices run on one). Interruptible
 /// ([`crate::interrupt`]): Err(Interrupted) then.
@@ -662,22 +665,48 @@ pub fn lcs_matrix(
         .map(|bb| bb.iter().map(|v| v.as_slice()).collect());
     // LANES rows of A at a time through one interleaved table; rows it cannot hold (over 64
     // symbols, huge symbols) one by one.
-    let group = |rows_a: &[&[u32]], block: &mut [usize]| match MultiWord::new(rows_a) {
-        Some(mw) => match &byte_refs {
-            Some(bb) => mw.fill(bb, block),
-            None => mw.fill(seqs_b, block),
-        },
-        None => {
-            for (a, out_row) in rows_a.iter().zip(block.chunks_mut(nb)) {
-                lcs_many_into(a, seqs_b, out_row);
+    // Columns of B in chunks of COLUMNS, `go()` asked between them, so that an interrupt is
+    // seen within one chunk's work however wide B is. Returns false if `go()` said stop.
+    let group = |rows_a: &[&[u32]], block: &mut [usize], go: &mut dyn FnMut() -> bool| -> bool {
+        let mw = MultiWord::new(rows_a);
+        let mut tmp = Vec::new();
+        for c0 in (0..nb).step_by(COLUMNS) {
+            if c0 > 0 && !go() {
+                return false;
+            }
+            let c1 = (c0 + COLUMNS).min(nb);
+            match &mw {
+                Some(mw) => {
+                    tmp.clear();
+                    tmp.resize(rows_a.len() * (c1 - c0), 0);
+                    match &byte_refs {
+                        Some(bb) => mw.fill(&bb[c0..c1], &mut tmp),
+                        None => mw.fill(&seqs_b[c0..c1], &mut tmp),
+                    }
+                    for (r, row) in tmp.chunks(c1 - c0).enumerate() {
+                        block[r * nb + c0..r * nb + c1].copy_from_slice(row);
+                    }
+                }
+                None => {
+                    for (r, a) in rows_a.iter().enumerate() {
+                        lcs_many_into(a, &seqs_b[c0..c1], &mut block[r * nb + c0..r * nb + c1]);
+                    }
+                }
             }
         }
+        true
     };
     let mut interrupt = Checker::default();
     if threads == 1 {
+        let mut stopped = false;
+        let mut go = || {
+            stopped = interrupt.check().is_err();
+            !stopped
+        };
         for (rows_a, block) in seqs_a.chunks(LANES).zip(out.chunks_mut(LANES * nb)) {
-            interrupt.check()?;
-            group(rows_a, block);
+            if !go() || !group(rows_a, block, &mut go) {
+                return Err(Error::Interrupted);
+            }
         }
         return Ok(out);
     }
@@ -692,21 +721,26 @@ pub fn lcs_matrix(
     let interrupted = std::thread::scope(|scope| {
         for (rows_a, block) in shares {
             scope.spawn(move || {
+                let mut go = || !stop.load(Ordering::Relaxed);
                 for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
-                    if stop.load(Ordering::Relaxed) {
+                    if !go() || !group(ra, bl, &mut go) {
                         return;
                     }
-                    group(ra, bl);
                 }
             });
         }
         if let Some((rows_a, block)) = first {
-            for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
-                if interrupt.check().is_err() {
+            let mut go = || {
+                let ok = interrupt.check().is_ok();
+                if !ok {
                     stop.store(true, Ordering::Relaxed);
+                }
+                ok
+            };
+            for (ra, bl) in rows_a.chunks(LANES).zip(block.chunks_mut(LANES * nb)) {
+                if !go() || !group(ra, bl, &mut go) {
                     return true;
                 }
-                group(ra, bl);
             }
         }
         false
