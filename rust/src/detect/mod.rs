@@ -168,9 +168,14 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
     union.sort_unstable();
     union.dedup();
     let change_points = select::segment(&all, &union, n, min_size, penalty(all.len()));
-    let per_channel = (0..d_in)
-        .map(|j| select::segment(&[&costs[j]], &kept[j], n, min_size, penalty(1)))
-        .collect();
+    // One channel alone is the joint test: the same segmentation, not computed twice.
+    let per_channel = if all.len() == 1 {
+        vec![change_points.clone()]
+    } else {
+        (0..d_in)
+            .map(|j| select::segment(&[&costs[j]], &kept[j], n, min_size, penalty(1)))
+            .collect()
+    };
     Ok(Detection {
         change_points,
         per_channel,
@@ -236,30 +241,22 @@ mod tests {
         assert!(detect(&[vec![]], &p).is_err());
         assert!(detect(&[vec![1.0, f64::NAN]], &p).is_err());
         assert!(detect(&[vec![0.0; 10], vec![0.0; 11]], &p).is_err());
-        assert!(detect(
-            &[vec![0.0; 10]],
-            &DetectParams {
+        for bad in [
+            DetectParams {
                 window: 1,
                 ..p.clone()
-            }
-        )
-        .is_err());
-        assert!(detect(
-            &[vec![0.0; 10]],
-            &DetectParams {
+            },
+            DetectParams {
                 beta: 0.0,
                 ..p.clone()
-            }
-        )
-        .is_err());
-        assert!(detect(
-            &[vec![0.0; 10]],
-            &DetectParams {
+            },
+            DetectParams {
                 min_size: Some(3),
                 ..p.clone()
-            }
-        )
-        .is_err());
+            },
+        ] {
+            assert!(detect(&[vec![0.0; 10]], &bad).is_err(), "{bad:?}");
+        }
         assert!(detect(&[vec![1.0; 20]], &p)
             .expect("valid")
             .change_points

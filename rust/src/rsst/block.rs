@@ -112,9 +112,10 @@ pub(crate) struct BlockFeatures {
 }
 
 impl BlockFeatures {
-    /// Whether the kept singular values and vectors are all finite (not after an overflow).
+    /// Whether the kept singular values are finite (an overflowed Gram matrix makes them inf
+    /// or NaN; checking σ alone keeps the check off the vectors, l·n_r values per block).
     fn is_finite(&self) -> bool {
-        self.sigma.iter().chain(&self.u).all(|v| v.is_finite())
+        self.sigma.iter().all(|v| v.is_finite())
     }
 }
 
@@ -240,18 +241,8 @@ impl BlockSolver {
         params: &RsstParams,
         out: &mut BlockFeatures,
     ) -> Result<()> {
-        match self.decompose_at_raw(x, k, id, scale, params, out) {
-            Err(Error::Numerical(_)) => {
-                self.reset();
-                decompose_rescaled(x, k, scale, params, out)
-            }
-            Ok(()) if !out.is_finite() => {
-                // Overflowed Gram entries (a stream of samples near 1e300 is not scaled).
-                self.reset();
-                decompose_rescaled(x, k, scale, params, out)
-            }
-            r => r,
-        }
+        // A batch of one takes the same route as a single block, retry included.
+        self.decompose_batch_at(x, k, id, scale, params, std::slice::from_mut(out))
     }
 
     /// [`BlockSolver::decompose_at`] without the rescaled retry.
@@ -471,25 +462,23 @@ impl BlockSolver {
         params: &RsstParams,
         outs: &mut [BlockFeatures],
     ) -> Result<()> {
-        match self.decompose_batch_at_raw(x, k, id, scale, params, outs) {
-            Err(Error::Numerical(_)) => {
-                self.reset();
-                for (j, out) in outs.iter_mut().enumerate() {
-                    decompose_rescaled(x, k + j, scale, params, out)?;
-                }
-                Ok(())
-            }
-            Ok(()) if outs.iter().any(|o| !o.is_finite()) => {
-                self.reset();
-                for (j, out) in outs.iter_mut().enumerate() {
-                    if !out.is_finite() {
-                        decompose_rescaled(x, k + j, scale, params, out)?;
-                    }
-                }
-                Ok(())
-            }
-            r => r,
+        // Not converged: every block again; overflowed (a stream of samples near 1e300 is not
+        // scaled): the blocks whose σ is not finite.
+        let failed = match self.decompose_batch_at_raw(x, k, id, scale, params, outs) {
+            Err(Error::Numerical(_)) => true,
+            Err(e) => return Err(e),
+            Ok(()) => false,
+        };
+        if !failed && outs.iter().all(BlockFeatures::is_finite) {
+            return Ok(());
         }
+        self.reset();
+        for (j, out) in outs.iter_mut().enumerate() {
+            if failed || !out.is_finite() {
+                decompose_rescaled(x, k + j, scale, params, out)?;
+            }
+        }
+        Ok(())
     }
 
     /// [`BlockSolver::decompose_batch_at`] without the rescaled retry.
