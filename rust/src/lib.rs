@@ -10,6 +10,7 @@ pub mod encode;
 pub mod error;
 pub mod interrupt;
 pub mod lcs;
+mod lcs_matrix;
 pub mod lcs_timed;
 pub mod mlcs;
 pub mod peaks;
