@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
-from collections.abc import Callable
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # the numpy peer single-threaded, like pts
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -24,6 +22,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 import pts  # noqa: E402
+import compare_dtw  # noqa: E402
+import compare_lcs  # noqa: E402
+from _timing import Row, best_of, fmt_time  # noqa: E402
 
 
 def numpy_rsst(x: np.ndarray, n_r: int, n_c: int) -> np.ndarray:
@@ -65,27 +66,6 @@ def numpy_rsst(x: np.ndarray, n_r: int, n_c: int) -> np.ndarray:
     return out / m if m > 0 else out
 
 
-def best_of(fn: Callable[[], object], repeat: int, min_time: float = 0.2) -> float:
-    """Best wall time of one call (s), over `repeat` rounds of enough calls to last `min_time`."""
-    fn()
-    calls = 1
-    while True:
-        t0 = time.perf_counter()
-        for _ in range(calls):
-            fn()
-        dt = time.perf_counter() - t0
-        if dt >= min_time or calls > 1_000_000:
-            break
-        calls *= 4
-    best = dt / calls
-    for _ in range(repeat - 1):
-        t0 = time.perf_counter()
-        for _ in range(calls):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / calls)
-    return best
-
-
 def signal(n: int, seed: int = 0) -> np.ndarray:
     """Piecewise AR-like benchmark signal with a regime change every 2,000 samples."""
     rng = np.random.default_rng(seed)
@@ -95,19 +75,12 @@ def signal(n: int, seed: int = 0) -> np.ndarray:
     return base + 0.1 * rng.standard_normal(n)
 
 
-def fmt_time(s: float) -> str:
-    for unit, f in (("s", 1), ("ms", 1e3), ("µs", 1e6), ("ns", 1e9)):
-        if s * f >= 1 or unit == "ns":
-            return f"{s * f:.3g} {unit}"
-    return f"{s:.3g} s"
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="smaller inputs, fewer repeats")
     args = ap.parse_args()
     repeat = 2 if args.quick else 5
-    rows: list[tuple[str, float, float | None, str, str]] = []
+    rows: list[Row] = []
 
     n = 20_000 if args.quick else 100_000
     x = signal(n)
@@ -158,40 +131,8 @@ def main() -> None:
     t_enc = best_of(lambda: pts.encode(rec, specs), repeat)
     rows.append(("PTS of an 11-sensor 240-sample episode", t_enc, None, "(target ≤ 1 ms)", ""))
 
-    rng = np.random.default_rng(1)
-    seqs = [rng.integers(0, 11, size=50) for _ in range(1000 if not args.quick else 200)]
-    strs = ["".join(chr(97 + int(c)) for c in s) for s in seqs]
-    try:
-        from rapidfuzz.distance import LCSseq  # type: ignore[import-not-found]
-        from rapidfuzz.process import cdist  # type: ignore[import-not-found]
-    except ImportError:
-        LCSseq = None  # noqa: N806
-    t_one = best_of(lambda: pts.lcs_len(strs[0], strs[1]), repeat)
-    t_one_rf = best_of(lambda: LCSseq.similarity(strs[0], strs[1]), repeat) if LCSseq else None
-    rows.append(("one LCS call from Python, 50x50 (str)", t_one, t_one_rf, "rapidfuzz LCSseq.similarity", ""))
-    n = len(strs)  # the issue's many-vs-many case: every string against every string
-    # threads=1: single-threaded like every row (cdist's default workers=1).
-    t_mat = best_of(lambda: pts.lcs_matrix(seqs, seqs, threads=1), repeat, 0.5)
-    t_mat_rf = best_of(lambda: cdist(strs, strs, scorer=LCSseq.similarity), repeat, 0.5) if LCSseq else None
-    rows.append((f"LCS matrix {n}x{n}, 50 symbols", t_mat, t_mat_rf, "rapidfuzz process.cdist",
-                 f"{n * n / t_mat / 1e6:.1f}M pairs/s"))
-
-    ref = rng.normal(size=(320, 11))
-    cur = rng.normal(size=(240, 11))
-    t_tw = best_of(lambda: pts.similarity_tw(ref, cur), repeat)
-    try:
-        from dtaidistance import dtw as dtai  # type: ignore[import-not-found]
-
-        cols_r = [np.ascontiguousarray(ref[:, i]) for i in range(11)]
-        cols_c = [np.ascontiguousarray(cur[:, i]) for i in range(11)]
-        want = sum(dtai.distance_fast(c, r) for c, r in zip(cols_c, cols_r))
-        got = sum(pts.dtw(c, r) for c, r in zip(cols_c, cols_r))
-        assert abs(want - got) < 1e-9 * max(1.0, want), (want, got)
-        t_dt = best_of(lambda: [dtai.distance_fast(c, r) for c, r in zip(cols_c, cols_r)], repeat)
-    except ImportError:
-        t_dt = None
-    rows.append(("g^T over 11 channels, 240 vs 320 samples", t_tw, t_dt, "11 x dtaidistance distance_fast",
-                 f"{11 * 240 * 320 / t_tw / 1e6:.0f}M cells/s"))
+    rows += compare_lcs.cases(args.quick, repeat)
+    rows += compare_dtw.cases(args.quick, repeat)
 
     w = max(len(r[0]) for r in rows)
     print(f"{'case':<{w}}  {'pts':>10}  {'peer':>10}  {'ratio':>7}  {'peer name':<32} throughput")

@@ -30,6 +30,9 @@ from .comparison import compare_recordings
 from .changepoints import DetectResult, Rsst, detect
 from . import io, presets, variants
 from .variants import similarity
+from .cpu import simd_path, _warn_on_bad_setting
+
+_warn_on_bad_setting()
 
 def _register_sim_envs() -> None:
     """Registers pts/SitUp-v0 with Gymnasium without importing MuJoCo (the entry point is a
@@ -47,6 +50,7 @@ def _register_sim_envs() -> None:
 _register_sim_envs()
 
 __all__ = [
+    "simd_path",
     "similarity",
     "variants",
     "DetectResult",

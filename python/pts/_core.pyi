@@ -31,9 +31,13 @@ __all__ = [
     "RsstStream",
     "PtsStream",
     "__version__",
+    "simd_path",
 ]
 
 __version__: str
+
+def simd_path() -> tuple[str, str, str | None]:
+    """(path taken, the CPU's best path, the message for an invalid ``PTS_SIMD`` or None)."""
 
 @final
 class ChannelSpec:

@@ -211,18 +211,15 @@ mod x86 {
     const AVX2: u8 = 2;
     const AVX512: u8 = 3;
 
-    /// The CPU's tier, detected once (`is_x86_feature_detected!` per feature costs a load each).
+    /// The CPU's tier ([`crate::cpu`]'s path), found once (each feature check costs a load).
     static TIER: AtomicU8 = AtomicU8::new(UNKNOWN);
 
     fn tier() -> u8 {
         match TIER.load(Ordering::Relaxed) {
             UNKNOWN => {
-                let t = if is_x86_feature_detected!("avx512bw")
-                    && is_x86_feature_detected!("avx512vl")
-                    && is_x86_feature_detected!("popcnt")
-                {
+                let t = if crate::cpu::avx512_bytes() {
                     AVX512
-                } else if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("popcnt") {
+                } else if crate::cpu::avx2() && is_x86_feature_detected!("popcnt") {
                     AVX2
                 } else {
                     NONE

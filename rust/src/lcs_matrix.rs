@@ -82,12 +82,12 @@ impl MultiWord {
     pub(crate) fn fill<S: Copy + Into<u32>>(&self, seqs_b: &[&[S]], block: &mut [usize]) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F (checked on the line above).
+            if crate::cpu::avx512() {
+                // SAFETY: the CPU has AVX-512F (`cpu::avx512` implies it).
                 return unsafe { self.fill_avx512(seqs_b, block) };
             }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2 (checked on the line above).
+            if crate::cpu::avx2() {
+                // SAFETY: the CPU has AVX2 (`cpu::avx2` implies it).
                 return unsafe { self.fill_avx2(seqs_b, block) };
             }
         }

@@ -2,8 +2,9 @@
 //!
 //! The numeric core of the `pts` Python package: RSST change scores ([`rsst`]), peak picking
 //! ([`peaks`]), PTS encoding ([`encode`]), LCS ([`lcs`]) and DTW/ED baselines ([`dtw`],
-//! [`similarity`]). Pure Rust, no I/O; the Python binding (feature `python`) lives in one file.
+//! [`similarity`]). Pure Rust, no I/O; the Python binding (feature `python`) lives in `python/`, one file per core module.
 
+pub mod cpu;
 pub mod detect;
 pub mod dtw;
 pub mod encode;
@@ -20,7 +21,5 @@ pub mod similarity;
 
 #[cfg(feature = "python")]
 mod python;
-#[cfg(feature = "python")]
-mod python_detect;
 
 pub use error::{Error, Result};

@@ -93,12 +93,12 @@ pub(crate) fn signal_contrasts(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F (checked on the line above).
+        if crate::cpu::avx512() {
+            // SAFETY: the CPU has AVX-512F (`cpu::avx512` implies it).
             return unsafe { contrasts_avx512(x, w, t0, spread, out) };
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked on the line above).
+        if crate::cpu::avx2() {
+            // SAFETY: the CPU has AVX2 (`cpu::avx2` implies it).
             return unsafe { contrasts_avx2(x, w, t0, spread, out) };
         }
     }

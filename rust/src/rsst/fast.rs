@@ -135,12 +135,12 @@ impl FastSubspace {
     pub(crate) fn step(&mut self, g: &[f64]) -> bool {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F (checked on the line above).
+            if crate::cpu::avx512() {
+                // SAFETY: the CPU has AVX-512F (`cpu::avx512` implies it).
                 return unsafe { self.step_avx512(g) };
             }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2 (checked on the line above).
+            if crate::cpu::avx2() {
+                // SAFETY: the CPU has AVX2 (`cpu::avx2` implies it).
                 return unsafe { self.step_avx2(g) };
             }
         }

@@ -145,9 +145,9 @@ mod x86 {
     pub(crate) struct Avx512(());
 
     impl Avx512 {
-        /// The token, if this CPU has AVX-512F.
+        /// The token, if this CPU has AVX-512F and `PTS_SIMD` allows it ([`crate::cpu`]).
         pub(crate) fn detect() -> Option<Self> {
-            std::arch::is_x86_feature_detected!("avx512f").then_some(Avx512(()))
+            crate::cpu::avx512().then_some(Avx512(()))
         }
     }
 
@@ -268,11 +268,9 @@ mod x86 {
     pub(crate) struct Avx2(());
 
     impl Avx2 {
-        /// The token, if this CPU has AVX2 and FMA.
+        /// The token, if this CPU has AVX2 and FMA and `PTS_SIMD` allows it.
         pub(crate) fn detect() -> Option<Self> {
-            (std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma"))
-            .then_some(Avx2(()))
+            crate::cpu::avx2().then_some(Avx2(()))
         }
     }
 

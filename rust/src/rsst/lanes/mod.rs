@@ -486,8 +486,8 @@ impl LaneEigen<1> {
     pub(crate) fn solve(&mut self, want: Want<'_>) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("fma") {
-                // SAFETY: the CPU has FMA (checked on the line above).
+            if crate::cpu::fma() {
+                // SAFETY: the CPU has FMA (`cpu::fma` checks it).
                 return unsafe { self.solve_fma(want) };
             }
         }

@@ -126,7 +126,7 @@ fn lcs_timed_matrix<'py>(
 }
 
 /// Adds this file's functions to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_detect, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len_timed, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_timed_matrix, m)?)?;

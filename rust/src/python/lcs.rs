@@ -1,0 +1,201 @@
+//! Bindings of the LCS core ([`crate::lcs`], [`crate::mlcs`]): lengths, subsequences,
+//! matrices, eq. (11) and eq. (1).
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyString;
+
+use super::symbols::{as_refs, symbol_head_and_list, symbol_lists, symbol_pair, symbol_sets};
+use super::{count, opt_threads, to_i64};
+use crate::lcs;
+
+/// |LCS(a, b)| of two int64 symbol arrays.
+#[pyfunction]
+fn lcs_len(
+    py: Python<'_>,
+    a: PyReadonlyArray1<'_, i64>,
+    b: PyReadonlyArray1<'_, i64>,
+) -> PyResult<usize> {
+    let (a, b, _) = symbol_pair(&a, &b, ["a", "b"])?;
+    Ok(detach_if_long(py, a.len(), b.len(), || {
+        lcs::lcs_len(&a, &b)
+    }))
+}
+
+/// LCS tables of more cells than this run with the GIL released (a release and re-acquire
+/// costs ≈ 0.1 µs, against ≈ 1 µs for a table of this size, so short calls keep the GIL).
+pub(super) const GIL_RELEASE_CELLS: u128 = 1 << 16;
+
+/// `f()`, with the GIL released when an `na × nb` table is long enough to be worth it.
+pub(super) fn detach_if_long<T: Send>(
+    py: Python<'_>,
+    na: usize,
+    nb: usize,
+    f: impl FnOnce() -> T + Send,
+) -> T {
+    if (na as u128) * (nb as u128) > GIL_RELEASE_CELLS {
+        py.detach(f)
+    } else {
+        f()
+    }
+}
+
+/// |LCS(a, b)| of two strings (one symbol per character).
+#[pyfunction]
+fn lcs_len_str(py: Python<'_>, a: &str, b: &str) -> usize {
+    detach_if_long(py, a.len(), b.len(), || lcs::lcs_len_str(a, b))
+}
+
+/// |LCS(a, b)|, bit-parallel (O(⌈|a|/64⌉·|b|)).
+///
+/// a, b: str (one symbol per character), int array-likes (symbols >= 0) or pts.Encoding.
+/// Two strs take a direct path (no array round trip); anything else is validated by
+/// pts._validate.as_symbols.
+#[pyfunction]
+pub(super) fn lcs_len_any(
+    py: Python<'_>,
+    a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+) -> PyResult<usize> {
+    if let (Ok(sa), Ok(sb)) = (a.cast::<PyString>(), b.cast::<PyString>()) {
+        let (sa, sb) = (sa.to_str()?, sb.to_str()?);
+        return Ok(detach_if_long(py, sa.len(), sb.len(), || {
+            lcs::lcs_len_str(sa, sb)
+        }));
+    }
+    let as_symbols = py.import("pts._validate")?.getattr("as_symbols")?;
+    let aa: PyReadonlyArray1<'_, i64> = as_symbols.call1((a, "a"))?.extract()?;
+    let bb: PyReadonlyArray1<'_, i64> = as_symbols.call1((b, "b"))?.extract()?;
+    let (a, b, _) = symbol_pair(&aa, &bb, ["a", "b"])?;
+    Ok(detach_if_long(py, a.len(), b.len(), || {
+        lcs::lcs_len(&a, &b)
+    }))
+}
+
+/// One longest common subsequence of two int64 symbol arrays.
+#[pyfunction]
+#[pyo3(name = "lcs")]
+fn py_lcs<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray1<'py, i64>,
+    b: PyReadonlyArray1<'py, i64>,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let (a, b, inverse) = symbol_pair(&a, &b, ["a", "b"])?;
+    let s = py.detach(|| lcs::lcs(&a, &b))?;
+    let out: Vec<i64> = match inverse {
+        Some(inv) => s.into_iter().map(|c| inv[c as usize]).collect(),
+        None => s.into_iter().map(i64::from).collect(),
+    };
+    Ok(out.into_pyarray(py))
+}
+
+/// |LCS(a, s)| for each s in seqs (int64 array).
+#[pyfunction]
+fn lcs_many<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray1<'py, i64>,
+    seqs: Vec<PyReadonlyArray1<'py, i64>>,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let (a, seqs) = symbol_head_and_list(&a, &seqs, "a", "seqs")?;
+    let out = py.detach(|| lcs::lcs_many(&a, &as_refs(&seqs)));
+    Ok(to_i64(out).into_pyarray(py))
+}
+
+/// The len(seqs_a) × len(seqs_b) int64 matrix of LCS lengths (threads: None = all cores).
+#[pyfunction]
+#[pyo3(signature = (seqs_a, seqs_b, *, threads=None))]
+fn lcs_matrix<'py>(
+    py: Python<'py>,
+    seqs_a: Vec<PyReadonlyArray1<'py, i64>>,
+    seqs_b: Vec<PyReadonlyArray1<'py, i64>>,
+    threads: Option<i64>,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let threads = opt_threads(threads)?;
+    let n_a = seqs_a.len();
+    let mut all = seqs_a;
+    all.extend(seqs_b);
+    let mut a = symbol_lists(&all, "seqs")?;
+    let b = a.split_off(n_a);
+    let flat = py.detach(|| lcs::lcs_matrix(&as_refs(&a), &as_refs(&b), threads))?;
+    let m = Array2::from_shape_vec((a.len(), b.len()), to_i64(flat))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(m.into_pyarray(py))
+}
+
+/// |LCS(reference, current)| / |reference| (paper eq. 11).
+#[pyfunction]
+fn similarity_pts(
+    py: Python<'_>,
+    reference: PyReadonlyArray1<'_, i64>,
+    current: PyReadonlyArray1<'_, i64>,
+) -> PyResult<f64> {
+    let (r, c, _) = symbol_pair(&reference, &current, ["reference", "current"])?;
+    Ok(detach_if_long(py, r.len(), c.len(), || {
+        lcs::similarity_pts(&r, &c)
+    })?)
+}
+
+/// (symbols, positions, exact) of an MLCS.
+type MlcsOut<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray2<i64>>, bool);
+
+/// MLCS of k int64 symbol arrays: (symbols, positions (len × k), exact).
+#[pyfunction]
+#[pyo3(signature = (seqs, *, max_front=20_000, max_seconds=None))]
+fn mlcs<'py>(
+    py: Python<'py>,
+    seqs: Vec<PyReadonlyArray1<'py, i64>>,
+    max_front: i64,
+    max_seconds: Option<f64>,
+) -> PyResult<MlcsOut<'py>> {
+    let refs: Vec<&PyReadonlyArray1<'_, i64>> = seqs.iter().collect();
+    let (v, inverse) = symbol_sets(&refs, &|i| format!("seqs[{i}]"))?;
+    let max_front = count(max_front, "max_front")?;
+    let k = v.len();
+    let deadline = match max_seconds {
+        None => None,
+        Some(s) if s.is_finite() && s >= 0.0 => Some(std::time::Duration::from_secs_f64(s)),
+        Some(s) => {
+            return Err(PyValueError::new_err(format!(
+                "max_seconds must be a finite number >= 0 or None, got {s}"
+            )))
+        }
+    };
+    let m = py.detach(|| crate::mlcs::mlcs_bounded(&as_refs(&v), max_front, deadline))?;
+    let symbols: Vec<i64> = match inverse {
+        Some(inv) => m.symbols.iter().map(|&c| inv[c as usize]).collect(),
+        None => m.symbols.iter().map(|&c| i64::from(c)).collect(),
+    };
+    let mut pos = Array2::<i64>::zeros((m.positions.len(), k));
+    for (j, row) in m.positions.iter().enumerate() {
+        for (i, &p) in row.iter().enumerate() {
+            pos[(j, i)] = p as i64;
+        }
+    }
+    Ok((symbols.into_pyarray(py), pos.into_pyarray(py), m.exact))
+}
+
+/// Paper eq. (1): (index of the reference, Σ_{j≠i} |LCS(o_i, o_j)| per sequence).
+#[pyfunction]
+fn select_reference<'py>(
+    py: Python<'py>,
+    seqs: Vec<PyReadonlyArray1<'py, i64>>,
+) -> PyResult<(usize, Bound<'py, PyArray1<i64>>)> {
+    let seqs = symbol_lists(&seqs, "seqs")?;
+    let (best, scores) = py.detach(|| lcs::select_reference(&as_refs(&seqs)))?;
+    Ok((best, to_i64(scores).into_pyarray(py)))
+}
+
+pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(lcs_len, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_len_str, m)?)?;
+    super::fastcall::register_lcs_len_any(m, wrap_pyfunction!(lcs_len_any, m)?)?;
+    m.add_function(wrap_pyfunction!(py_lcs, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_many, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(similarity_pts, m)?)?;
+    m.add_function(wrap_pyfunction!(select_reference, m)?)?;
+    m.add_function(wrap_pyfunction!(mlcs, m)?)?;
+    Ok(())
+}
