@@ -6,15 +6,23 @@ Installs nothing. Peers are used when importable:
 The numpy RSST peer (one batched ``np.linalg.eigh`` per Hankel block, default options) is
 defined here and checked against pts before it is timed.
 
-Run:  python benches/compare.py [--quick]
+Run:  python benches/compare.py [--quick] [--simd all|avx512|avx2|neon|portable] [--json FILE]
 Prints one table: case, pts time, peer time, ratio (peer / pts; > 1 means pts is faster),
-throughput. All timings single-threaded, best of several repeats, measured in this run.
+throughput. All timings single-threaded unless a row says otherwise, best of several repeats,
+measured in this run. ``--simd all`` runs every instruction-set path this CPU has (each in its
+own interpreter, with PTS_SIMD set) and prints them side by side; ``--simd avx2`` runs one.
+``--json FILE`` (``-`` for stdout) writes the rows and the machine they came from.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import platform
+import subprocess
+import sys
+from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # the numpy peer single-threaded, like pts
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -22,6 +30,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 import pts  # noqa: E402
+from pts.encoding import encode_each  # noqa: E402
 import compare_dtw  # noqa: E402
 import compare_lcs  # noqa: E402
 from _timing import Row, best_of, fmt_time  # noqa: E402
@@ -75,14 +84,26 @@ def signal(n: int, seed: int = 0) -> np.ndarray:
     return base + 0.1 * rng.standard_normal(n)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--quick", action="store_true", help="smaller inputs, fewer repeats")
-    args = ap.parse_args()
-    repeat = 2 if args.quick else 5
+def machine() -> dict[str, str]:
+    """The CPU model, its best SIMD path and the path this run took."""
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": model, "cores": str(os.cpu_count()), "best_path": pts.cpu.simd_detected(),
+            "path": pts.simd_path(), "arch": platform.machine()}
+
+
+def measure(quick: bool) -> list[Row]:
+    """Every row, on the path this interpreter's core takes."""
+    repeat = 2 if quick else 5
     rows: list[Row] = []
 
-    n = 20_000 if args.quick else 100_000
+    n = 20_000 if quick else 100_000
     x = signal(n)
     t_numpy: dict[int, float] = {}
     for m in (10, 30):
@@ -100,12 +121,12 @@ def main() -> None:
     try:
         from fastsst import SingularSpectrumTransformation  # type: ignore[import-not-found]
     except ImportError as e:  # fastsst needs numba, scipy and scikit-learn at import
-        print(f"(fastsst skipped: {e})")
+        print(f"(fastsst skipped: {e})", file=sys.stderr)
         SingularSpectrumTransformation = None  # noqa: N806
     if SingularSpectrumTransformation is not None:
         xs = x[: n // 5]
         sst = SingularSpectrumTransformation(win_length=30, n_components=2, order=30, lag=0)
-        t_f = best_of(lambda: sst.score_offline(xs), 1 if not args.quick else 1)
+        t_f = best_of(lambda: sst.score_offline(xs), 1 if not quick else 1)
         t_pts = best_of(lambda: pts.rsst(xs, 30, 30), repeat)
         rows.append((f"RSST 30x30 vs fastsst SST, {xs.size} samples", t_pts, t_f, "fastsst (Lanczos SST)",
                      f"{xs.size / t_pts / 1e3:.0f}k samples/s"))
@@ -131,14 +152,86 @@ def main() -> None:
     t_enc = best_of(lambda: pts.encode(rec, specs), repeat)
     rows.append(("PTS of an 11-sensor 240-sample episode", t_enc, None, "(target ≤ 1 ms)", ""))
 
-    rows += compare_lcs.cases(args.quick, repeat)
-    rows += compare_dtw.cases(args.quick, repeat)
+    rows += compare_lcs.cases(quick, repeat)
+    rows += compare_dtw.cases(quick, repeat)
 
+    return rows
+
+
+def encode_batch_row(repeat: int) -> Row:
+    """encode_many of 64 episodes on two threads against one (the peer is pts on one core)."""
+    table_i = [(8, 8), (6, 6), (8, 8), (8, 6), (10, 10), (10, 10), (10, 10), (10, 10), (10, 10), (8, 4), (16, 4)]
+    specs = [pts.SensorSpec(symbol=str(i), n_r=a, n_c=b) for i, (a, b) in enumerate(table_i)]
+    recs = [np.column_stack([signal(240, seed=100 * e + s) for s in range(11)]) for e in range(64)]
+    t1 = best_of(lambda: encode_each(recs, specs, threads=1), repeat)
+    t2 = best_of(lambda: encode_each(recs, specs, threads=2), repeat)
+    return ("PTS of 64 episodes, 2 threads (peer: 1 thread)", t2, t1, "pts encode, threads=1", "(target ≥ 1.8x)")
+
+
+def print_table(rows: list[Row]) -> None:
     w = max(len(r[0]) for r in rows)
     print(f"{'case':<{w}}  {'pts':>10}  {'peer':>10}  {'ratio':>7}  {'peer name':<32} throughput")
     for case, tp, tq, peer, thr in rows:
         ratio = f"{tq / tp:.2f}x" if tq else "-"
         print(f"{case:<{w}}  {fmt_time(tp):>10}  {fmt_time(tq) if tq else '-':>10}  {ratio:>7}  {peer:<32} {thr}")
+
+
+def run_path(path: str, quick: bool) -> dict:
+    """This benchmark in a fresh interpreter with PTS_SIMD=path; its JSON report."""
+    cmd = [sys.executable, __file__, "--json", "-"] + (["--quick"] if quick else [])
+    out = subprocess.run(cmd, env={**os.environ, "PTS_SIMD": path}, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"the {path} run failed:\n{out.stderr}")
+    return json.loads(out.stdout)
+
+
+def print_paths(reports: dict[str, dict]) -> None:
+    """One table: per case the peer, then pts's time and ratio on each path."""
+    paths = list(reports)
+    first = reports[paths[0]]["rows"]
+    w = max(len(r[0]) for r in first)
+    head = f"{'case':<{w}}  {'peer':>10}  " + "  ".join(f"{p:>18}" for p in paths) + "  peer name"
+    print(head)
+    for i, (case, _, tq, peer, _) in enumerate(first):
+        cells = []
+        for p in paths:
+            _, tp, tq_p, _, _ = reports[p]["rows"][i]
+            ratio = f"{tq_p / tp:.2f}x" if tq_p else "-"
+            cells.append(f"{fmt_time(tp):>9} {ratio:>8}")
+        print(f"{case:<{w}}  {fmt_time(tq) if tq else '-':>10}  " + "  ".join(f"{c:>18}" for c in cells) + f"  {peer}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="smaller inputs, fewer repeats")
+    ap.add_argument("--simd", choices=["all", "avx512", "avx2", "neon", "portable"],
+                    help="run on this instruction-set path (or all this CPU has), each in a fresh interpreter")
+    ap.add_argument("--json", metavar="FILE", help="write the rows as JSON to FILE ('-': stdout, no table)")
+    args = ap.parse_args()
+    if args.simd is not None:
+        available = pts.cpu.simd_paths()
+        wanted = available if args.simd == "all" else [args.simd]
+        if any(p not in available for p in wanted):
+            ap.error(f"this CPU runs {', '.join(available)}; --simd {args.simd} is not available")
+        reports = {p: run_path(p, args.quick) for p in wanted}
+        m = next(iter(reports.values()))["machine"]
+        print(f"machine: {m['cpu']}, {m['cores']} cores, best path {m['best_path']}")
+        print_paths(reports)
+        if args.json:
+            text = json.dumps(reports, indent=1)
+            print(text) if args.json == "-" else Path(args.json).write_text(text + "\n")
+        return
+    rows = measure(args.quick)
+    rows.append(encode_batch_row(2 if args.quick else 5))
+    report = {"machine": machine(), "rows": rows}
+    if args.json == "-":
+        print(json.dumps(report))
+        return
+    m = report["machine"]
+    print(f"machine: {m['cpu']}, {m['cores']} cores, path {m['path']} (best {m['best_path']})")
+    print_table(rows)
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=1) + "\n")
 
 
 if __name__ == "__main__":

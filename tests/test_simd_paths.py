@@ -52,8 +52,8 @@ def test_every_path_gives_the_same_bits() -> None:
     best = pts.cpu.simd_detected()
     native_path, native = probe(None)
     assert native_path == best
-    order = ["portable", "avx2", "avx512"]
-    for setting in order[: order.index(best) + 1]:
+    assert pts.cpu.simd_paths()[0] == best
+    for setting in pts.cpu.simd_paths():
         path, digest = probe(setting)
         assert path == setting
         assert digest == native, f"{setting} differs from {best}"

@@ -66,7 +66,8 @@ fn grams_avx2<const W: usize>(
     grams(g, n, len, x, k, count, lag)
 }
 
-/// [`hankel_grams`]' body.
+/// [`hankel_grams`]' body. Not recursive (a partial batch calls [`full_batch`]), so that it
+/// inlines into the target-feature wrappers: a recursive function stays one portable copy.
 #[inline(always)]
 fn grams<const W: usize>(
     g: &mut [Lane<W>],
@@ -78,42 +79,7 @@ fn grams<const W: usize>(
     lag: &mut Vec<f64>,
 ) {
     if count == W {
-        let stride = W + n - 1;
-        lag.resize(n * stride, 0.0);
-        for d in 0..n {
-            // Row d: C_{k+i}(d) for i < W + n - 1 - d (the largest i an entry needs), eight
-            // entries at a time with their sums over c in registers (each entry's sum still
-            // runs over c in order: the same bits as one at a time).
-            let width = stride - d;
-            let row = &mut lag[d * stride..d * stride + width];
-            let mut i = 0;
-            // Up to four groups of eight at once: independent sums, so the additions overlap.
-            while i + 8 <= width {
-                let groups = ((width - i) / 8).min(4);
-                let base = k + i;
-                match groups {
-                    4 => lag_groups::<4>(x, base, d, len, &mut row[i..i + 32]),
-                    3 => lag_groups::<3>(x, base, d, len, &mut row[i..i + 24]),
-                    2 => lag_groups::<2>(x, base, d, len, &mut row[i..i + 16]),
-                    _ => lag_groups::<1>(x, base, d, len, &mut row[i..i + 8]),
-                }
-                i += 8 * groups;
-            }
-            for (r, slot) in row.iter_mut().enumerate().skip(i) {
-                let mut acc = 0.0;
-                for c in 0..len {
-                    acc += x[k + c + r] * x[k + c + d + r];
-                }
-                *slot = acc;
-            }
-        }
-        for a in 0..n {
-            for b in a..n {
-                let start = (b - a) * stride + a;
-                g[b * n + a].copy_from_slice(&lag[start..start + W]);
-            }
-        }
-        return;
+        return full_batch(g, n, len, x, k, lag);
     }
     // A partial batch: the lag products of the samples it has, padded with zeros to a full
     // batch's reach (each entry's sum is the same, in the same order), the unused lanes then
@@ -125,11 +91,58 @@ fn grams<const W: usize>(
     padded.extend_from_slice(&x[k..k + have]);
     padded.resize(need, 0.0);
     let mut scratch = Vec::new();
-    grams(g, n, len, &padded, 0, W, &mut scratch);
+    full_batch(g, n, len, &padded, 0, &mut scratch);
     for lane in g.iter_mut() {
         lane[count..].fill(0.0);
     }
     *lag = padded;
+}
+
+/// [`grams`] of a full batch (W blocks from `x[k..]`).
+#[inline(always)]
+fn full_batch<const W: usize>(
+    g: &mut [Lane<W>],
+    n: usize,
+    len: usize,
+    x: &[f64],
+    k: usize,
+    lag: &mut Vec<f64>,
+) {
+    let stride = W + n - 1;
+    lag.resize(n * stride, 0.0);
+    for d in 0..n {
+        // Row d: C_{k+i}(d) for i < W + n - 1 - d (the largest i an entry needs), eight
+        // entries at a time with their sums over c in registers (each entry's sum still
+        // runs over c in order: the same bits as one at a time).
+        let width = stride - d;
+        let row = &mut lag[d * stride..d * stride + width];
+        let mut i = 0;
+        // Up to four groups of eight at once: independent sums, so the additions overlap.
+        while i + 8 <= width {
+            let groups = ((width - i) / 8).min(4);
+            let base = k + i;
+            match groups {
+                4 => lag_groups::<4>(x, base, d, len, &mut row[i..i + 32]),
+                3 => lag_groups::<3>(x, base, d, len, &mut row[i..i + 24]),
+                2 => lag_groups::<2>(x, base, d, len, &mut row[i..i + 16]),
+                _ => lag_groups::<1>(x, base, d, len, &mut row[i..i + 8]),
+            }
+            i += 8 * groups;
+        }
+        for (r, slot) in row.iter_mut().enumerate().skip(i) {
+            let mut acc = 0.0;
+            for c in 0..len {
+                acc += x[k + c + r] * x[k + c + d + r];
+            }
+            *slot = acc;
+        }
+    }
+    for a in 0..n {
+        for b in a..n {
+            let start = (b - a) * stride + a;
+            g[b * n + a].copy_from_slice(&lag[start..start + W]);
+        }
+    }
 }
 
 /// Entries `out[t]` = Σ_{c < len} x[base+t+c]·x[base+t+c+d] for t < 8·G, each summed over c

@@ -462,7 +462,23 @@ impl LaneEigen<LANES> {
                 // SAFETY: the token exists only if the CPU has AVX2 and FMA.
                 return unsafe { self.solve_avx2(s, want) };
             }
+            if crate::cpu::fma() {
+                // SAFETY: the CPU has FMA (`cpu::fma` checks it).
+                return unsafe { self.solve_portable_fma(want) };
+            }
         }
+        #[cfg(target_arch = "aarch64")]
+        if crate::cpu::path() == crate::cpu::Path::Neon {
+            return self.run(super::simd::Neon, want);
+        }
+        self.run(Portable, want)
+    }
+
+    /// The portable lanes with hardware fused multiply-adds: what `PTS_SIMD=portable` runs
+    /// on an x86 CPU with FMA (`f64::mul_add` is otherwise a library call).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    fn solve_portable_fma(&mut self, want: Want<'_>) {
         self.run(Portable, want)
     }
 
@@ -700,6 +716,14 @@ mod tests {
             fill(&mut other);
             // SAFETY: the token proves AVX2 and FMA.
             unsafe { other.solve_avx2(avx2, Want::All) };
+            assert_eq!(other.values, portable.values);
+            assert_eq!(other.z, portable.z);
+        }
+        #[cfg(target_arch = "aarch64")]
+        {
+            let mut other = LaneEigen::<LANES>::new(n);
+            fill(&mut other);
+            other.run(super::super::simd::Neon, Want::All);
             assert_eq!(other.values, portable.values);
             assert_eq!(other.z, portable.z);
         }
