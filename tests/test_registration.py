@@ -1,23 +1,39 @@
-"""`import pts` registers the simulator's environments (gymnasium.make works without
-importing pts.sim first) and stays light: MuJoCo loads only when the simulator is used."""
+"""`import pts` stays light (no simulator, Gymnasium or matplotlib; no environment variable
+changed); `import pts.sim` registers the environments, and so does Gymnasium's "module:id" form."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
 
+import pytest
 
-def test_make_after_import_pts_only() -> None:
-    code = (
-        "import sys, gymnasium as gym, pts\n"
-        "assert 'mujoco' not in sys.modules, 'import pts must not load MuJoCo'\n"
-        "env = gym.make('pts/SitUp-v0')\n"
-        "obs, info = env.reset(seed=0)\n"
-        "print(env.action_space, obs)\n"
-    )
+
+def run(code: str) -> str:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    assert "Discrete(3) 0" in done.stdout
+    return done.stdout
+
+
+def test_import_pts_loads_no_simulator_and_changes_no_environment() -> None:
+    out = run(
+        "import os, sys\n"
+        "before = dict(os.environ)\n"
+        "import pts\n"
+        "heavy = {'mujoco', 'gymnasium', 'matplotlib', 'icub_models'} & set(sys.modules)\n"
+        "changed = {k for k in set(os.environ) | set(before) if os.environ.get(k) != before.get(k)}\n"
+        "print(sorted(heavy), sorted(changed))\n"
+    )
+    assert out.split() == ["[]", "[]"]
+
+
+@pytest.mark.parametrize("code", [
+    "import gymnasium as gym, pts.sim\nenv = gym.make('pts/SitUp-v0')\n",
+    "import gymnasium as gym\nenv = gym.make('pts.sim:pts/SitUp-v0')\n",
+])
+def test_make_after_import_pts_sim(code: str) -> None:
+    out = run(code + "obs, info = env.reset(seed=0)\nprint(env.action_space, obs)\n")
+    assert "Discrete(3) 0" in out
 
 
 def test_teach_and_sim_commands_are_wired() -> None:

@@ -1,7 +1,9 @@
 """pts: phase transfer sequences for humanoid learning from demonstration.
 
 The numeric core (RSST, peaks, PTS, LCS, DTW) is Rust (``pts._core``); this package is its
-numpy face, plus the simulated iCub (``pts.sim``), learning and experiments.
+numpy face, plus the simulated iCub (``pts.sim``, the ``sim`` extra), learning and experiments.
+``import pts`` loads neither the simulator nor Gymnasium nor matplotlib; ``import pts.sim``
+registers the Gymnasium environments (or ``gymnasium.make("pts.sim:pts/SitUp-v0")``).
 
 Quick tour::
 
@@ -34,20 +36,6 @@ from .cpu import simd_path, _warn_on_bad_setting
 
 _warn_on_bad_setting()
 
-def _register_sim_envs() -> None:
-    """Registers pts/SitUp-v0 with Gymnasium without importing MuJoCo (the entry point is a
-    string, resolved by gymnasium.make)."""
-    try:
-        import gymnasium
-    except ImportError:  # gymnasium is a dependency; tolerate a broken environment
-        return
-    if "pts/SitUp-v0" not in gymnasium.registry:
-        gymnasium.register(id="pts/SitUp-v0", entry_point="pts.sim.env:SitUpEnv")
-    if "pts/Walk-v0" not in gymnasium.registry:
-        gymnasium.register(id="pts/Walk-v0", entry_point="pts.sim.env_walk:WalkEnv")
-
-
-_register_sim_envs()
 
 __all__ = [
     "simd_path",

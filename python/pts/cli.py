@@ -8,6 +8,16 @@ import sys
 from collections.abc import Sequence
 
 
+#: The optional packages a command may need, and the extra that installs each.
+EXTRAS = {"gymnasium": "sim", "mujoco": "sim", "icub_models": "sim", "matplotlib": "plot", "pyarrow": "io",
+          "ray": "ray"}
+
+
+def missing_extra(e: ModuleNotFoundError) -> str | None:
+    """The extra that installs the missing module of ``e``, or None if it is not an optional one."""
+    return EXTRAS.get((e.name or "").split(".")[0])
+
+
 def _demo(args: argparse.Namespace) -> int:
     from .demo import format_demo, run_demo
 
@@ -67,6 +77,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         status = int(args.func(args))
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
         return status
+    except ModuleNotFoundError as e:
+        extra = missing_extra(e)
+        if extra is None:
+            raise
+        print(f"pts {args.command}: needs {e.name}, which is not installed; "
+              f"install it with: pip install 'pts[{extra}]'", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:  # the commands that keep partial results say so themselves
         print(f"\npts {args.command}: interrupted", file=sys.stderr)
         return 130

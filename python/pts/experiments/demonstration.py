@@ -22,20 +22,10 @@ from ..spec import SensorSpec
 
 
 def situp_specs() -> list[SensorSpec]:
-    """Paper Table I (sit-up, simulation column) as specs whose channels are simulator names.
+    """Paper Table I (sit-up, simulation column) as specs whose channels are simulator names
+    (:func:`pts.presets.table_i`); RSST options other than n_r, n_c at their defaults."""
+    from ..presets import table_i
 
-    From :func:`pts.presets.table_i` when that module exists, else from the simulator's
-    ``sensors.toml`` directly; RSST options other than n_r, n_c at their defaults.
-    """
-    try:
-        from ..presets import table_i
-    except ImportError:
-        from ..sim import presets as sim_presets
-
-        return [
-            SensorSpec(symbol=r.symbol, channel=r.channel, name=f"{r.part} {r.sensor}", n_r=r.n_r, n_c=r.n_c)
-            for r in sim_presets.table_i("situp")
-        ]
     return list(table_i("situp", "sim"))
 
 

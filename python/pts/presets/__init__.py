@@ -1,6 +1,6 @@
 """Sensor spec presets: the paper's Table I (sit-up and walk; real-robot and simulation columns).
 
-The table itself is data, kept once in the package: ``pts/sim/data/sensors.toml`` (its channel
+The table itself is data, kept once in the package: ``pts/presets/table_i.toml`` (its channel
 names are the simulator's, e.g. ``l_arm_ft_force_x``, ``head_gyro_y``). This module only turns its
 rows into :class:`pts.SensorSpec` lists (reading it does not import the simulator)::
 
@@ -12,10 +12,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from ..sim import presets as _sim_presets
 from ..spec import SensorSpec
-
-TASKS = ("situp", "walk")
+from .table import TASKS, SensorSpecRow, table_i_rows
 ROBOTS = ("sim", "real")
 
 
@@ -40,7 +38,7 @@ def table_i(task: str = "situp", robot: str = "sim") -> list[SensorSpec]:
             symbol=r.symbol, channel=r.channel, name=f"{r.part} {r.sensor}",
             n_r=r.n_r_real if real else r.n_r, n_c=r.n_c_real if real else r.n_c,
         )
-        for r in _sim_presets.table_i(task)
+        for r in table_i_rows(task)
     ]
 
 

@@ -1,4 +1,5 @@
-"""Read the TOML presets in ``pts/sim/data`` (paper Tables I and II, actuators, task).
+"""Read the TOML presets in ``pts/sim/data`` (paper Table II, actuators, task, sensor noise);
+Table I comes from :mod:`pts.presets`.
 
 Everything tunable lives in the data files, not in code; these helpers only
 parse and validate them. Results are cached and returned as read-only copies.
@@ -12,6 +13,8 @@ import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any
+
+from ..presets.table import SensorSpecRow, table_i_rows
 
 
 @functools.lru_cache(maxsize=8)
@@ -74,33 +77,6 @@ def servo_gains(joints: list[str], table: dict[str, Any] | None = None) -> dict[
     return out
 
 
-@dataclass(frozen=True)
-class SensorSpecRow:
-    """One row of paper Table I."""
-
-    symbol: str
-    part: str
-    sensor: str
-    channel: str  # column name in a pts.sim recording
-    n_r: int  # RSST past/future window (simulation column)
-    n_c: int  # RSST number of columns (simulation column)
-    n_r_real: int
-    n_c_real: int
-
-
 def table_i(task: str) -> tuple[SensorSpecRow, ...]:
-    """Rows of paper Table I for ``task`` in ``{"situp", "walk"}``.
-
-    Raises:
-        ValueError: for another task name.
-    """
-    data = _load("sensors.toml")
-    if task not in ("situp", "walk"):
-        raise ValueError(f"task must be 'situp' or 'walk', got {task!r}")
-    return tuple(
-        SensorSpecRow(
-            r["symbol"], r["part"], r["sensor"], r["channel"],
-            r["n_r"]["sim"], r["n_c"]["sim"], r["n_r"]["real"], r["n_c"]["real"],
-        )
-        for r in data[task]
-    )
+    """Rows of paper Table I for ``task`` (:func:`pts.presets.table.table_i_rows`)."""
+    return table_i_rows(task)
