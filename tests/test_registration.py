@@ -44,3 +44,23 @@ def test_teach_and_sim_commands_are_wired() -> None:
     assert args.task == "situp" and args.out == "x.npz"
     args = p.parse_args(["sim", "render", "--out", "d"])
     assert args.rest == ["render", "--out", "d"]
+
+
+@pytest.mark.parametrize("argv, extra", [
+    (["experiment", "situp", "--runs", "1"], "sim"),
+    (["sim", "bench"], "sim"),
+])
+def test_a_command_without_its_extra_names_it(argv: list[str], extra: str, tmp_path) -> None:
+    """With the simulator's packages absent (None in sys.modules makes their import fail as a
+    missing module does), the command exits 1 with the pip line, not a traceback."""
+    code = (
+        "import sys\n"
+        "for m in ('gymnasium', 'mujoco', 'icub_models'):\n"
+        "    sys.modules[m] = None\n"
+        "from pts.cli import main\n"
+        f"sys.exit(main({argv + ['--out', str(tmp_path / 'o')] if argv[0] == 'experiment' else argv!r}))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1, done.stderr
+    assert f"pip install 'pts[{extra}]'" in done.stderr
+    assert "Traceback" not in done.stderr
