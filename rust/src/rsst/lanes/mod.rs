@@ -29,34 +29,7 @@ mod twisted;
 
 pub(crate) use gram::hankel_grams;
 
-/// Matrices solved together in a batch (two AVX-512 registers of f64). A lone block is
-/// solved with width 1 — the same arithmetic, so the same bits.
-pub(crate) const LANES: usize = 16;
-
-/// One f64 per lane, aligned to a cache line so that no vector load or store straddles two.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(64))]
-pub(crate) struct Lane<const W: usize>(pub(crate) [f64; W]);
-
-impl<const W: usize> Lane<W> {
-    /// Every lane `v`.
-    pub(crate) const fn splat(v: f64) -> Self {
-        Lane([v; W])
-    }
-}
-
-impl<const W: usize> std::ops::Deref for Lane<W> {
-    type Target = [f64; W];
-    fn deref(&self) -> &[f64; W] {
-        &self.0
-    }
-}
-
-impl<const W: usize> std::ops::DerefMut for Lane<W> {
-    fn deref_mut(&mut self) -> &mut [f64; W] {
-        &mut self.0
-    }
-}
+pub(crate) use super::simd::{Lane, LANES};
 
 /// QL sweeps allowed per eigenvalue before a lane counts as failed (EISPACK's 30).
 const MAX_SWEEPS: usize = 30;

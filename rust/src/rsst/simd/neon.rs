@@ -7,11 +7,10 @@
 
 use std::arch::aarch64::*;
 
-use super::{Bits, Simd};
-use crate::rsst::lanes::Lane;
+use super::{Bits, Lane, Simd};
 
 /// The lane width.
-const W: usize = crate::rsst::lanes::LANES;
+const W: usize = super::LANES;
 /// Registers per value.
 const R: usize = W / 2;
 

@@ -1,10 +1,9 @@
 //! AVX-512F and AVX2 implementations of [`Simd`] for the lane width.
 
-use super::{Bits, Simd};
-use crate::rsst::lanes::Lane;
+use super::{Bits, Lane, Simd};
 
 /// The width of the x86 implementations.
-const W: usize = crate::rsst::lanes::LANES;
+const W: usize = super::LANES;
 use std::arch::x86_64::*;
 
 /// AVX-512F: two registers per value. Made only by [`Avx512::detect`].
