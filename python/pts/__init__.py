@@ -17,7 +17,7 @@ Quick tour::
 from __future__ import annotations
 
 from ._core import __version__
-from .baselines import dtw, similarity_ed, similarity_tw
+from .baselines import dtw, dtw_matrix, similarity_ed, similarity_tw
 from .encoding import Encoding, encode, encode_prefixes, render
 from .scores import find_transitions, rsst
 from .sequences import lcs, lcs_len, lcs_many, lcs_matrix, select_reference, similarity_pts
@@ -69,6 +69,7 @@ __all__ = [
     "combine",
     "compare_recordings",
     "dtw",
+    "dtw_matrix",
     "encode",
     "encode_prefixes",
     "io",

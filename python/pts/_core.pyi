@@ -22,6 +22,7 @@ __all__ = [
     "select_reference",
     "mlcs",
     "dtw",
+    "dtw_matrix",
     "euclidean_sum",
     "dtw_sum",
     "detect",
@@ -69,9 +70,15 @@ def mlcs(
     seqs: list[NDArray[np.int64]], *, max_front: int = 20000, max_seconds: float | None = None
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], bool]: ...
 def select_reference(seqs: list[NDArray[np.int64]]) -> tuple[int, NDArray[np.int64]]: ...
-def dtw(
-    a: NDArray[np.float64], b: NDArray[np.float64], *, window: int | None = None, metric: str = "euclidean"
-) -> float: ...
+def dtw(a: object, b: object, *, window: object = None, metric: object) -> float: ...
+def dtw_matrix(
+    seqs_a: list[NDArray[np.float64]],
+    seqs_b: list[NDArray[np.float64]] | None = None,
+    *,
+    window: int | None = None,
+    metric: str = "euclidean",
+    threads: int | None = None,
+) -> NDArray[np.float64]: ...
 def euclidean_sum(reference: NDArray[np.float64], current: NDArray[np.float64]) -> float: ...
 def dtw_sum(
     reference: NDArray[np.float64],

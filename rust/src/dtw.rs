@@ -3,9 +3,12 @@
 //! Classic DTW with steps (1,0), (0,1), (1,1), an optional Sakoe–Chiba band |i − j| ≤ window,
 //! and two metrics: `Abs` (Σ|a−b| along the best path) and `Euclidean`
 //! (sqrt of the minimal Σ(a−b)², the value `dtaidistance.dtw.distance` returns).
-//! Memory is two rows; time O(|a|·|b|) or O(|a|·window).
+//! Time O(|a|·|b|) or O(|a|·window); one pair runs along anti-diagonals
+//! ([`crate::dtw_wave`]), a matrix of pairs in SIMD lanes ([`crate::dtw_matrix`]).
 
 use crate::error::{ensure_finite, Error, Result};
+
+pub use crate::dtw_matrix::dtw_matrix;
 
 /// The local cost and how the path cost is reported.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,8 +60,15 @@ pub fn dtw(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> Resul
     Ok(dtw_unchecked(a, b, window, metric))
 }
 
-/// [`dtw`] for checked input.
+/// [`dtw`] for checked input: the anti-diagonal kernel ([`crate::dtw_wave`]).
 pub(crate) fn dtw_unchecked(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> f64 {
+    crate::dtw_wave::dtw_wave(a, b, window, metric)
+}
+
+/// The row-major DP the faster kernels are checked against: two rows, one cell after the
+/// other along each row.
+#[cfg(test)]
+pub(crate) fn dtw_rows(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> f64 {
     let (n, m) = (a.len(), b.len());
     let w = window.unwrap_or(n.max(m));
     let inf = f64::INFINITY;
@@ -208,7 +218,8 @@ mod tests {
         for metric in [Metric::Euclidean, Metric::Abs] {
             for w in [None, Some(9)] {
                 let lanes = dtw_lanes(&[&a, &c, &a], &[&b, &b, &b], w, metric);
-                assert_eq!(lanes[0], dtw_unchecked(&a, &b, w, metric));
+                assert_eq!(lanes[0], dtw_rows(&a, &b, w, metric));
+                assert_eq!(lanes[1], dtw_rows(&c, &b, w, metric));
                 assert_eq!(lanes[1], dtw_unchecked(&c, &b, w, metric));
             }
         }

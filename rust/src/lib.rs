@@ -7,6 +7,8 @@
 pub mod cpu;
 pub mod detect;
 pub mod dtw;
+mod dtw_matrix;
+mod dtw_wave;
 pub mod encode;
 pub mod error;
 pub mod interrupt;
