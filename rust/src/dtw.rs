@@ -7,6 +7,7 @@
 //! ([`crate::dtw_wave`]), a matrix of pairs in SIMD lanes ([`crate::dtw_matrix`]).
 
 use crate::error::{ensure_finite, Error, Result};
+use crate::interrupt::Checker;
 
 pub use crate::dtw_matrix::dtw_matrix;
 
@@ -54,15 +55,19 @@ pub fn check(a: &[f64], b: &[f64], window: Option<usize>) -> Result<()> {
     Ok(())
 }
 
-/// The DTW distance between `a` and `b`.
+/// The DTW distance between `a` and `b`. Interruptible ([`crate::interrupt`]):
+/// Err(Interrupted) then.
 pub fn dtw(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> Result<f64> {
     check(a, b, window)?;
-    Ok(dtw_unchecked(a, b, window, metric))
+    let mut interrupt = Checker::default();
+    let mut go = || interrupt.check().is_ok();
+    crate::dtw_wave::dtw_wave(a, b, window, metric, &mut go).ok_or(Error::Interrupted)
 }
 
-/// [`dtw`] for checked input: the anti-diagonal kernel ([`crate::dtw_wave`]).
+/// [`dtw`] for checked input, to the end: the anti-diagonal kernel ([`crate::dtw_wave`]).
 pub(crate) fn dtw_unchecked(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> f64 {
-    crate::dtw_wave::dtw_wave(a, b, window, metric)
+    let d = crate::dtw_wave::dtw_wave(a, b, window, metric, &mut || true);
+    d.unwrap_or(f64::NAN) // never None: `go` never says stop
 }
 
 /// The row-major DP the faster kernels are checked against: two rows, one cell after the

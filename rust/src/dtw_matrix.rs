@@ -133,7 +133,10 @@ pub fn dtw_matrix(
             let chunk = &pairs[g * LANES..((g + 1) * LANES).min(pairs.len())];
             let ra: Vec<&[f64]> = chunk.iter().map(|&(i, _)| seqs_a[i as usize]).collect();
             let rb: Vec<&[f64]> = chunk.iter().map(|&(_, j)| b[j as usize]).collect();
-            done.push((g, scratch.group(&ra, &rb, window, metric)));
+            match scratch.group(&ra, &rb, window, metric, go) {
+                Some(d) => done.push((g, d)),
+                None => break,
+            }
         }
         done
     };
@@ -194,14 +197,16 @@ struct Scratch {
 }
 
 impl Scratch {
-    /// DTW of up to [`LANES`] pairs (`a[l]`, `b[l]`) of checked input, any lengths.
+    /// DTW of up to [`LANES`] pairs (`a[l]`, `b[l]`) of checked input, any lengths; `go`
+    /// is asked every [`CHECK_ROWS`] rows, `None` if it said stop.
     fn group(
         &mut self,
         a: &[&[f64]],
         b: &[&[f64]],
         window: Option<usize>,
         metric: Metric,
-    ) -> Lanes {
+        go: &mut dyn FnMut() -> bool,
+    ) -> Option<Lanes> {
         let n = a.iter().map(|s| s.len()).max().unwrap_or(0);
         let m = b.iter().map(|s| s.len()).max().unwrap_or(0);
         let fill = |dst: &mut Vec<Lanes>, src: &[&[f64]], len: usize| {
@@ -226,8 +231,9 @@ impl Scratch {
         let total = Total {
             ends: &ends,
             out: &mut out,
+            go,
         };
-        rows(
+        let done = rows(
             &self.al,
             &self.bl,
             w,
@@ -236,20 +242,28 @@ impl Scratch {
             &mut self.cur,
             total,
         );
+        if !done {
+            return None;
+        }
         if metric == Metric::Euclidean {
             out.iter_mut().for_each(|v| *v = v.sqrt());
         }
-        out
+        Some(out)
     }
 }
 
-/// Where the lanes' results go: `ends` = (n, m, lane) sorted by n, `out[lane]` = D[n][m].
+/// Rows of a group between two calls of its stop check.
+const CHECK_ROWS: usize = 64;
+
+/// Where the lanes' results go: `ends` = (n, m, lane) sorted by n, `out[lane]` = D[n][m];
+/// `go` is asked every [`CHECK_ROWS`] rows.
 struct Total<'a> {
     ends: &'a [(usize, usize, usize)],
     out: &'a mut Lanes,
+    go: &'a mut dyn FnMut() -> bool,
 }
 
-/// The row sweep of a group with the widest vectors the CPU has.
+/// The row sweep of a group with the widest vectors the CPU has; false if `t.go` said stop.
 fn rows(
     al: &[Lanes],
     bl: &[Lanes],
@@ -258,7 +272,7 @@ fn rows(
     prev: &mut [Lanes],
     cur: &mut [Lanes],
     t: Total<'_>,
-) {
+) -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         if crate::cpu::avx512() {
@@ -284,7 +298,7 @@ fn rows_avx512(
     prev: &mut [Lanes],
     cur: &mut [Lanes],
     t: Total<'_>,
-) {
+) -> bool {
     rows_portable(al, bl, w, metric, prev, cur, t)
 }
 
@@ -299,7 +313,7 @@ fn rows_avx2(
     prev: &mut [Lanes],
     cur: &mut [Lanes],
     t: Total<'_>,
-) {
+) -> bool {
     rows_portable(al, bl, w, metric, prev, cur, t)
 }
 
@@ -312,7 +326,7 @@ fn rows_portable(
     prev: &mut [Lanes],
     cur: &mut [Lanes],
     t: Total<'_>,
-) {
+) -> bool {
     match metric {
         Metric::Euclidean => sweep::<true>(al, bl, w, prev, cur, t),
         Metric::Abs => sweep::<false>(al, bl, w, prev, cur, t),
@@ -339,13 +353,16 @@ fn sweep<'a, const EUCLID: bool>(
     mut prev: &'a mut [Lanes],
     mut cur: &'a mut [Lanes],
     t: Total<'_>,
-) {
+) -> bool {
     let (n, m) = (al.len(), bl.len());
     let inf = [f64::INFINITY; LANES];
     prev[..=m].fill(inf);
     prev[0] = [0.0; LANES];
     let mut next_end = 0;
     for i in 1..=n {
+        if i % CHECK_ROWS == 0 && !(t.go)() {
+            return false;
+        }
         let lo = 1.max(i.saturating_sub(w));
         let hi = m.min(i + w);
         let ai = al[i - 1];
@@ -377,6 +394,7 @@ fn sweep<'a, const EUCLID: bool>(
         }
         std::mem::swap(&mut prev, &mut cur);
     }
+    true
 }
 
 #[cfg(test)]

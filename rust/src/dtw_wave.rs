@@ -18,9 +18,19 @@ const STACK_ROWS: usize = 256;
 /// Column counts (of the longer series) up to this run on a stack copy, no allocation.
 const STACK_COLS: usize = 1024;
 
+/// Diagonals between two calls of the stop check of [`dtw_wave`].
+const CHECK_EVERY: usize = 256;
+
 /// The DTW distance of checked input (non-empty, finite, window ≥ |len a − len b|); equals
-/// the row-major DP [`crate::dtw::dtw_unchecked`] bit for bit.
-pub(crate) fn dtw_wave(a: &[f64], b: &[f64], window: Option<usize>, metric: Metric) -> f64 {
+/// the row-major DP bit for bit. `go` is asked every [`CHECK_EVERY`] diagonals (tables of
+/// more than a stack's worth of cells only); `None` if it said stop.
+pub(crate) fn dtw_wave(
+    a: &[f64],
+    b: &[f64],
+    window: Option<usize>,
+    metric: Metric,
+    go: &mut dyn FnMut() -> bool,
+) -> Option<f64> {
     // Diagonals are indexed by the shorter series (smaller buffers); DTW is symmetric bit for
     // bit ((x − y)² = (y − x)², and the three neighbours swap roles).
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
@@ -28,27 +38,22 @@ pub(crate) fn dtw_wave(a: &[f64], b: &[f64], window: Option<usize>, metric: Metr
     let total = if n < STACK_ROWS && m <= STACK_COLS {
         let mut diag = [0.0f64; 3 * (STACK_ROWS + 1)];
         let mut rev = [0.0f64; STACK_COLS];
-        run(
-            a,
-            b,
-            window,
-            metric,
-            &mut diag[..3 * (n + 2)],
-            &mut rev[..m],
-        )
+        let (diag, rev) = (&mut diag[..3 * (n + 2)], &mut rev[..m]);
+        run(a, b, window, metric, diag, rev, &mut || true)
     } else {
         let mut diag = vec![0.0f64; 3 * (n + 2)];
         let mut rev = vec![0.0f64; m];
-        run(a, b, window, metric, &mut diag, &mut rev)
-    };
-    match metric {
+        run(a, b, window, metric, &mut diag, &mut rev, go)
+    }?;
+    Some(match metric {
         Metric::Euclidean => total.sqrt(),
         Metric::Abs => total,
-    }
+    })
 }
 
 /// The path cost D[n][m] (before the square root), on scratch `diag` (3·(n + 2) values, any
-/// content) and `rev` (m values, any content), with the widest vectors the CPU has.
+/// content) and `rev` (m values, any content), with the widest vectors the CPU has; `None`
+/// if `go` said stop.
 fn run(
     a: &[f64],
     b: &[f64],
@@ -56,19 +61,20 @@ fn run(
     metric: Metric,
     diag: &mut [f64],
     rev: &mut [f64],
-) -> f64 {
+    go: &mut dyn FnMut() -> bool,
+) -> Option<f64> {
     #[cfg(target_arch = "x86_64")]
     {
         if crate::cpu::avx512() {
             // SAFETY: the CPU has AVX-512F (`cpu::avx512` implies it).
-            return unsafe { run_avx512(a, b, window, metric, diag, rev) };
+            return unsafe { run_avx512(a, b, window, metric, diag, rev, go) };
         }
         if crate::cpu::avx2() {
             // SAFETY: the CPU has AVX2 (`cpu::avx2` implies it).
-            return unsafe { run_avx2(a, b, window, metric, diag, rev) };
+            return unsafe { run_avx2(a, b, window, metric, diag, rev, go) };
         }
     }
-    run_portable(a, b, window, metric, diag, rev)
+    run_portable(a, b, window, metric, diag, rev, go)
 }
 
 /// [`run_portable`] compiled for AVX-512F (the same operations per cell: the same bits).
@@ -81,8 +87,9 @@ fn run_avx512(
     metric: Metric,
     diag: &mut [f64],
     rev: &mut [f64],
-) -> f64 {
-    run_portable(a, b, window, metric, diag, rev)
+    go: &mut dyn FnMut() -> bool,
+) -> Option<f64> {
+    run_portable(a, b, window, metric, diag, rev, go)
 }
 
 /// [`run_portable`] compiled for AVX2 (the same operations per cell: the same bits).
@@ -95,8 +102,9 @@ fn run_avx2(
     metric: Metric,
     diag: &mut [f64],
     rev: &mut [f64],
-) -> f64 {
-    run_portable(a, b, window, metric, diag, rev)
+    go: &mut dyn FnMut() -> bool,
+) -> Option<f64> {
+    run_portable(a, b, window, metric, diag, rev, go)
 }
 
 /// `x < y ? x : y`: one `minpd` (no NaN can occur: costs are finite or +∞, never ∞ − ∞).
@@ -136,10 +144,11 @@ fn run_portable(
     metric: Metric,
     diag: &mut [f64],
     rev: &mut [f64],
-) -> f64 {
+    go: &mut dyn FnMut() -> bool,
+) -> Option<f64> {
     match metric {
-        Metric::Euclidean => sweep::<true>(a, b, window, diag, rev),
-        Metric::Abs => sweep::<false>(a, b, window, diag, rev),
+        Metric::Euclidean => sweep::<true>(a, b, window, diag, rev, go),
+        Metric::Abs => sweep::<false>(a, b, window, diag, rev, go),
     }
 }
 
@@ -153,7 +162,8 @@ fn sweep<const EUCLID: bool>(
     window: Option<usize>,
     diag: &mut [f64],
     rev: &mut [f64],
-) -> f64 {
+    go: &mut dyn FnMut() -> bool,
+) -> Option<f64> {
     let (n, m) = (a.len(), b.len());
     let w = window.unwrap_or(m).min(m);
     let inf = f64::INFINITY;
@@ -173,6 +183,9 @@ fn sweep<const EUCLID: bool>(
     bufs[1][1] = inf;
     bufs[1][2] = inf;
     for k in 2..=n + m {
+        if k % CHECK_EVERY == 0 && !go() {
+            return None;
+        }
         // Rows of diagonal k: 1 ≤ i ≤ n, 1 ≤ k − i ≤ m, |2i − k| ≤ w.
         let lo = 1
             .max(k.saturating_sub(m))
@@ -197,7 +210,7 @@ fn sweep<const EUCLID: bool>(
             cur[hi + 1] = inf;
         }
     }
-    bufs[(n + m) % 3][n]
+    Some(bufs[(n + m) % 3][n])
 }
 
 /// The buffers of diagonals k − 2, k − 1 and k (this one to be written).
@@ -240,8 +253,11 @@ mod tests {
                 for metric in [Metric::Euclidean, Metric::Abs] {
                     for w in [None, Some(d), Some(d + 1), Some(d + 7), Some(n.max(m) + 3)] {
                         let want = dtw_rows(&a, &b, w, metric);
-                        assert_eq!(dtw_wave(&a, &b, w, metric).to_bits(), want.to_bits());
-                        assert_eq!(dtw_wave(&b, &a, w, metric).to_bits(), want.to_bits());
+                        let got = |x: &[f64], y: &[f64]| {
+                            dtw_wave(x, y, w, metric, &mut || true).expect("not stopped")
+                        };
+                        assert_eq!(got(&a, &b).to_bits(), want.to_bits());
+                        assert_eq!(got(&b, &a).to_bits(), want.to_bits());
                     }
                 }
             }
@@ -261,7 +277,8 @@ mod tests {
             for metric in [Metric::Euclidean, Metric::Abs] {
                 let mut diag = vec![f64::NAN; 3 * (n + 2)];
                 let mut rev = vec![f64::NAN; m];
-                let got = run_portable(&a, &b, w, metric, &mut diag, &mut rev);
+                let got = run_portable(&a, &b, w, metric, &mut diag, &mut rev, &mut || true)
+                    .expect("not stopped");
                 let want = dtw_rows(&a, &b, w, metric);
                 let got = if metric == Metric::Euclidean {
                     got.sqrt()
@@ -271,5 +288,17 @@ mod tests {
                 assert_eq!(got.to_bits(), want.to_bits(), "{n}x{m} {w:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_stop_ends_a_long_sweep() {
+        let (a, b) = (series(600, 1), series(700, 2));
+        let mut asked = 0;
+        let mut go = || {
+            asked += 1;
+            asked < 3
+        };
+        assert_eq!(dtw_wave(&a, &b, None, Metric::Abs, &mut go), None);
+        assert_eq!(asked, 3);
     }
 }
