@@ -17,8 +17,9 @@ import pts
 RNG = np.random.default_rng(0)
 CALLS = {
     "rsst": lambda: pts.rsst(RNG.normal(size=200_000), 10, 10),  # ≈ 0.25 s with 16-lane blocks
-    "dtw": lambda: pts.dtw(RNG.normal(size=6_000), RNG.normal(size=6_000)),
+    "dtw": lambda: pts.dtw(RNG.normal(size=20_000), RNG.normal(size=20_000)),  # ≈ 0.15 s
     "lcs_matrix": lambda: pts.lcs_matrix([RNG.integers(0, 6, 2_000) for _ in range(30)]),
+    "dtw_matrix": lambda: pts.dtw_matrix(RNG.normal(size=(400, 300)), threads=1),  # ≈ 0.3 s
     # 150k-symbol strings and arrays: ≈ 0.3 s each (bit-parallel, ⌈n/64⌉·n words)
     "lcs_len str": lambda: pts.lcs_len("".join(RNG.choice(list("abcd"), 150_000)),
                                        "".join(RNG.choice(list("abcd"), 150_000))),

@@ -22,6 +22,11 @@ LONG = {
             "pts.mlcs(s, max_seconds=None)",
     "lcs_matrix": "r=np.random.default_rng(0); s=[r.integers(0, 12, 120) for _ in range(5000)]; print('go', flush=True); "
                   "pts.lcs_matrix(s)",
+    "dtw": "x=np.random.default_rng(0).normal(size=120_000); print('go', flush=True); pts.dtw(x, x[::-1])",
+    "dtw_matrix": "r=np.random.default_rng(0); s=r.normal(size=(3000, 200)); print('go', flush=True); "
+                  "pts.dtw_matrix(s)",
+    "dtw_matrix one thread": "r=np.random.default_rng(0); s=r.normal(size=(3000, 200)); print('go', flush=True); "
+                             "pts.dtw_matrix(s, threads=1)",
 }
 
 

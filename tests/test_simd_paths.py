@@ -1,7 +1,7 @@
 """PTS_SIMD forces the core's instruction-set path, and every path gives the same bits.
 
 Each path runs in its own interpreter (the setting is read once, at import); the outputs of
-RSST (exact and fast), encoding, DTW and the LCS matrix are compared byte for byte.
+RSST (exact and fast), encoding, DTW (pairs and matrices) and the LCS matrix are compared byte for byte.
 """
 
 from __future__ import annotations
@@ -31,6 +31,12 @@ h.update(pts.rsst(x, 30, 30, method="fast").tobytes())
 specs = [pts.SensorSpec(symbol=str(i), n_r=8, n_c=6) for i in range(3)]
 h.update(pts.encode(np.column_stack([x, x[::-1], np.sin(x)]), specs).codes.tobytes())
 h.update(np.float64(pts.dtw(x[:300], x[100:420])).tobytes())
+for n, m, w in ((1, 1, None), (17, 64, None), (65, 64, 1), (240, 320, 90), (300, 1100, None)):
+    for metric in ("euclidean", "abs"):
+        h.update(np.float64(pts.dtw(x[:n], x[500:500 + m], window=w, metric=metric)).tobytes())
+rows = [x[i:i + k] for i, k in zip(range(0, 2000, 37), [3, 64, 65, 17, 100, 1] * 10)]
+h.update(pts.dtw_matrix(rows, threads=1).tobytes())
+h.update(pts.dtw_matrix(rows[:20], rows[20:], metric="abs", threads=1).tobytes())
 seqs = [rng.integers(0, 9, size=n) for n in (10, 50, 64, 65, 200)]
 h.update(pts.lcs_matrix(seqs, seqs, threads=1).tobytes())
 print(pts.simd_path(), h.hexdigest())

@@ -39,7 +39,8 @@ fn check_series(seqs: &[&[f64]], name: &str) -> Result<()> {
     Ok(())
 }
 
-/// Fails if `window` is narrower than the length difference of some pair (naming one).
+/// Fails if `window` is narrower than the length difference of some pair (naming the pair
+/// with the largest difference).
 fn check_window(a: &[&[f64]], b: &[&[f64]], names: [&str; 2], window: Option<usize>) -> Result<()> {
     let Some(w) = window else { return Ok(()) };
     let arg = |s: &[&[f64]], max: bool| {
@@ -55,16 +56,20 @@ fn check_window(a: &[&[f64]], b: &[&[f64]], names: [&str; 2], window: Option<usi
     else {
         return Ok(());
     };
-    for ((n, i), (m, j)) in [(amax, bmin), (amin, bmax)] {
-        if w < n.abs_diff(m) {
-            return Err(Error::invalid(format!(
-                "window {w} is narrower than the length difference {} of {}[{i}] ({n} samples) \
-                 and {}[{j}] ({m} samples); no warping path fits",
-                n.abs_diff(m),
-                names[0],
-                names[1]
-            )));
-        }
+    // The pair with the largest length difference.
+    let ((n, i), (m, j)) = if amax.0.abs_diff(bmin.0) >= amin.0.abs_diff(bmax.0) {
+        (amax, bmin)
+    } else {
+        (amin, bmax)
+    };
+    if w < n.abs_diff(m) {
+        return Err(Error::invalid(format!(
+            "window {w} is narrower than the length difference {} of {}[{i}] ({n} samples) \
+             and {}[{j}] ({m} samples); no warping path fits",
+            n.abs_diff(m),
+            names[0],
+            names[1]
+        )));
     }
     Ok(())
 }
