@@ -64,6 +64,12 @@ def lcs_many(a: NDArray[np.int64], seqs: list[NDArray[np.int64]]) -> NDArray[np.
 def lcs_matrix(
     seqs_a: list[NDArray[np.int64]], seqs_b: list[NDArray[np.int64]], *, threads: int | None = None
 ) -> NDArray[np.int64]: ...
+def lcs_matrix_any(
+    seqs_a: list[object] | tuple[object, ...],
+    seqs_b: list[object] | tuple[object, ...] | None = None,
+    *,
+    threads: int | None = None,
+) -> NDArray[np.int64]: ...
 def similarity_pts(reference: NDArray[np.int64], current: NDArray[np.int64]) -> float: ...
 def mlcs(
     seqs: list[NDArray[np.int64]], *, max_front: int = 20000, max_seconds: float | None = None

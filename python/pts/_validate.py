@@ -108,6 +108,19 @@ def as_symbol_list(seqs: Any, name: str = "seqs") -> list[IntArray]:
     return [as_symbols(s, f"{name}[{i}]") for i, s in enumerate(items)]
 
 
+def as_sequence_list(seqs: Any, name: str = "seqs") -> list[Any] | tuple[Any, ...]:
+    """``seqs`` as a list or tuple of sequences, unconverted (the native LCS functions read
+    each item; see :func:`as_symbols` for the forms). Refuses a single sequence."""
+    if type(seqs) is list or type(seqs) is tuple:
+        return seqs
+    if isinstance(seqs, (str, bytes, np.ndarray)) and np.ndim(seqs) < 2:
+        raise TypeError(f"{name} must be a sequence of sequences, got {type(seqs).__name__}")
+    try:
+        return list(seqs)
+    except TypeError:
+        raise TypeError(f"{name} must be a sequence of sequences, got {type(seqs).__name__}") from None
+
+
 def _int64_vectors(items: list[Any]) -> list[IntArray] | None:
     """``items`` as they are when every one is (or is an Encoding of) a 1-D int64 array with no
     negative symbol — the common case (codes of encodings), checked in one vectorised pass

@@ -11,11 +11,12 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import IntArray, as_symbol_list, as_symbols, check_int
+from ._validate import IntArray, as_sequence_list, as_symbol_list, as_symbols, check_int
 
 
 # |LCS(a, b)|: the native function itself (a Python wrapper would double the cost of the
-# common single comparison of two strs); non-str input goes through _validate.as_symbols.
+# common single comparison of two strs). It reads strs, bytes, numpy integer arrays, lists and
+# tuples of ints and Encodings natively; other input goes through _validate.as_symbols.
 lcs_len = _core.lcs_len_any
 
 
@@ -36,11 +37,13 @@ def lcs_many(a: Any, seqs: Any) -> IntArray:
 def lcs_matrix(seqs_a: Any, seqs_b: Any = None, *, threads: int | None = None) -> IntArray:
     """LCS lengths of every pair: int64 ``(len(seqs_a), len(seqs_b))``; ``seqs_b=None`` pairs
     ``seqs_a`` with itself. Rows are split over ``threads`` threads (``None``: all cores;
-    matrices under 10,000 pairs run on one)."""
-    a = as_symbol_list(seqs_a, "seqs_a")
-    b = a if seqs_b is None else as_symbol_list(seqs_b, "seqs_b")
+    matrices under 10,000 pairs run on one). The sequences are read natively (strs, bytes,
+    numpy integer arrays, lists of ints, Encodings); other forms go through
+    _validate.as_symbols, item by item."""
+    a = as_sequence_list(seqs_a, "seqs_a")
+    b = None if seqs_b is None else as_sequence_list(seqs_b, "seqs_b")
     t = None if threads is None else check_int(threads, "threads", 1)
-    return _core.lcs_matrix(a, b, threads=t)
+    return _core.lcs_matrix_any(a, b, threads=t)
 
 
 def similarity_pts(reference: Any, current: Any) -> float:

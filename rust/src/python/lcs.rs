@@ -3,10 +3,11 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
+use pyo3::types::{PyList, PyString, PyTuple};
 
+use super::seqs::{self, Joint};
 use super::symbols::{as_refs, symbol_head_and_list, symbol_lists, symbol_pair, symbol_sets};
 use super::{count, opt_threads, to_i64};
 use crate::lcs;
@@ -51,7 +52,8 @@ fn lcs_len_str(py: Python<'_>, a: &str, b: &str) -> usize {
 /// |LCS(a, b)|, bit-parallel (O(⌈|a|/64⌉·|b|)).
 ///
 /// a, b: str (one symbol per character), int array-likes (symbols >= 0) or pts.Encoding.
-/// Two strs take a direct path (no array round trip); anything else is validated by
+/// Two strs take a direct path (no array round trip); numpy integer arrays, lists of ints,
+/// bytes and Encodings are read natively; anything else is validated by
 /// pts._validate.as_symbols.
 #[pyfunction]
 pub(super) fn lcs_len_any(
@@ -65,13 +67,26 @@ pub(super) fn lcs_len_any(
             lcs::lcs_len_str(sa, sb)
         }));
     }
-    let as_symbols = py.import("pts._validate")?.getattr("as_symbols")?;
-    let aa: PyReadonlyArray1<'_, i64> = as_symbols.call1((a, "a"))?.extract()?;
-    let bb: PyReadonlyArray1<'_, i64> = as_symbols.call1((b, "b"))?.extract()?;
-    let (a, b, _) = symbol_pair(&aa, &bb, ["a", "b"])?;
-    Ok(detach_if_long(py, a.len(), b.len(), || {
-        lcs::lcs_len(&a, &b)
-    }))
+    lcs_len_objects(py, a, b)
+}
+
+/// |LCS(a, b)| of two sequences in any accepted form ([`seqs::read`]).
+pub(super) fn lcs_len_objects(
+    py: Python<'_>,
+    a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+) -> PyResult<usize> {
+    let (sa, sb) = (seqs::read(a, "a")?, seqs::read(b, "b")?);
+    Ok(match seqs::joint(vec![sa, sb]) {
+        Joint::Bytes(v) => {
+            let (x, y) = (&v[0], &v[1]);
+            detach_if_long(py, x.len(), y.len(), || lcs::lcs_len_u8(x, y))
+        }
+        Joint::Codes(v) => {
+            let (x, y) = (&v[0], &v[1]);
+            detach_if_long(py, x.len(), y.len(), || lcs::lcs_len(x, y))
+        }
+    })
 }
 
 /// One longest common subsequence of two int64 symbol arrays.
@@ -122,6 +137,61 @@ fn lcs_matrix<'py>(
     let m = Array2::from_shape_vec((a.len(), b.len()), to_i64(flat))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(m.into_pyarray(py))
+}
+
+/// The LCS-length matrix of two lists (or tuples) of sequences in any accepted form
+/// (`seqs_b=None`: `seqs_a` against itself), read natively; int64 (len(seqs_a), len(seqs_b)).
+#[pyfunction]
+#[pyo3(signature = (seqs_a, seqs_b=None, *, threads=None))]
+fn lcs_matrix_any<'py>(
+    py: Python<'py>,
+    seqs_a: &Bound<'py, PyAny>,
+    seqs_b: Option<&Bound<'py, PyAny>>,
+    threads: Option<i64>,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let threads = opt_threads(threads)?;
+    let mut all = read_list(seqs_a, "seqs_a")?;
+    let n_a = all.len();
+    if let Some(b) = seqs_b {
+        all.extend(read_list(b, "seqs_b")?);
+    }
+    let n_b = all.len() - n_a;
+    let flat = match seqs::joint(all) {
+        Joint::Bytes(v) => {
+            let (a, b) = v.split_at(n_a);
+            let (a, b) = (as_refs(a), if n_b > 0 || seqs_b.is_some() { as_refs(b) } else { as_refs(a) });
+            py.detach(|| lcs::lcs_matrix_bytes(&a, &b, threads))?
+        }
+        Joint::Codes(v) => {
+            let (a, b) = v.split_at(n_a);
+            let (a, b) = (as_refs(a), if n_b > 0 || seqs_b.is_some() { as_refs(b) } else { as_refs(a) });
+            py.detach(|| lcs::lcs_matrix(&a, &b, threads))?
+        }
+    };
+    let cols = if seqs_b.is_some() { n_b } else { n_a };
+    let m = Array2::from_shape_vec((n_a, cols), to_i64(flat))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(m.into_pyarray(py))
+}
+
+/// The items of a list or tuple of sequences, each read by [`seqs::read`] (named
+/// `name[i]` in errors).
+fn read_list(seqs: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<seqs::Seq>> {
+    let items: Vec<Bound<'_, PyAny>> = if let Ok(l) = seqs.cast::<PyList>() {
+        l.iter().collect()
+    } else if let Ok(t) = seqs.cast::<PyTuple>() {
+        t.iter().collect()
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "{name} must be a list or tuple of sequences, got {}",
+            seqs.get_type().name()?
+        )));
+    };
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, s)| seqs::read(s, &format!("{name}[{i}]")))
+        .collect()
 }
 
 /// |LCS(reference, current)| / |reference| (paper eq. 11).
@@ -194,6 +264,7 @@ pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_lcs, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_many, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(lcs_matrix_any, m)?)?;
     m.add_function(wrap_pyfunction!(similarity_pts, m)?)?;
     m.add_function(wrap_pyfunction!(select_reference, m)?)?;
     m.add_function(wrap_pyfunction!(mlcs, m)?)?;

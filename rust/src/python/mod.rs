@@ -15,6 +15,7 @@ mod encode;
 mod fastcall;
 mod lcs;
 mod rsst;
+mod seqs;
 mod symbols;
 
 impl From<Error> for PyErr {

@@ -89,6 +89,6 @@ pub(super) fn symbol_lists(
     Ok(symbol_sets(&refs, &|i| format!("{what}[{i}]"))?.0)
 }
 
-pub(super) fn as_refs(v: &[Vec<u32>]) -> Vec<&[u32]> {
+pub(super) fn as_refs<T>(v: &[Vec<T>]) -> Vec<&[T]> {
     v.iter().map(|s| s.as_slice()).collect()
 }

@@ -1,0 +1,221 @@
+//! Symbol sequences read from the Python forms pts accepts — `str`, `bytes`, 1-D numpy arrays
+//! of any integer dtype, lists and tuples of ints, `Encoding`s — in Rust, with no Python call
+//! for these forms. Anything else, and every input these checks refuse (a negative symbol, a
+//! float, a 2-D array, …), goes to `pts._validate.as_symbols`, whose rules and error
+//! messages are the reference: it either raises or returns the int64 array to use.
+
+use std::collections::HashMap;
+
+use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBytes, PyInt, PyList, PyString, PyTuple};
+
+/// One sequence, in the narrowest form that holds its symbols.
+pub(super) enum Seq {
+    /// Every symbol below 256 (ASCII text, PTS codes).
+    Bytes(Vec<u8>),
+    /// Every symbol below 2³².
+    Codes(Vec<u32>),
+    /// Some symbol ≥ 2³² (remapped jointly with the other sequences before the LCS).
+    Wide(Vec<i64>),
+}
+
+/// Sequences in one form for the kernels.
+pub(super) enum Joint {
+    /// All bytes.
+    Bytes(Vec<Vec<u8>>),
+    /// All `u32` codes (wide symbols remapped to dense codes, jointly: LCS only compares
+    /// symbols for equality).
+    Codes(Vec<Vec<u32>>),
+}
+
+/// `pts._validate.as_symbols`, imported once.
+static AS_SYMBOLS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// The sequence `obj` (its error messages name it `name`).
+pub(super) fn read(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Seq> {
+    if let Some(s) = fast(obj)? {
+        return Ok(s);
+    }
+    let py = obj.py();
+    let f = AS_SYMBOLS.get_or_try_init(py, || {
+        py.import("pts._validate")
+            .and_then(|m| m.getattr("as_symbols"))
+            .map(Bound::unbind)
+    })?;
+    let arr = f.bind(py).call1((obj, name))?;
+    let arr = arr.cast::<PyArray1<i64>>()?;
+    let ro = arr.try_readonly()?;
+    // as_symbols accepted it, so there is no negative symbol.
+    from_values(ro.as_array().iter().copied())
+        .ok_or_else(|| PyValueError::new_err(format!("{name}: symbols must be >= 0")))
+}
+
+/// The forms read without Python; `None` for the reference path.
+fn fast(obj: &Bound<'_, PyAny>) -> PyResult<Option<Seq>> {
+    if let Ok(s) = obj.cast::<PyString>() {
+        // A lone surrogate has no UTF-8: the reference path reads its code points.
+        let Ok(s) = s.to_str() else { return Ok(None) };
+        return Ok(Some(if s.is_ascii() {
+            Seq::Bytes(s.as_bytes().to_vec())
+        } else {
+            Seq::Codes(s.chars().map(u32::from).collect())
+        }));
+    }
+    if let Ok(a) = obj.cast::<PyUntypedArray>() {
+        return Ok(array(a));
+    }
+    if let Ok(l) = obj.cast_exact::<PyList>() {
+        return Ok(ints(l.iter()));
+    }
+    if let Ok(t) = obj.cast_exact::<PyTuple>() {
+        return Ok(ints(t.iter()));
+    }
+    if let Ok(b) = obj.cast_exact::<PyBytes>() {
+        return Ok(Some(Seq::Bytes(b.as_bytes().to_vec())));
+    }
+    // An Encoding (anything with `codes`): its codes, if they are an integer array.
+    match obj.getattr(pyo3::intern!(obj.py(), "codes")) {
+        Ok(codes) if !codes.is_none() => match codes.cast::<PyUntypedArray>() {
+            Ok(a) => Ok(array(a)),
+            Err(_) => Ok(None),
+        },
+        _ => Ok(None),
+    }
+}
+
+/// A 1-D integer array of native byte order, read; `None` otherwise (or if it is mutably
+/// borrowed from Rust, or holds a negative symbol).
+fn array(a: &Bound<'_, PyUntypedArray>) -> Option<Seq> {
+    if a.ndim() != 1 {
+        return None;
+    }
+    let dt = a.dtype();
+    macro_rules! typed {
+        ($t:ty) => {{
+            let a = a.cast::<PyArray1<$t>>().ok()?;
+            let ro = a.try_readonly().ok()?;
+            match ro.as_slice() {
+                Ok(s) => values(s),
+                Err(_) => values(&ro.as_array().iter().copied().collect::<Vec<$t>>()),
+            }
+        }};
+    }
+    match (dt.kind(), dt.itemsize()) {
+        (b'i', 8) => typed!(i64),
+        (b'i', 4) => typed!(i32),
+        (b'i', 2) => typed!(i16),
+        (b'i', 1) => typed!(i8),
+        (b'u', 8) => typed!(u64),
+        (b'u', 4) => typed!(u32),
+        (b'u', 2) => typed!(u16),
+        (b'u', 1) => {
+            let a = a.cast::<PyArray1<u8>>().ok()?;
+            let ro = a.try_readonly().ok()?;
+            Some(Seq::Bytes(match ro.as_slice() {
+                Ok(s) => s.to_vec(),
+                Err(_) => ro.as_array().iter().copied().collect(),
+            }))
+        }
+        _ => None,
+    }
+}
+
+/// Integer element types of arrays.
+trait Int: Copy {
+    /// The value, or `None` beyond `i64`.
+    fn to_i64(self) -> Option<i64>;
+}
+
+macro_rules! int_impl {
+    ($($t:ty),*) => {$(
+        impl Int for $t {
+            #[inline(always)]
+            fn to_i64(self) -> Option<i64> {
+                i64::try_from(self).ok()
+            }
+        }
+    )*};
+}
+int_impl!(i64, i32, i16, i8, u64, u32, u16);
+
+/// A slice of integers as a [`Seq`]; `None` if a value is negative or beyond `i64`.
+fn values<T: Int>(s: &[T]) -> Option<Seq> {
+    // Range first (a loop that vectorises), then the copy in the narrowest type.
+    let mut lo = 0i64;
+    let mut hi = 0i64;
+    for &v in s {
+        let v = v.to_i64()?;
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo < 0 {
+        return None;
+    }
+    let it = s.iter().map(|&v| v.to_i64().unwrap_or(0));
+    Some(if hi < 256 {
+        Seq::Bytes(it.map(|v| v as u8).collect())
+    } else if hi <= i64::from(u32::MAX) {
+        Seq::Codes(it.map(|v| v as u32).collect())
+    } else {
+        Seq::Wide(it.collect())
+    })
+}
+
+/// Non-negative `i64` values as a [`Seq`]; `None` if one is negative.
+fn from_values(it: impl Iterator<Item = i64>) -> Option<Seq> {
+    values(&it.collect::<Vec<i64>>())
+}
+
+/// Items that are all exact `int`s within `i64` (not `bool`, not numpy scalars); `None`
+/// otherwise.
+fn ints<'py>(items: impl ExactSizeIterator<Item = Bound<'py, PyAny>>) -> Option<Seq> {
+    let mut v = Vec::with_capacity(items.len());
+    for item in items {
+        let i = item.cast_exact::<PyInt>().ok()?;
+        v.push(i.extract::<i64>().ok()?);
+    }
+    values(&v)
+}
+
+/// The sequences in one form: bytes if all are, else `u32` codes, remapping every sequence
+/// jointly where some symbol is ≥ 2³².
+pub(super) fn joint(seqs: Vec<Seq>) -> Joint {
+    if seqs.iter().all(|s| matches!(s, Seq::Bytes(_))) {
+        return Joint::Bytes(
+            seqs.into_iter()
+                .map(|s| match s {
+                    Seq::Bytes(b) => b,
+                    _ => Vec::new(),
+                })
+                .collect(),
+        );
+    }
+    if !seqs.iter().any(|s| matches!(s, Seq::Wide(_))) {
+        return Joint::Codes(
+            seqs.into_iter()
+                .map(|s| match s {
+                    Seq::Bytes(b) => b.into_iter().map(u32::from).collect(),
+                    Seq::Codes(c) => c,
+                    Seq::Wide(_) => Vec::new(),
+                })
+                .collect(),
+        );
+    }
+    let mut ids: HashMap<i64, u32> = HashMap::new();
+    let mut id = |sym: i64| {
+        let n = ids.len() as u32;
+        *ids.entry(sym).or_insert(n)
+    };
+    Joint::Codes(
+        seqs.into_iter()
+            .map(|s| match s {
+                Seq::Bytes(b) => b.into_iter().map(|c| id(i64::from(c))).collect(),
+                Seq::Codes(c) => c.into_iter().map(|c| id(i64::from(c))).collect(),
+                Seq::Wide(w) => w.into_iter().map(&mut id).collect(),
+            })
+            .collect(),
+    )
+}
