@@ -6,8 +6,8 @@
 
 use crate::error::{Error, Result};
 use crate::lcs_blocks::{lcs_len_bytes, lcs_len_u32, Pattern};
-use crate::lcs_short::{lcs_le64_bytes, OneWord};
 pub use crate::lcs_matrix::{lcs_matrix, lcs_matrix_bytes};
+use crate::lcs_short::{lcs_le64_bytes, OneWord};
 
 /// Largest DP table (cells) [`lcs`] builds; beyond it the caller is told to use [`lcs_len`].
 pub const MAX_TRACEBACK_CELLS: usize = 200_000_000;

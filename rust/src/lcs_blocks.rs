@@ -284,7 +284,8 @@ impl Pattern {
             }
         }
         self.table.clear();
-        self.table.resize((sigma as usize + 1) * self.words.max(1), 0);
+        self.table
+            .resize((sigma as usize + 1) * self.words.max(1), 0);
         for (i, &c) in a.iter().enumerate() {
             let s = self.slot(c) as usize;
             self.table[s * self.words + i / 64] |= 1u64 << (i % 64);
@@ -312,7 +313,12 @@ impl Pattern {
             // Hash look-ups once per symbol of b, out of the dependency chain.
             slots.clear();
             slots.extend(b.iter().map(|&c| self.slot(c.into())));
-            return run(&self.table, self.words, v, slots.iter().map(|&s| s as usize));
+            return run(
+                &self.table,
+                self.words,
+                v,
+                slots.iter().map(|&s| s as usize),
+            );
         }
         let dense = &self.dense[..256];
         let b = b.iter().map(|&c| {
@@ -347,7 +353,11 @@ fn shorter_first<'a, T>(a: &'a [T], b: &'a [T]) -> (&'a [T], &'a [T]) {
 pub(crate) fn lcs_len_bytes(a: &[u8], b: &[u8]) -> usize {
     let (a0, b0) = shorter_first(a, b);
     if a0.len() <= 64 {
-        return if a0.is_empty() { 0 } else { lcs_le64_bytes(a0, b0) };
+        return if a0.is_empty() {
+            0
+        } else {
+            lcs_le64_bytes(a0, b0)
+        };
     }
     let (k, a, b) = strip_affix(a, b);
     let (a, b) = shorter_first(a, b);
@@ -374,7 +384,12 @@ pub(crate) fn lcs_len_bytes(a: &[u8], b: &[u8]) -> usize {
         for (i, &c) in a.iter().enumerate() {
             t[map[c as usize] as usize * words + i / 64] |= 1u64 << (i % 64);
         }
-        run(t, words, &mut s.v, b.iter().map(|&c| map[c as usize] as usize))
+        run(
+            t,
+            words,
+            &mut s.v,
+            b.iter().map(|&c| map[c as usize] as usize),
+        )
     })
 }
 
@@ -428,7 +443,9 @@ mod tests {
     #[test]
     fn every_word_count_equals_the_dp() {
         let mut seed = 17u64;
-        for &n in &[63usize, 64, 65, 127, 128, 129, 200, 511, 512, 513, 600, 1000] {
+        for &n in &[
+            63usize, 64, 65, 127, 128, 129, 200, 511, 512, 513, 600, 1000,
+        ] {
             for &alpha in &[2u64, 5, 30, 256, 5000, 1 << 31] {
                 let m = n + (lcg(&mut seed) % 40) as usize;
                 let a: Vec<u32> = (0..n).map(|_| (lcg(&mut seed) % alpha) as u32).collect();
@@ -462,7 +479,10 @@ mod tests {
 
     #[test]
     fn affixes_and_edge_cases() {
-        assert_eq!(strip_affix(b"abcxyz".as_slice(), b"abqz".as_slice()), (3, &b"cxy"[..], &b"q"[..]));
+        assert_eq!(
+            strip_affix(b"abcxyz".as_slice(), b"abqz".as_slice()),
+            (3, &b"cxy"[..], &b"q"[..])
+        );
         assert_eq!(strip_affix(b"aaa".as_slice(), b"aa".as_slice()).0, 2);
         let a: Vec<u8> = (0..300).map(|i| (i % 7) as u8).collect();
         assert_eq!(lcs_len_bytes(&a, &a), 300);

@@ -32,7 +32,12 @@ impl Lanes {
         if seqs.len() > LANES {
             return None;
         }
-        let words = seqs.iter().map(|s| s.len().div_ceil(64)).max().unwrap_or(0).max(1);
+        let words = seqs
+            .iter()
+            .map(|s| s.len().div_ceil(64))
+            .max()
+            .unwrap_or(0)
+            .max(1);
         let mut table = vec![[0u64; LANES]; (rows + 1) * words];
         for (l, a) in seqs.iter().enumerate() {
             for (i, &c) in a.iter().enumerate() {

@@ -198,9 +198,10 @@ impl CodeMap {
         let mut ends = Vec::with_capacity(seqs.len());
         for s in seqs {
             match self {
-                CodeMap::Dense(d) => flat.extend(s.iter().map(|&c| {
-                    T::from_code(d.get(c.into() as usize).copied().unwrap_or(0))
-                })),
+                CodeMap::Dense(d) => flat.extend(
+                    s.iter()
+                        .map(|&c| T::from_code(d.get(c.into() as usize).copied().unwrap_or(0))),
+                ),
                 CodeMap::Hash(h) => flat.extend(s.iter().map(|&c| T::from_code(h.get(c.into())))),
             }
             ends.push(flat.len());
@@ -245,7 +246,11 @@ pub fn lcs_matrix_bytes(
 }
 
 /// Recodes over A's alphabet (bytes where σ < 256), then [`coded_matrix`].
-fn matrix<S: Symbol>(seqs_a: &[&[S]], seqs_b: &[&[S]], threads: Option<usize>) -> Result<Vec<usize>> {
+fn matrix<S: Symbol>(
+    seqs_a: &[&[S]],
+    seqs_b: &[&[S]],
+    threads: Option<usize>,
+) -> Result<Vec<usize>> {
     if seqs_a.is_empty() || seqs_b.is_empty() {
         return Ok(vec![0; seqs_a.len() * seqs_b.len()]);
     }
@@ -294,7 +299,10 @@ fn run_group<T: Code>(
     let a: Vec<&[T]> = g.rows.iter().map(|&i| seqs_a[i]).collect();
     let kernel = match MultiWord::new(&a, rows) {
         Some(mw) => Kernel::One(mw),
-        None => match (rows <= MULTI_ALPHABET).then(|| Lanes::new(&a, rows)).flatten() {
+        None => match (rows <= MULTI_ALPHABET)
+            .then(|| Lanes::new(&a, rows))
+            .flatten()
+        {
             Some(l) => Kernel::Lanes(l),
             None => Kernel::Rows(
                 a.iter()

@@ -159,12 +159,26 @@ fn lcs_matrix_any<'py>(
     let flat = match seqs::joint(all) {
         Joint::Bytes(v) => {
             let (a, b) = v.split_at(n_a);
-            let (a, b) = (as_refs(a), if n_b > 0 || seqs_b.is_some() { as_refs(b) } else { as_refs(a) });
+            let (a, b) = (
+                as_refs(a),
+                if n_b > 0 || seqs_b.is_some() {
+                    as_refs(b)
+                } else {
+                    as_refs(a)
+                },
+            );
             py.detach(|| lcs::lcs_matrix_bytes(&a, &b, threads))?
         }
         Joint::Codes(v) => {
             let (a, b) = v.split_at(n_a);
-            let (a, b) = (as_refs(a), if n_b > 0 || seqs_b.is_some() { as_refs(b) } else { as_refs(a) });
+            let (a, b) = (
+                as_refs(a),
+                if n_b > 0 || seqs_b.is_some() {
+                    as_refs(b)
+                } else {
+                    as_refs(a)
+                },
+            );
             py.detach(|| lcs::lcs_matrix(&a, &b, threads))?
         }
     };

@@ -63,7 +63,11 @@ pub(super) fn to_i64(v: Vec<usize>) -> Vec<i64> {
 #[pyfunction]
 fn simd_path() -> (&'static str, &'static str, Option<String>) {
     let err = crate::cpu::requested().as_ref().err().cloned();
-    (crate::cpu::path().name(), crate::cpu::detected().name(), err)
+    (
+        crate::cpu::path().name(),
+        crate::cpu::detected().name(),
+        err,
+    )
 }
 
 /// The native core of pts (Rust). Use the `pts` package, which validates and documents it.
