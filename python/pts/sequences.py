@@ -37,7 +37,7 @@ def lcs_many(a: Any, seqs: Any) -> IntArray:
 def lcs_matrix(seqs_a: Any, seqs_b: Any = None, *, threads: int | None = None) -> IntArray:
     """LCS lengths of every pair: int64 ``(len(seqs_a), len(seqs_b))``; ``seqs_b=None`` pairs
     ``seqs_a`` with itself. Rows are split over ``threads`` threads (``None``: all cores;
-    matrices under 10,000 pairs run on one). The sequences are read natively (strs, bytes,
+    matrices under 10,000 pairs or about 0.3 ms of work run on one). The sequences are read natively (strs, bytes,
     numpy integer arrays, lists of ints, Encodings); other forms go through
     _validate.as_symbols, item by item."""
     a = as_sequence_list(seqs_a, "seqs_a")

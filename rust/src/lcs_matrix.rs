@@ -222,11 +222,15 @@ fn slices<'a, T>(flat: &'a [T], ends: &[usize]) -> Vec<&'a [T]> {
         .collect()
 }
 
+/// Work (see [`coded_matrix`]) below which a matrix runs on one thread: about 0.3 ms.
+const SERIAL_UNITS: usize = 1 << 20;
+
 /// Columns of B per step between interrupt checks.
 const COLUMNS: usize = 512;
 
 /// The |A| × |B| matrix of LCS lengths, row-major, computed on up to `threads` threads
-/// (`None`: every available core; matrices under 10,000 pairs run on one). Interruptible
+/// (`None`: every available core; matrices under 10,000 pairs or about 0.3 ms of work run
+/// on one). Interruptible
 /// ([`crate::interrupt`]): Err(Interrupted) then.
 pub fn lcs_matrix(
     seqs_a: &[&[u32]],
@@ -366,9 +370,13 @@ fn coded_matrix<T: Code>(
         });
         k = end;
     }
-    // Threads only pay beyond ~10k pairs (spawning costs tens of µs); asking the OS for the
-    // core count only when the caller did not say.
-    let threads = if na * nb < 10_000 {
+    // Threads only pay for a few hundred µs of work (spawning and joining costs tens of µs,
+    // far more on a loaded machine); asking the OS for the core count only when the caller
+    // did not say.
+    // Work units: per group its cost per symbol of B, times all of B (≈ 0.3 ns each).
+    let b_len: usize = seqs_b.iter().map(|b| b.len()).sum();
+    let units: usize = groups.iter().map(|g| g.cost).sum::<usize>() * b_len;
+    let threads = if na * nb < 10_000 || units < SERIAL_UNITS {
         1
     } else {
         threads

@@ -69,6 +69,27 @@ unsafe extern "C" fn lcs_len_fastcall(
             if let Ok(n) = result {
                 return ffi::PyLong_FromSize_t(n);
             }
+        } else {
+            // Any other pair: read natively (arrays, lists, Encodings) without PyO3's argument
+            // parsing, which would be a third of a short comparison.
+            // SAFETY: CPython holds the GIL for this call; the token and the borrowed
+            // references do not outlive it.
+            let py = Python::assume_attached();
+            let (ba, bb) = (
+                Bound::from_borrowed_ptr(py, a),
+                Bound::from_borrowed_ptr(py, b),
+            );
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                super::lcs::lcs_len_objects(py, &ba, &bb)
+            }));
+            match r {
+                Ok(Ok(n)) => return ffi::PyLong_FromSize_t(n),
+                Ok(Err(e)) => {
+                    e.restore(py);
+                    return std::ptr::null_mut();
+                }
+                Err(_) => {} // a panic: the full function reports it
+            }
         }
     }
     match LCS_LEN_ANY_FULL.get() {

@@ -1,6 +1,8 @@
 //! Bindings of the LCS core ([`crate::lcs`], [`crate::mlcs`]): lengths, subsequences,
 //! matrices, eq. (11) and eq. (1).
 
+use std::borrow::Cow;
+
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -77,6 +79,17 @@ pub(super) fn lcs_len_objects(
     b: &Bound<'_, PyAny>,
 ) -> PyResult<usize> {
     let (sa, sb) = (seqs::read(a, "a")?, seqs::read(b, "b")?);
+    if let (seqs::Seq::Bytes(x), seqs::Seq::Bytes(y)) = (&sa, &sb) {
+        return Ok(detach_if_long(py, x.len(), y.len(), || {
+            lcs::lcs_len_u8(x, y)
+        }));
+    }
+    if let (Some(x), Some(y)) = (codes(&sa), codes(&sb)) {
+        return Ok(detach_if_long(py, x.len(), y.len(), || {
+            lcs::lcs_len(&x, &y)
+        }));
+    }
+    // A symbol ≥ 2³²: both remapped jointly.
     Ok(match seqs::joint(vec![sa, sb]) {
         Joint::Bytes(v) => {
             let (x, y) = (&v[0], &v[1]);
@@ -87,6 +100,15 @@ pub(super) fn lcs_len_objects(
             detach_if_long(py, x.len(), y.len(), || lcs::lcs_len(x, y))
         }
     })
+}
+
+/// The `u32` codes of a sequence without wide symbols.
+fn codes(s: &seqs::Seq) -> Option<Cow<'_, [u32]>> {
+    match s {
+        seqs::Seq::Bytes(v) => Some(Cow::Owned(v.iter().map(|&c| u32::from(c)).collect())),
+        seqs::Seq::Codes(v) => Some(Cow::Borrowed(v.as_slice())),
+        seqs::Seq::Wide(_) => None,
+    }
 }
 
 /// One longest common subsequence of two int64 symbol arrays.

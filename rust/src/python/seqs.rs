@@ -8,9 +8,10 @@ use std::collections::HashMap;
 
 use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
+use pyo3::ffi;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBytes, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyBytes, PyList, PyString, PyTuple};
 
 /// One sequence, in the narrowest form that holds its symbols.
 pub(super) enum Seq {
@@ -68,10 +69,10 @@ fn fast(obj: &Bound<'_, PyAny>) -> PyResult<Option<Seq>> {
         return Ok(array(a));
     }
     if let Ok(l) = obj.cast_exact::<PyList>() {
-        return Ok(ints(l.iter()));
+        return Ok(ints(obj, l.len(), false));
     }
     if let Ok(t) = obj.cast_exact::<PyTuple>() {
-        return Ok(ints(t.iter()));
+        return Ok(ints(obj, t.len(), true));
     }
     if let Ok(b) = obj.cast_exact::<PyBytes>() {
         return Ok(Some(Seq::Bytes(b.as_bytes().to_vec())));
@@ -86,8 +87,8 @@ fn fast(obj: &Bound<'_, PyAny>) -> PyResult<Option<Seq>> {
     }
 }
 
-/// A 1-D integer array of native byte order, read; `None` otherwise (or if it is mutably
-/// borrowed from Rust, or holds a negative symbol).
+/// A 1-D integer array of native byte order, read; `None` otherwise (or if it holds a
+/// negative symbol).
 fn array(a: &Bound<'_, PyUntypedArray>) -> Option<Seq> {
     if a.ndim() != 1 {
         return None;
@@ -96,10 +97,13 @@ fn array(a: &Bound<'_, PyUntypedArray>) -> Option<Seq> {
     macro_rules! typed {
         ($t:ty) => {{
             let a = a.cast::<PyArray1<$t>>().ok()?;
-            let ro = a.try_readonly().ok()?;
-            match ro.as_slice() {
+            // SAFETY: the elements are copied right here with the GIL held and no Python code
+            // running, so nothing writes the array meanwhile; pts never takes a mutable view.
+            // (numpy's borrow tracking would cost a third of a short comparison.)
+            match unsafe { a.as_slice() } {
                 Ok(s) => values(s),
-                Err(_) => values(&ro.as_array().iter().copied().collect::<Vec<$t>>()),
+                // SAFETY: as above.
+                Err(_) => values(&unsafe { a.as_array() }.iter().copied().collect::<Vec<$t>>()),
             }
         }};
     }
@@ -113,10 +117,11 @@ fn array(a: &Bound<'_, PyUntypedArray>) -> Option<Seq> {
         (b'u', 2) => typed!(u16),
         (b'u', 1) => {
             let a = a.cast::<PyArray1<u8>>().ok()?;
-            let ro = a.try_readonly().ok()?;
-            Some(Seq::Bytes(match ro.as_slice() {
+            // SAFETY: as in `typed!`.
+            Some(Seq::Bytes(match unsafe { a.as_slice() } {
                 Ok(s) => s.to_vec(),
-                Err(_) => ro.as_array().iter().copied().collect(),
+                // SAFETY: as above.
+                Err(_) => unsafe { a.as_array() }.iter().copied().collect(),
             }))
         }
         _ => None,
@@ -125,42 +130,55 @@ fn array(a: &Bound<'_, PyUntypedArray>) -> Option<Seq> {
 
 /// Integer element types of arrays.
 trait Int: Copy {
-    /// The value, or `None` beyond `i64`.
-    fn to_i64(self) -> Option<i64>;
+    /// The value as `i64` (wrapping: check [`Int::fits`] first).
+    fn widen(self) -> i64;
+    /// True if every value of `s` is within `i64`.
+    fn fits(_s: &[Self]) -> bool {
+        true
+    }
 }
 
 macro_rules! int_impl {
     ($($t:ty),*) => {$(
         impl Int for $t {
             #[inline(always)]
-            fn to_i64(self) -> Option<i64> {
-                i64::try_from(self).ok()
+            fn widen(self) -> i64 {
+                self as i64
             }
         }
     )*};
 }
-int_impl!(i64, i32, i16, i8, u64, u32, u16);
+int_impl!(i64, i32, i16, i8, u32, u16);
+
+impl Int for u64 {
+    #[inline(always)]
+    fn widen(self) -> i64 {
+        self as i64
+    }
+    fn fits(s: &[Self]) -> bool {
+        s.iter().fold(0u64, |m, &v| m.max(v)) <= i64::MAX as u64
+    }
+}
 
 /// A slice of integers as a [`Seq`]; `None` if a value is negative or beyond `i64`.
 fn values<T: Int>(s: &[T]) -> Option<Seq> {
-    // Range first (a loop that vectorises), then the copy in the narrowest type.
-    let mut lo = 0i64;
-    let mut hi = 0i64;
-    for &v in s {
-        let v = v.to_i64()?;
-        lo = lo.min(v);
-        hi = hi.max(v);
+    if !T::fits(s) {
+        return None;
     }
+    // Range first (a fold that vectorises), then the copy in the narrowest type.
+    let (lo, hi) = s.iter().fold((0i64, 0i64), |(lo, hi), &v| {
+        let v = v.widen();
+        (lo.min(v), hi.max(v))
+    });
     if lo < 0 {
         return None;
     }
-    let it = s.iter().map(|&v| v.to_i64().unwrap_or(0));
     Some(if hi < 256 {
-        Seq::Bytes(it.map(|v| v as u8).collect())
+        Seq::Bytes(s.iter().map(|&v| v.widen() as u8).collect())
     } else if hi <= i64::from(u32::MAX) {
-        Seq::Codes(it.map(|v| v as u32).collect())
+        Seq::Codes(s.iter().map(|&v| v.widen() as u32).collect())
     } else {
-        Seq::Wide(it.collect())
+        Seq::Wide(s.iter().map(|&v| v.widen()).collect())
     })
 }
 
@@ -169,13 +187,35 @@ fn from_values(it: impl Iterator<Item = i64>) -> Option<Seq> {
     values(&it.collect::<Vec<i64>>())
 }
 
-/// Items that are all exact `int`s within `i64` (not `bool`, not numpy scalars); `None`
-/// otherwise.
-fn ints<'py>(items: impl ExactSizeIterator<Item = Bound<'py, PyAny>>) -> Option<Seq> {
-    let mut v = Vec::with_capacity(items.len());
-    for item in items {
-        let i = item.cast_exact::<PyInt>().ok()?;
-        v.push(i.extract::<i64>().ok()?);
+/// The items of a list (`tuple` false) or tuple, if they are all exact `int`s within `i64`
+/// (not `bool`, not numpy scalars); `None` otherwise. Raw API calls: about a third of the
+/// cost of PyO3's per-item extraction.
+fn ints(seq: &Bound<'_, PyAny>, n: usize, tuple: bool) -> Option<Seq> {
+    let mut v = Vec::with_capacity(n);
+    for i in 0..n {
+        // SAFETY: the GIL is held, `seq` is a live list (tuple) of at least `n` items (nothing
+        // runs Python code here, so it cannot shrink), and the borrowed item is used at once.
+        let x = unsafe {
+            let o = if tuple {
+                ffi::PyTuple_GetItem(seq.as_ptr(), i as ffi::Py_ssize_t)
+            } else {
+                ffi::PyList_GetItem(seq.as_ptr(), i as ffi::Py_ssize_t)
+            };
+            if o.is_null() {
+                ffi::PyErr_Clear();
+                return None;
+            }
+            if ffi::PyLong_CheckExact(o) == 0 {
+                return None;
+            }
+            let mut overflow = 0;
+            let x = ffi::PyLong_AsLongLongAndOverflow(o, &mut overflow);
+            if overflow != 0 {
+                return None;
+            }
+            x
+        };
+        v.push(x);
     }
     values(&v)
 }
