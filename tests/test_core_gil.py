@@ -18,7 +18,7 @@ RNG = np.random.default_rng(0)
 CALLS = {
     "rsst": lambda: pts.rsst(RNG.normal(size=200_000), 10, 10),  # ≈ 0.25 s with 16-lane blocks
     "dtw": lambda: pts.dtw(RNG.normal(size=6_000), RNG.normal(size=6_000)),
-    "lcs_matrix": lambda: pts.lcs_matrix([RNG.integers(0, 6, 2_000) for _ in range(30)]),
+    "lcs_matrix": lambda: pts.lcs_matrix([RNG.integers(0, 6, 5_000) for _ in range(60)]),  # ≈ 0.1 s
     # 150k-symbol strings and arrays: ≈ 0.3 s each (bit-parallel, ⌈n/64⌉·n words)
     "lcs_len str": lambda: pts.lcs_len("".join(RNG.choice(list("abcd"), 150_000)),
                                        "".join(RNG.choice(list("abcd"), 150_000))),
