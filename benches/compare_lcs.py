@@ -50,6 +50,7 @@ def _text(rng: random.Random, n: int, alphabet: str) -> str:
 def cases(quick: bool, repeat: int) -> list[Row]:
     """The LCS rows; the peer columns are None where rapidfuzz is not installed."""
     rows: list[Row] = []
+    floor = 0.03 if quick else 0.2  # seconds of calls per timing round
     try:
         from rapidfuzz.distance import LCSseq  # type: ignore[import-not-found]
         from rapidfuzz.process import cdist  # type: ignore[import-not-found]
@@ -67,10 +68,12 @@ def cases(quick: bool, repeat: int) -> list[Row]:
         lengths = [50, 65, 256, 1000, 10000]
     pairs = [(n, n, small) for n in lengths]
     pairs += [(256, 1000, small), (1000, 256, text), (256, 256, text), (1000, 1000, text)]
+    if quick:
+        pairs = pairs[:-2]
     for na, nb, alpha in pairs:
         a, b = _text(rng, na, alpha), _text(rng, nb, alpha)
-        t = best_of(lambda: pts.lcs_len(a, b), repeat)
-        t_rf = best_of(lambda: LCSseq.similarity(a, b), repeat) if LCSseq else None
+        t = best_of(lambda: pts.lcs_len(a, b), repeat, floor)
+        t_rf = best_of(lambda: LCSseq.similarity(a, b), repeat, floor) if LCSseq else None
         kind = "text" if alpha is text else f"{len(alpha)} symbols"
         rows.append((f"lcs_len str {na}x{nb} ({kind})", t, t_rf, rf_one, ""))
 
@@ -79,18 +82,19 @@ def cases(quick: bool, repeat: int) -> list[Row]:
         a, b = _text(rng, n, small), _text(rng, n, small)
         ia = np.frombuffer(a.encode(), np.uint8).astype(np.int64)
         ib = np.frombuffer(b.encode(), np.uint8).astype(np.int64)
-        t = best_of(lambda: pts.lcs_len(ia, ib), repeat)
-        t_str = best_of(lambda: pts.lcs_len(a, b), repeat)
+        t = best_of(lambda: pts.lcs_len(ia, ib), repeat, floor)
+        t_str = best_of(lambda: pts.lcs_len(a, b), repeat, floor)
         rows.append((f"lcs_len int64 arrays {n}x{n}", t, t_str, "pts.lcs_len (str)", "target: peer/pts >= 0.5"))
         la, lb = ia.tolist(), ib.tolist()
-        t = best_of(lambda: pts.lcs_len(la, lb), repeat)
+        t = best_of(lambda: pts.lcs_len(la, lb), repeat, floor)
         rows.append((f"lcs_len int lists {n}x{n}", t, t_str, "pts.lcs_len (str)", ""))
 
     # Matrices: the same objects to both tools, single-threaded and with two threads.
     def matrix_rows(label: str, seqs_a: list, seqs_b: list, threads: tuple[int, ...] = (1,)) -> None:
         for k in threads:
-            t = best_of(lambda: pts.lcs_matrix(seqs_a, seqs_b, threads=k), repeat, 0.3)
-            t_rf = (best_of(lambda: cdist(seqs_a, seqs_b, scorer=LCSseq.similarity, workers=k), repeat, 0.3)
+            t = best_of(lambda: pts.lcs_matrix(seqs_a, seqs_b, threads=k), repeat, 1.5 * floor)
+            t_rf = (best_of(lambda: cdist(seqs_a, seqs_b, scorer=LCSseq.similarity, workers=k), repeat,
+                                   1.5 * floor)
                     if cdist else None)
             pairs = len(seqs_a) * len(seqs_b)
             rows.append((f"lcs_matrix {label}, threads={k}", t, t_rf, f"{rf_mat} workers={k}",

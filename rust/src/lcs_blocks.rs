@@ -4,7 +4,7 @@
 //! Three things keep a call cheap:
 //! - the match masks live over a *compact* alphabet — slot 0 is the all-zero row of symbols
 //!   absent from `a`, slots 1..=σ the symbols of `a` — so the table is (σ + 1) × ⌈|a|/64⌉
-//!   words (a PTS of 30 symbols and 10,000 steps: 49 KB, against 320 KB for a 256-row table)
+//!   words (a PTS of 30 symbols and 10,000 steps: 39 KB, against 320 KB for a 256-row table)
 //!   and stays in the first-level cache;
 //! - buffers are reused per thread ([`with_scratch`]): no allocation for a repeated size;
 //! - common prefixes and suffixes are matched before the bit-parallel pass

@@ -78,6 +78,20 @@ pub(super) fn lcs_len_objects(
     a: &Bound<'_, PyAny>,
     b: &Bound<'_, PyAny>,
 ) -> PyResult<usize> {
+    // Two short int64 arrays of small symbols (PTS codes): copied to the stack, no allocation.
+    // SAFETY: the slices are read here, with the GIL held and no Python code running.
+    if let (Some(x), Some(y)) = unsafe { (seqs::int64_slice(a), seqs::int64_slice(b)) } {
+        const SMALL: usize = 512;
+        let small = |s: &[i64]| s.iter().fold(0u64, |m, &v| m | v as u64) < 256;
+        if x.len() + y.len() <= SMALL && small(x) && small(y) {
+            let mut buf = [0u8; SMALL];
+            for (d, &v) in buf.iter_mut().zip(x.iter().chain(y)) {
+                *d = v as u8;
+            }
+            let (bx, by) = buf[..x.len() + y.len()].split_at(x.len());
+            return Ok(lcs::lcs_len_u8(bx, by));
+        }
+    }
     let (sa, sb) = (seqs::read(a, "a")?, seqs::read(b, "b")?);
     if let (seqs::Seq::Bytes(x), seqs::Seq::Bytes(y)) = (&sa, &sb) {
         return Ok(detach_if_long(py, x.len(), y.len(), || {

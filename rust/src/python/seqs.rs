@@ -54,6 +54,17 @@ pub(super) fn read(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Seq> {
         .ok_or_else(|| PyValueError::new_err(format!("{name}: symbols must be >= 0")))
 }
 
+/// The elements of a C-contiguous 1-D int64 array (the form of `Encoding.codes`), borrowed.
+///
+/// # Safety
+/// The caller reads the slice while holding the GIL and running no Python code (nothing else
+/// may write the array meanwhile), and drops it before either changes.
+pub(super) unsafe fn int64_slice<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [i64]> {
+    let a = obj.cast::<PyArray1<i64>>().ok()?;
+    // SAFETY: as the caller promises.
+    unsafe { a.as_slice() }.ok()
+}
+
 /// The forms read without Python; `None` for the reference path.
 fn fast(obj: &Bound<'_, PyAny>) -> PyResult<Option<Seq>> {
     if let Ok(s) = obj.cast::<PyString>() {
