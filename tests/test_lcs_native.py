@@ -253,3 +253,15 @@ def test_every_simd_path_gives_the_same_lengths() -> None:
         digests[setting] = digest
     assert len(set(digests.values())) == 1, digests
     assert hashlib.sha256  # the probe's digest covers lcs_len and lcs_matrix results
+
+
+def test_threads_give_the_serial_matrix() -> None:
+    # enough work to split (about 1 ms): shares of unequal rows on each thread
+    rng = np.random.default_rng(6)
+    seqs = [rng.integers(0, 5, int(rng.integers(0, 600))) for _ in range(200)]
+    strs = ["".join(chr(65 + int(c)) for c in s) for s in seqs]
+    serial = pts.lcs_matrix(seqs, threads=1)
+    for threads in (2, 3, None):
+        np.testing.assert_array_equal(pts.lcs_matrix(seqs, threads=threads), serial)
+        np.testing.assert_array_equal(pts.lcs_matrix(strs, threads=threads), serial)
+    assert serial[7, 11] == dp_len(seqs[7], seqs[11])

@@ -213,6 +213,8 @@ mod tests {
             (13, 4, 2000, 70),
             (20, 3, 5, 130),
             (121, 90, 11, 50), // enough pairs for threads
+            (9, 4, 7, 1100),   // lanes kernel beyond 16 words
+            (7, 5, 3000, 300), // more symbols than the interleaved tables hold
         ] {
             let gen = |seed: &mut u64| -> Vec<u32> {
                 let n = (lcg(seed) % (max_len + 1)) as usize;
@@ -230,6 +232,27 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn threaded_matrix_equals_the_serial_one() {
+        // Enough work for threads (rows of 1–6 words, shares of unequal cost).
+        let mut seed = 21u64;
+        let seqs: Vec<Vec<u32>> = (0..200)
+            .map(|_| {
+                let n = (lcg(&mut seed) % 380) as usize;
+                (0..n).map(|_| (lcg(&mut seed) % 5) as u32).collect()
+            })
+            .collect();
+        let a: Vec<&[u32]> = seqs.iter().map(|v| v.as_slice()).collect();
+        let b = &a[50..];
+        let serial = lcs_matrix(&a, b, Some(1)).expect("no hook");
+        for threads in [Some(2), Some(3), None] {
+            assert_eq!(lcs_matrix(&a, b, threads).expect("no hook"), serial);
+        }
+        for (i, j) in [(0, 0), (17, 33), (199, 149), (120, 7)] {
+            assert_eq!(serial[i * b.len() + j], dp_len(a[i], b[j]));
         }
     }
 
