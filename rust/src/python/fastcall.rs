@@ -1,7 +1,9 @@
 //! The raw CPython fast-call entry of `pts.lcs_len` (`_core.lcs_len_any`): two `str` are
-//! measured without PyO3's call machinery; everything else goes to the PyO3 function.
+//! measured without PyO3's call machinery, any other positional pair is read natively
+//! ([`super::lcs::lcs_len_objects`]); keywords and wrong counts go to the PyO3 function.
 //!
-//! The only raw FFI in the binding, kept for its measured gain: a 50 × 50 call from Python
+//! One of two raw-FFI spots in the binding (the other: list reads in `seqs.rs`), kept for its
+//! measured gain: a 50 × 50 call from Python
 //! (timeit, through a lambda) takes 93 ns through it against 109 ns through the PyO3 function
 //! `lcs_len_str` (≈ 15 % of the call; Intel Xeon, AVX-512).
 
@@ -19,7 +21,8 @@ const LCS_LEN_ANY_DOC: &std::ffi::CStr = c"lcs_len_any(a, b)
 |LCS(a, b)|, bit-parallel (O(\u{2308}|a|/64\u{2309}\u{b7}|b|)).
 
 a, b: str (one symbol per character), int array-likes (symbols >= 0) or pts.Encoding.
-Two strs take a direct path (no array round trip); anything else is validated by
+Two strs take a direct path (no array round trip); numpy integer arrays, lists of ints,
+bytes and Encodings are read natively; anything else is validated by
 pts._validate.as_symbols.";
 
 /// The `METH_FASTCALL` entry point of `lcs_len_any` (`pts.lcs_len`): two positional `str` are
