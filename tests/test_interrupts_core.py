@@ -20,7 +20,7 @@ LONG = {
     "detect": "x=np.random.default_rng(0).normal(size=(3_000_000, 2)); print('go', flush=True); pts.detect(x)",
     "mlcs": "r=np.random.default_rng(0); s=[r.integers(0, 4, 100) for _ in range(20)]; print('go', flush=True); "
             "pts.mlcs(s, max_seconds=None)",
-    "lcs_matrix": "r=np.random.default_rng(0); s=[r.integers(0, 12, 120) for _ in range(5000)]; print('go', flush=True); "
+    "lcs_matrix": "r=np.random.default_rng(0); s=[r.integers(0, 12, 1500) for _ in range(4000)]; print('go', flush=True); "
                   "pts.lcs_matrix(s)",
     "dtw": "x=np.random.default_rng(0).normal(size=120_000); print('go', flush=True); pts.dtw(x, x[::-1])",
     "dtw_matrix": "r=np.random.default_rng(0); s=r.normal(size=(3000, 200)); print('go', flush=True); "

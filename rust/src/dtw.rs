@@ -11,27 +11,7 @@ use crate::interrupt::Checker;
 
 pub use crate::dtw_matrix::dtw_matrix;
 
-/// The local cost and how the path cost is reported.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Metric {
-    /// Sum of squared differences along the path, square-rooted at the end (default).
-    Euclidean,
-    /// Sum of absolute differences along the path.
-    Abs,
-}
-
-impl Metric {
-    /// Parses `euclidean | abs`.
-    pub fn parse(s: &str) -> Result<Self> {
-        match s {
-            "euclidean" => Ok(Metric::Euclidean),
-            "abs" => Ok(Metric::Abs),
-            _ => Err(Error::invalid(format!(
-                "unknown metric '{s}'; allowed: 'euclidean', 'abs'"
-            ))),
-        }
-    }
-}
+pub use crate::dtw_metric::Metric;
 
 /// Checks a pair of series and a window for [`dtw`].
 pub fn check(a: &[f64], b: &[f64], window: Option<usize>) -> Result<()> {

@@ -14,7 +14,7 @@
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use crate::dtw::Metric;
+use crate::dtw_metric::Metric;
 use crate::error::{ensure_finite, Error, Result};
 use crate::interrupt::Checker;
 

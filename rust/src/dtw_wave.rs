@@ -11,7 +11,7 @@
 //! one row per diagonal, so writing +∞ just outside it is all the border a later diagonal
 //! reads. No buffer needs clearing, which keeps a small call free of setup.
 
-use crate::dtw::Metric;
+use crate::dtw_metric::Metric;
 
 /// Row counts (of the shorter series) up to this run on stack buffers, no allocation.
 const STACK_ROWS: usize = 256;

@@ -301,9 +301,12 @@ pub(crate) fn lcs_le64_bytes(a: &[u8], b: &[u8]) -> usize {
         return n;
     }
     let mut w = OneWord::<256>::empty();
-    if w.fill(a.iter().map(|&c| u32::from(c))) {
-        w.lcs(b.iter().map(|&c| u32::from(c)))
-    } else {
-        crate::lcs_blocks::lcs_len_bytes(a, b)
-    }
+    // Every caller passes 1..=64 bytes, each below 256: the table always takes them.
+    let filled = w.fill(a.iter().map(|&c| u32::from(c)));
+    debug_assert!(
+        filled,
+        "lcs_le64_bytes takes 1..=64 symbols, got {}",
+        a.len()
+    );
+    w.lcs(b.iter().map(|&c| u32::from(c)))
 }

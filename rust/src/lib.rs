@@ -8,6 +8,7 @@ pub mod cpu;
 pub mod detect;
 pub mod dtw;
 mod dtw_matrix;
+mod dtw_metric;
 mod dtw_wave;
 pub mod encode;
 pub mod error;

@@ -310,7 +310,6 @@ fn select_reference<'py>(
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lcs_len, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_len_str, m)?)?;
-    super::fastcall::register_lcs_len_any(m, wrap_pyfunction!(lcs_len_any, m)?)?;
     m.add_function(wrap_pyfunction!(py_lcs, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_many, m)?)?;
     m.add_function(wrap_pyfunction!(lcs_matrix, m)?)?;

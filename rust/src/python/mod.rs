@@ -77,6 +77,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rsst::register(m)?;
     encode::register(m)?;
     lcs::register(m)?;
+    fastcall::register_lcs_len_any(m, wrap_pyfunction!(lcs::lcs_len_any, m)?)?;
     dtw::register(m)?;
     detect::register(m)?;
     m.add_function(wrap_pyfunction!(simd_path, m)?)?;

@@ -14,6 +14,9 @@
 
 use std::borrow::Cow;
 
+use super::dot::dot;
+use super::l_rule::choose_l;
+
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
@@ -1061,71 +1064,6 @@ fn leading_count(values: &[f64], rank: usize, scale: f64, params: &RsstParams) -
         *s = v.max(0.0).sqrt() * scale;
     }
     choose_l(sigma, params.l_rule, params.l_max).min(sigma.len())
-}
-
-/// Dot product with four accumulators (a serial sum is latency-bound). Always inlined, so that
-/// a caller compiled for wider vectors (fast mode's dispatched step) vectorises it too; the
-/// sums are the same whatever the width.
-#[inline(always)]
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; 4];
-    let chunks = n / 4;
-    for c in 0..chunks {
-        for l in 0..4 {
-            acc[l] += a[4 * c + l] * b[4 * c + l];
-        }
-    }
-    let mut tail = 0.0;
-    for i in chunks * 4..n {
-        tail += a[i] * b[i];
-    }
-    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
-}
-
-/// Number of leading vectors to keep for descending singular values `sigma` (len = rank ≥ 1).
-pub(crate) fn choose_l(sigma: &[f64], rule: LRule, l_max: Option<usize>) -> usize {
-    let r = sigma.len();
-    let l = match rule {
-        LRule::Tangent => {
-            // Slope of the normalised cumulative curve falls below 1 exactly where σ_k < mean(σ).
-            let mean = sigma.iter().sum::<f64>() / r as f64;
-            let cut = mean * (1.0 - 1e-12);
-            sigma.iter().filter(|&&s| s >= cut).count()
-        }
-        LRule::Energy => {
-            let total: f64 = sigma.iter().sum();
-            let mut acc = 0.0;
-            let mut l = r;
-            for (k, s) in sigma.iter().enumerate() {
-                acc += s;
-                if acc / total > 0.95 {
-                    l = k + 1;
-                    break;
-                }
-            }
-            l
-        }
-        LRule::Gap => {
-            let mut best = 0usize;
-            let mut best_drop = f64::NEG_INFINITY;
-            for k in 0..r.saturating_sub(1) {
-                let drop = sigma[k] - sigma[k + 1];
-                if drop > best_drop {
-                    best_drop = drop;
-                    best = k;
-                }
-            }
-            best + 1
-        }
-        LRule::Fixed(l) => l,
-    };
-    let l = l.clamp(1, r);
-    match l_max {
-        Some(m) => l.min(m).max(1),
-        None => l,
-    }
 }
 
 /// The block at `x[k..]` (x already divided by `scale`) divided again by the power of two at

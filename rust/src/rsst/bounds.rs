@@ -36,7 +36,7 @@ pub(crate) fn tail_sigma_bounds(s1: f64, s2: f64, cap: f64, m: usize) -> (f64, f
 
 /// The l of `rule` when the top singular values `sigma` (all but a tail below the last one)
 /// are known and Σσ over all `rank` lies in [total_lo, total_hi]; `None` if that range allows
-/// two answers. Matches [`super::block::choose_l`] on the full spectrum.
+/// two answers. Matches [`super::l_rule::choose_l`] on the full spectrum.
 pub(crate) fn decided_l(
     rule: LRule,
     sigma: &[f64],
@@ -74,7 +74,7 @@ pub(crate) fn decided_l(
         }
         LRule::Gap => {
             // Drops inside the tail, and from the last known σ into it, are at most `last`.
-            let l = super::block::choose_l(sigma, LRule::Gap, None);
+            let l = super::l_rule::choose_l(sigma, LRule::Gap, None);
             let drop = if l < q { sigma[l - 1] - sigma[l] } else { 0.0 };
             (l < q && drop > last).then_some(l)
         }
@@ -170,7 +170,7 @@ pub(crate) fn tangent_l_from_top(
 
 #[cfg(test)]
 mod tests {
-    use super::super::block::choose_l;
+    use super::super::l_rule::choose_l;
     use super::*;
 
     #[test]
@@ -200,7 +200,7 @@ mod tests {
         let full = [8.0, 3.0, 0.2, 0.1, 0.1, 0.1];
         let total: f64 = full.iter().sum();
         for rule in [LRule::Tangent, LRule::Energy, LRule::Gap, LRule::Fixed(2)] {
-            let want = super::super::block::choose_l(&full, rule, None);
+            let want = super::super::l_rule::choose_l(&full, rule, None);
             let got = decided_l(rule, &full[..3], total, total, full.len());
             assert_eq!(got, Some(want), "{rule:?}");
         }

@@ -180,7 +180,7 @@ impl SmallEigen {
             let vv = &v[..m];
             for i in 0..m {
                 let row = &a[(k + 1 + i) * n + k + 1..(k + 1 + i) * n + n];
-                w[i] = tau * super::block::dot(row, vv);
+                w[i] = tau * super::dot::dot(row, vv);
             }
             let wv: f64 = w[..m].iter().zip(vv).map(|(p, q)| p * q).sum();
             let alpha2 = -0.5 * tau * wv;
@@ -248,7 +248,7 @@ impl SmallEigen {
             }
             let h = &self.hv[k * n + k + 1..k * n + n];
             let o = &mut out[k + 1..n];
-            let s = tau * super::block::dot(h, o);
+            let s = tau * super::dot::dot(h, o);
             for (oi, hi) in o.iter_mut().zip(h) {
                 *oi -= s * hi;
             }

@@ -180,7 +180,7 @@ impl FastSubspace {
         for i in 0..q {
             for j in 0..=i {
                 let h =
-                    super::block::dot(&self.basis[i * n..(i + 1) * n], &self.w[j * n..(j + 1) * n]);
+                    super::dot::dot(&self.basis[i * n..(i + 1) * n], &self.w[j * n..(j + 1) * n]);
                 self.h[i * q + j] = h;
                 self.h[j * q + i] = h;
             }
@@ -244,7 +244,7 @@ impl FastSubspace {
         let sigma = &sigma[..q];
         let m = rank - q;
         let l = if m == 0 {
-            super::block::choose_l(sigma, rule, None)
+            super::l_rule::choose_l(sigma, rule, None)
         } else {
             let top1: f64 = self.theta[..q].iter().map(|t| t.max(0.0)).sum();
             let top2: f64 = self.theta[..q].iter().map(|t| t.max(0.0).powi(2)).sum();
@@ -352,14 +352,14 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
 /// False if nothing of `v` is left.
 #[inline(always)]
 fn orthonormalize_against(v: &mut [f64], done: &[f64], n: usize) -> bool {
-    let before = super::block::dot(v, v).sqrt();
+    let before = super::dot::dot(v, v).sqrt();
     for _ in 0..2 {
         for p in done.chunks_exact(n) {
-            let d = super::block::dot(p, v);
+            let d = super::dot::dot(p, v);
             axpy(v, -d, p);
         }
     }
-    let nrm = super::block::dot(v, v).sqrt();
+    let nrm = super::dot::dot(v, v).sqrt();
     let kept = nrm > 1e-12 * before && nrm > 0.0;
     if !kept {
         return false;

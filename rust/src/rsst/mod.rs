@@ -9,9 +9,11 @@
 mod block;
 mod bounds;
 mod contrast;
+mod dot;
 mod eigen;
 mod fast;
 mod filter;
+mod l_rule;
 mod lanes;
 mod params;
 mod simd;
