@@ -18,6 +18,7 @@ __all__ = [
     "lcs",
     "lcs_many",
     "lcs_matrix",
+    "lcs_matrix_any",
     "similarity_pts",
     "select_reference",
     "mlcs",
