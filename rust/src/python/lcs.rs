@@ -194,27 +194,11 @@ fn lcs_matrix_any<'py>(
     let n_b = all.len() - n_a;
     let flat = match seqs::joint(all) {
         Joint::Bytes(v) => {
-            let (a, b) = v.split_at(n_a);
-            let (a, b) = (
-                as_refs(a),
-                if n_b > 0 || seqs_b.is_some() {
-                    as_refs(b)
-                } else {
-                    as_refs(a)
-                },
-            );
+            let (a, b) = split_ab(&v, n_a, seqs_b.is_some());
             py.detach(|| lcs::lcs_matrix_bytes(&a, &b, threads))?
         }
         Joint::Codes(v) => {
-            let (a, b) = v.split_at(n_a);
-            let (a, b) = (
-                as_refs(a),
-                if n_b > 0 || seqs_b.is_some() {
-                    as_refs(b)
-                } else {
-                    as_refs(a)
-                },
-            );
+            let (a, b) = split_ab(&v, n_a, seqs_b.is_some());
             py.detach(|| lcs::lcs_matrix(&a, &b, threads))?
         }
     };
@@ -305,6 +289,13 @@ fn select_reference<'py>(
     let seqs = symbol_lists(&seqs, "seqs")?;
     let (best, scores) = py.detach(|| lcs::select_reference(&as_refs(&seqs)))?;
     Ok((best, to_i64(scores).into_pyarray(py)))
+}
+
+/// The A and B rows of jointly recoded sequences (the first `n_a` are A); B is A itself when
+/// no B was given.
+fn split_ab<T>(v: &[Vec<T>], n_a: usize, own_b: bool) -> (Vec<&[T]>, Vec<&[T]>) {
+    let (a, b) = v.split_at(n_a);
+    (as_refs(a), as_refs(if own_b { b } else { a }))
 }
 
 pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
