@@ -302,3 +302,53 @@ def experiment_subparsers(subparsers: Any) -> Any:
         if isinstance(action, argparse._SubParsersAction):
             return action
     raise RuntimeError("pts experiment has no sub-commands to add to")
+
+
+def add_learning_arguments(p: argparse.ArgumentParser, default_max_episodes: str) -> None:
+    """The learning runs' options shared by ``pts experiment situp`` and ``walk``: ``--rewards``,
+    ``--shaping``, ``--max-episodes``, ``--epsilon``, ``--alpha`` (defaults: the paper's)."""
+    g = p.add_argument_group("learning runs")
+    g.add_argument("--rewards", default=None, metavar="LIST",
+                   help="comma list of sub-goal rewards: none, PTS, ED, TW, and MLCS (the demonstrations' "
+                   "shared sub-goals reached in order; beyond the paper). Default none,PTS,ED,TW")
+    g.add_argument("--shaping", choices=("paper", "potential"), default="paper",
+                   help="how a sub-goal value g becomes a reward: paper (eq. 7: g(s') - g(s); default) or "
+                   "potential (gamma*g(s') - g(s), potential-based shaping; beyond the paper)")
+    g.add_argument("--max-episodes", type=int, default=None, metavar="N",
+                   help=f"episodes after which a run has failed (default {default_max_episodes})")
+    g.add_argument("--epsilon", type=float, default=None, metavar="E",
+                   help="exploration rate of the epsilon-greedy policy, in [0, 1] (default 0.5, the paper's)")
+    g.add_argument("--alpha", type=float, default=None, metavar="A",
+                   help="learning rate of eq. (4), in [0, 1] (default 0.25, the paper's)")
+
+
+def learning_overrides(args: argparse.Namespace, command: str, base: Any) -> dict[str, Any]:
+    """The parameters :func:`add_learning_arguments` set, as ``dataclasses.replace`` keywords on the
+    experiment parameters ``base``; SystemExit with the reason for a bad value."""
+    import dataclasses
+
+    from ..experiments.paper import ALL_REWARDS
+    from ..learn import QConfig, RunConfig
+
+    kw: dict[str, Any] = {"shaping": args.shaping}
+    if args.rewards is not None:
+        rewards = tuple(r.strip() for r in args.rewards.split(",") if r.strip())
+        if not rewards or any(r not in ALL_REWARDS for r in rewards) or len(set(rewards)) != len(rewards):
+            _usage(command, f"--rewards takes a comma list of {', '.join(ALL_REWARDS)} without repeats; "
+                   f"got {args.rewards!r}")
+        kw["rewards"] = rewards
+    if args.max_episodes is not None:
+        if args.max_episodes < base.run.n_consecutive:
+            _usage(command, f"--max-episodes must be >= {base.run.n_consecutive}, got {args.max_episodes}")
+        kw["run"] = RunConfig(max_episodes=args.max_episodes, n_consecutive=base.run.n_consecutive)
+    q = {k: getattr(args, k) for k in ("epsilon", "alpha") if getattr(args, k) is not None}
+    for k, v in q.items():
+        if not 0.0 <= v <= 1.0:
+            _usage(command, f"--{k} must be in [0, 1], got {v}")
+    if q:
+        kw["q"] = dataclasses.replace(base.q if isinstance(base.q, QConfig) else QConfig(), **q)
+    return kw
+
+
+def _usage(command: str, message: str) -> None:
+    raise SystemExit(f"pts {command}: {message}")

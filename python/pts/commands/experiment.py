@@ -7,8 +7,8 @@ import dataclasses
 from typing import Any
 
 from ._common import (
-    add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, output_folder, run_experiment,
-    seed,
+    add_backend_arguments, add_force_argument, add_learning_arguments, add_variant_argument, backend_from_args,
+    learning_overrides, output_folder, run_experiment, seed,
 )
 
 
@@ -17,11 +17,16 @@ def _situp(args: argparse.Namespace) -> int:
 
     if args.runs is not None and args.runs < 1:
         raise SystemExit(f"pts experiment situp: --runs must be >= 1, got {args.runs}")
+    if args.decisions is not None and not 2 <= args.decisions <= 24:
+        raise SystemExit(f"pts experiment situp: --decisions must be in 2 … 24, got {args.decisions}")
     backend = backend_from_args(args, "experiment situp", default_workers=default_workers())
     output_folder("experiment situp", args.out)
     p = SitUpParams.quick(args.seed) if args.quick else SitUpParams(seed=args.seed)
+    if args.decisions is not None:
+        p = SitUpParams.fine(args.decisions, runs=p.runs, seed=p.seed, n_demos=p.n_demos)
     p = dataclasses.replace(p, online=args.online, variant=args.variant,
-                            **({} if args.runs is None else {"runs": args.runs}))
+                            **({} if args.runs is None else {"runs": args.runs}),
+                            **learning_overrides(args, "experiment situp", p))
     return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b, force=args.force))
 
 
@@ -45,6 +50,10 @@ def register(subparsers: Any) -> None:
     s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    s.add_argument("--decisions", type=int, default=None, metavar="K",
+                   help="the fine sit-up (beyond the paper; docs/experiments.md): K decisions at k*1.2/K s, "
+                   "a fourth action a3 (half-way posture), K + 1 states, runs of at most 200 episodes")
+    add_learning_arguments(s, "40; 200 with --decisions")
     add_variant_argument(s)
     add_force_argument(s)
     add_backend_arguments(s)

@@ -11,35 +11,22 @@ import dataclasses
 from typing import Any
 
 from ._common import (
-    add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, experiment_subparsers,
-    output_folder, run_experiment, seed,
+    add_backend_arguments, add_force_argument, add_learning_arguments, add_variant_argument, backend_from_args,
+    experiment_subparsers, learning_overrides, output_folder, run_experiment, seed,
 )
 
 
 def _walk(args: argparse.Namespace) -> int:
     from ..experiments.situp import default_workers
     from ..experiments.walk import WalkParams, run_walk
-    from ..learn import RunConfig
 
-    for name in ("runs", "max_episodes"):
-        v = getattr(args, name)
-        if v is not None and v < 1:
-            raise SystemExit(f"pts experiment walk: --{name.replace('_', '-')} must be >= 1, got {v}")
+    if args.runs is not None and args.runs < 1:
+        raise SystemExit(f"pts experiment walk: --runs must be >= 1, got {args.runs}")
     p = WalkParams.quick(args.seed) if args.quick else WalkParams(seed=args.seed)
     kw: dict[str, Any] = {"online": args.online, "variant": args.variant}
     if args.runs is not None:
         kw["runs"] = args.runs
-    if args.max_episodes is not None:
-        if args.max_episodes < p.run.n_consecutive:
-            raise SystemExit(f"pts experiment walk: --max-episodes must be >= {p.run.n_consecutive}")
-        kw["run"] = RunConfig(max_episodes=args.max_episodes, n_consecutive=p.run.n_consecutive)
-    if args.rewards is not None:
-        rewards = tuple(r.strip() for r in args.rewards.split(",") if r.strip())
-        bad = [r for r in rewards if r not in ("none", "PTS", "ED", "TW")]
-        if bad or not rewards:
-            raise SystemExit(f"pts experiment walk: --rewards takes a comma list of none, PTS, ED, TW; got {args.rewards!r}")
-        kw["rewards"] = rewards
-    p = dataclasses.replace(p, **kw)
+    p = dataclasses.replace(p, **kw, **learning_overrides(args, "experiment walk", p))
     backend = backend_from_args(args, "experiment walk", default_workers=default_workers())
     output_folder("experiment walk", args.out)
     return run_experiment("experiment walk", f"{args.out}/runs", backend, lambda b: run_walk(args.out, p, backend=b, force=args.force))
@@ -56,13 +43,11 @@ def register(subparsers: Any) -> None:
     )
     s.add_argument("--out", default="walk-results", help="output folder (default ./walk-results)")
     s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 1 with --quick)")
-    s.add_argument("--max-episodes", type=int, default=None,
-                   help="episodes after which a run has failed (default 1000; 60 with --quick)")
-    s.add_argument("--rewards", default=None, help="comma list of sub-goal rewards (default none,PTS,ED,TW)")
     s.add_argument("--seed", type=seed, default=0, help="experiment seed (default 0)")
     s.add_argument("--quick", action="store_true", help="smoke version: 1 run per reward, 3 + 1 demonstrations")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    add_learning_arguments(s, "1000; 60 with --quick")
     add_variant_argument(s)
     add_force_argument(s)
     add_backend_arguments(s)

@@ -35,20 +35,21 @@ def speed_summary(rs: list[dict[str, Any]], base: list[int], max_episodes: int, 
     }
 
 
-def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int) -> list[dict[str, Any]]:
+def table_iii(runs: dict[str, list[dict[str, Any]]], max_episodes: int, *, paper_task: bool = True) -> list[dict[str, Any]]:
     """One row per reward: average speed, successful runs, runs within 14 episodes.
 
     ``avg_speed`` counts a failed run as ``max_episodes`` (what it used); ``avg_speed_converged``
-    averages the converged runs only (the paper does not say which it printed).
+    averages the converged runs only (the paper does not say which it printed). The paper's
+    columns are None for a task the paper did not run (``paper_task=False``: the fine sit-up).
     """
     rows = []
     base = [r["speed"] if r["converged"] else max_episodes for r in runs.get("none", [])]
-    for reward in paper.REWARDS:
+    for reward in paper.ALL_REWARDS:
         rs = runs.get(reward, [])
         if not rs:
             continue
         row = speed_summary(rs, base if reward != "none" else [], max_episodes, FAST_EPISODES)
-        p = paper.TABLE_III[reward]
+        p = paper.TABLE_III.get(reward, (None, None, None)) if paper_task else (None, None, None)
         fast = row.pop("fast")
         rows.append({"reward": reward, "label": paper.LABELS[reward]} | row | {
             "under_14": fast, "paper_avg_speed": p[0], "paper_successful": p[1], "paper_under_14": p[2],

@@ -8,6 +8,7 @@ PTS variant (:mod:`pts.variants`), the PTS, the reference rule and g^P are that 
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -16,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..encoding import Encoding, encode
-from ..learn import EuclideanSubGoal, PTSSubGoal, SubGoal, TimeWarpSubGoal, calibrate_scales
+from ..learn import EuclideanSubGoal, MlcsSubGoal, PTSSubGoal, SubGoal, TimeWarpSubGoal, calibrate_scales
 from ..sequences import select_reference, similarity_pts
 from ..spec import SensorSpec
 
@@ -62,11 +63,22 @@ class DemoPhase:
         """o_r, the reference PTS codes."""
         return self.encodings[self.reference].codes
 
+    @functools.cached_property
+    def shared_subgoals(self) -> np.ndarray:
+        """The MLCS of the demonstrations' PTSs (their variant's codes), int64 (L,): the sub-goals
+        of g^M (:class:`pts.learn.MlcsSubGoal`)."""
+        from ..subgoals import mlcs
+
+        return mlcs([e.codes for e in self.encodings]).codes
+
     def subgoal(self, kind: str) -> SubGoal | None:
-        """g of eq. (8) for ``kind`` in {"none", "PTS", "ED", "TW"} (None for "none")."""
+        """g of eq. (8) for ``kind`` in {"none", "PTS", "ED", "TW"} (None for "none"), or g^M for
+        "MLCS" (beyond the paper: the demonstrations' shared sub-goals reached in order)."""
         ref = self.demos[self.reference]
         if kind == "none":
             return None
+        if kind == "MLCS":
+            return MlcsSubGoal(self.shared_subgoals, self.specs, variant=self.variant)
         if kind == "ED":
             return EuclideanSubGoal(ref, self.c_e, self.channels)
         if kind == "TW":
@@ -75,7 +87,7 @@ class DemoPhase:
             if self.variant == "paper":
                 return PTSSubGoal(self.reference_codes, self.specs)
             return PTSSubGoal(self.encodings[self.reference], self.specs, variant=self.variant)
-        raise ValueError(f"reward must be one of none, PTS, ED, TW; got {kind!r}")
+        raise ValueError(f"reward must be one of none, PTS, ED, TW, MLCS; got {kind!r}")
 
     def encode(self, motion: np.ndarray) -> Encoding:
         """The PTS of a motion (samples × the spec channels, in spec order) in this phase's variant."""

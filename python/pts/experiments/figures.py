@@ -37,7 +37,7 @@ def _plt() -> Any:
 def fig8a(runs: dict[str, list[dict[str, Any]]], path: Path) -> None:
     """Episode return of each run (3-episode moving average), one panel per reward, mean convergence dotted."""
     plt = _plt()
-    kinds = [k for k in paper.REWARDS if runs.get(k)]
+    kinds = [k for k in paper.ALL_REWARDS if runs.get(k)]
     fig, axes = plt.subplots(len(kinds), 1, figsize=(6, 2.0 * len(kinds)), sharex=True, squeeze=False)
     for ax, kind in zip(axes[:, 0], kinds):
         for r in runs[kind]:

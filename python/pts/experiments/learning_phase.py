@@ -29,8 +29,8 @@ def learning_phase(
     """Every (reward, run) of the experiment, loaded if finished under ``key`` or run now.
 
     ``p`` is the experiment's parameters (:class:`~pts.experiments.situp.SitUpParams`,
-    :class:`~pts.experiments.walk.WalkParams`): its ``rewards``, ``runs``, ``seed``, ``q``, ``run``
-    and ``online`` are read.
+    :class:`~pts.experiments.walk.WalkParams`): its ``rewards``, ``runs``, ``seed``, ``q``, ``run``,
+    ``online``, ``shaping`` and ``env_kwargs()`` are read.
 
     Returns:
         the run summaries by (reward, run index), and the wall time of the runs done now (s).
@@ -48,7 +48,7 @@ def learning_phase(
     if done:
         progress(f"resuming: {len(done)} of {total} runs already finished in {store.dir}")
     t0 = time.perf_counter()
-    kw: dict[str, Any] = {"env_id": env_id}
+    kw: dict[str, Any] = {"env_id": env_id, "env_kwargs": p.env_kwargs(), "shaping": p.shaping}
     if backend is not None:
         kw["backend"] = backend
     for job, summary, recs in execute(jobs, demo, p.q, p.run, workers, p.online, **kw):

@@ -18,4 +18,7 @@ FIG_12A_SS_INSIDE: dict[str, bool] = {"ED": False, "TW": False, "PTS": True}
 
 #: Reward kinds in the paper's order, and their labels.
 REWARDS: tuple[str, ...] = ("none", "PTS", "ED", "TW")
-LABELS: dict[str, str] = {"none": "None", "PTS": "PTS", "ED": "Euclidean", "TW": "TW"}
+#: Every reward kind the experiments run: the paper's, then g^M of the demonstrations' shared
+#: sub-goals (beyond the paper, :class:`pts.learn.MlcsSubGoal`).
+ALL_REWARDS: tuple[str, ...] = (*REWARDS, "MLCS")
+LABELS: dict[str, str] = {"none": "None", "PTS": "PTS", "ED": "Euclidean", "TW": "TW", "MLCS": "MLCS sub-goals"}

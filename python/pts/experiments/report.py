@@ -28,11 +28,16 @@ def table_iii_markdown(rows: list[dict[str, Any]]) -> str:
             "| under 14 episodes | (paper) | same-seed run vs none: faster/same/slower |\n"
             "|---|---|---|---|---|---|---|---|---|---|\n")
     body = "".join(
-        f"| {r['label']} | {r['runs']} | {_f(r['avg_speed'])} | {r['paper_avg_speed']} | {_f(r['avg_speed_converged'])} "
-        f"| {r['successful']} | {r['paper_successful']} | {r['under_14']} | {r['paper_under_14']} | {_paired(r)} |\n"
+        f"| {r['label']} | {r['runs']} | {_f(r['avg_speed'])} | {_p(r['paper_avg_speed'])} | {_f(r['avg_speed_converged'])} "
+        f"| {r['successful']} | {_p(r['paper_successful'])} | {r['under_14']} | {_p(r['paper_under_14'])} | {_paired(r)} |\n"
         for r in rows
     )
     return head + body
+
+
+def _p(v: object) -> str:
+    """A paper column's cell: ``-`` where the paper has no number (the fine sit-up, MLCS)."""
+    return "-" if v is None else str(v)
 
 
 def _paired(row: dict[str, Any]) -> str:
@@ -138,7 +143,7 @@ def write_tables(out: Path, rows: list[dict[str, Any]], t4: dict[str, Any], rob:
 def disagreements(rows: list[dict[str, Any]], rob: dict[str, Any], t4: dict[str, Any]) -> list[str]:
     """Plain statements of where the measured results differ from the paper's claims."""
     notes = []
-    by = {r["reward"]: r for r in rows}
+    by = {r["reward"]: r for r in rows if r["reward"] in paper.TABLE_III and r["paper_avg_speed"] is not None}
     order = sorted(by, key=lambda k: by[k]["avg_speed"])
     paper_order = sorted(by, key=lambda k: paper.TABLE_III[k][0])
     if order != paper_order:

@@ -39,13 +39,15 @@ def run_seed(seed: int, run: int) -> int:
 _WORKER: dict[str, Any] = {}
 
 
-def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False, env_id: str = ENV_ID) -> None:
+def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False, env_id: str = ENV_ID,
+          env_kwargs: dict[str, Any] | None = None, shaping: str = "paper") -> None:
     import gymnasium as gym
 
     from .. import sim
 
     sim.register_envs()
-    _WORKER.update(env=gym.make(env_id).unwrapped, demo=demo, q=q, rc=rc, online=online)
+    _WORKER.update(env=gym.make(env_id, **(env_kwargs or {})).unwrapped, demo=demo, q=q, rc=rc, online=online,
+                   shaping=shaping)
 
 
 def _keep_successes(i: int, ep: Episode) -> bool:
@@ -56,7 +58,7 @@ def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
     demo: DemoPhase = _WORKER["demo"]
     t0 = time.perf_counter()
     res = learn(_WORKER["env"], subgoal=demo.subgoal(job.reward), seed=job.seed, q_config=_WORKER["q"],
-                run_config=_WORKER["rc"], keep=_keep_successes, online=_WORKER["online"])
+                run_config=_WORKER["rc"], keep=_keep_successes, online=_WORKER["online"], shaping=_WORKER["shaping"])
     wall = time.perf_counter() - t0
     summary = res.to_dict() | {"reward": job.reward, "run": job.run, "seed": job.seed, "wall_s": wall}
     # The SS sit-ups a converged run ended with (its streak), Table I channels only.
@@ -71,18 +73,20 @@ def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
 
 def execute(
     jobs: list[Job], demo: DemoPhase, q: QConfig, rc: RunConfig, workers: int, online: bool = False,
-    env_id: str = ENV_ID, backend: Backend | None = None,
+    env_id: str = ENV_ID, backend: Backend | None = None, env_kwargs: dict[str, Any] | None = None,
+    shaping: str = "paper",
 ) -> Iterator[tuple[Job, dict[str, Any], list[np.ndarray]]]:
     """Run ``jobs``; yields each (job, summary, SS recordings) as it finishes (any order).
 
     ``backend`` runs them (:mod:`pts.execution`); None = the local backend with ``workers``
     (1: in this process; more: spawned processes, MuJoCo and EGL are not fork-safe). Each worker
-    builds the env ``env_id`` (the Gymnasium id of the task, sit-up by default) once. A run whose
+    builds the env ``env_id`` (the Gymnasium id of the task, sit-up by default; ``env_kwargs`` go to
+    ``gym.make``, e.g. ``decisions`` of the fine sit-up) once; ``shaping`` is :func:`pts.learn.learn`'s. A run whose
     worker died is retried; one that cannot finish raises :class:`pts.execution.UnitsFailed`
     after the others. Interrupting the generator cancels the runs not yet started.
     """
     if backend is None:
         backend = LocalBackend(max(1, workers))
-    init = functools.partial(_init, demo, q, rc, online, env_id)
+    init = functools.partial(_init, demo, q, rc, online, env_id, env_kwargs, shaping)
     for _, result in backend.map_unordered(_run, jobs, init=init):
         yield result

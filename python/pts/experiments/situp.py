@@ -47,16 +47,36 @@ class SitUpParams:
     run: RunConfig = RunConfig()
     online: bool = False  # the paper updates offline, at the end of each episode
     variant: str = "paper"  # the PTS variant (pts.variants): encodings, reference rule, g^P, Fig. 12a, Table IV
+    shaping: str = "paper"  # how g becomes a reward: eq. (7), or "potential" (pts.learn.rewards)
+    decisions: int | None = None  # None: the paper's task; K: the fine sit-up (pts.sim.fine_situp)
 
     def __post_init__(self) -> None:
         from ..variants import resolve
 
         object.__setattr__(self, "variant", resolve(self.variant))
+        check_learning_params(self.runs, self.rewards, self.shaping)
+        if self.decisions is not None:
+            from ..sim.fine_situp import check_decisions
+
+            check_decisions(self.decisions)
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keyword arguments of ``gym.make("pts/SitUp-v0", ...)``: ``decisions`` for the fine sit-up."""
+        return {} if self.decisions is None else {"decisions": self.decisions}
 
     @classmethod
     def quick(cls, seed: int = 0) -> SitUpParams:
         """The CI smoke version: 2 runs per reward, 3 demonstrations."""
         return cls(runs=2, seed=seed, n_demos=3)
+
+    @classmethod
+    def fine(cls, decisions: int | None = None, **kw: Any) -> SitUpParams:
+        """The fine sit-up (K = ``decisions``, default ``[fine].decisions`` = 4) with its run limit
+        (``[fine].max_episodes``); ``kw`` sets the other parameters."""
+        from ..sim.fine_situp import default_decisions, fine_table
+
+        run = RunConfig(max_episodes=int(fine_table()["max_episodes"]))
+        return cls(**({"run": run} | kw | {"decisions": default_decisions() if decisions is None else decisions}))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready parameters; ``variant`` only when it is not ``paper`` (so the paper's
@@ -64,9 +84,29 @@ class SitUpParams:
         return variant_dict(asdict(self) | {"rewards": list(self.rewards)})
 
 
+#: Parameters written into results.json (and the resume key) only where they differ from the paper's
+#: setting, so that the folders holding the paper's runs keep their keys.
+_PAPER_SETTING: dict[str, Any] = {"variant": "paper", "shaping": "paper", "decisions": None}
+
+
 def variant_dict(d: dict[str, Any]) -> dict[str, Any]:
-    """Parameters ``d`` without ``variant`` where it is ``paper``."""
-    return {k: v for k, v in d.items() if not (k == "variant" and v == "paper")}
+    """Parameters ``d`` without ``variant``, ``shaping`` and ``decisions`` where they are the paper's."""
+    return {k: v for k, v in d.items() if not (k in _PAPER_SETTING and v == _PAPER_SETTING[k])}
+
+
+def check_learning_params(runs: int, rewards: tuple[str, ...], shaping: str) -> None:
+    """ValueError unless ``runs`` >= 1, ``rewards`` a non-empty list of known rewards without repeats
+    (:data:`pts.experiments.paper.ALL_REWARDS`) and ``shaping`` one of :data:`pts.learn.SHAPINGS`."""
+    from ..learn import SHAPINGS
+
+    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+        raise ValueError(f"runs must be an int >= 1, got {runs!r}")
+    bad = [r for r in rewards if r not in paper.ALL_REWARDS]
+    if bad or not rewards or len(set(rewards)) != len(rewards):
+        raise ValueError(f"rewards must be a non-empty list without repeats of {', '.join(paper.ALL_REWARDS)}; "
+                         f"got {list(rewards)}")
+    if shaping not in SHAPINGS:
+        raise ValueError(f"shaping must be one of {', '.join(SHAPINGS)}; got {shaping!r}")
 
 
 def unique(recordings: list[np.ndarray]) -> list[np.ndarray]:
@@ -153,7 +193,7 @@ def _finish(
     t0 = time.perf_counter()
     runs = {r: [done[(r, k)] for k in range(p.runs)] for r in p.rewards}
     ss = unique([rec for r in p.rewards for k in range(p.runs) for rec in store.recordings(r, k)])
-    rows = analysis.table_iii(runs, p.run.max_episodes)
+    rows = analysis.table_iii(runs, p.run.max_episodes, paper_task=p.decisions is None)
     stats = statistics.reward_statistics(runs, p.run.max_episodes, analysis.FAST_EPISODES)
     rob = analysis.robustness(demo, ss)
     t4 = analysis.table_iv(demo, rob["ss_lengths"])

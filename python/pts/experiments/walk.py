@@ -25,7 +25,7 @@ from .figures import available as figures_available
 from .learning_phase import learning_phase
 from .runs import run_seed
 from .folder import locked
-from .situp import claim_runs, default_workers, unique, variant_dict
+from .situp import check_learning_params, claim_runs, default_workers, unique, variant_dict
 from .store import RunStore, params_key
 from .walk_demonstration import WalkDemos, walk_demonstration_phase
 from .walk_noise import noisy_walks
@@ -52,6 +52,7 @@ class WalkParams:
     noise_failures: int = 10
     noise_max_tries: int = 400
     variant: str = "paper"  # the PTS variant (pts.variants): encodings, reference rule, g^P, Fig. 12b, Table IV
+    shaping: str = "paper"  # how g becomes a reward: eq. (7), or "potential" (pts.learn.rewards)
 
     def __post_init__(self) -> None:
         from ..variants import resolve
@@ -59,9 +60,11 @@ class WalkParams:
         object.__setattr__(self, "variant", resolve(self.variant))
         if self.runs < 1 or self.n_demos < 2 or self.n_bad < 0:
             raise ValueError(f"need runs >= 1, n_demos >= 2, n_bad >= 0; got {self.runs}, {self.n_demos}, {self.n_bad}")
-        bad = [r for r in self.rewards if r not in ("none", "PTS", "ED", "TW")]
-        if bad or not self.rewards:
-            raise ValueError(f"rewards must be a non-empty subset of none, PTS, ED, TW; got {list(self.rewards)}")
+        check_learning_params(self.runs, self.rewards, self.shaping)
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keyword arguments of ``gym.make("pts/Walk-v0", ...)``: none."""
+        return {}
 
     @classmethod
     def quick(cls, seed: int = 0) -> WalkParams:

@@ -8,11 +8,11 @@ from typing import Any
 
 import numpy as np
 
-from . import walk_paper
+from . import paper, walk_paper
 from .analysis import similarities, speed_summary
 from .walk_demonstration import WalkDemos
 
-REWARD_LABELS = {"none": "None", "PTS": "PTS", "ED": "Euclidean", "TW": "TW"}
+REWARD_LABELS = paper.LABELS
 
 
 def table_iii_walk(runs: Mapping[str, list[dict[str, Any]]], max_episodes: int) -> list[dict[str, Any]]:
@@ -23,12 +23,12 @@ def table_iii_walk(runs: Mapping[str, list[dict[str, Any]]], max_episodes: int) 
     """
     base = [r["speed"] if r["converged"] else max_episodes for r in runs.get("none", [])]
     rows = []
-    for reward in ("none", "PTS", "ED", "TW"):
+    for reward in paper.ALL_REWARDS:
         rs = runs.get(reward, [])
         if not rs:
             continue
         row = speed_summary(rs, base if reward != "none" else [], max_episodes, walk_paper.FAST_EPISODES)
-        p = walk_paper.TABLE_III_WALK[reward]
+        p = walk_paper.TABLE_III_WALK.get(reward)
         fast = row.pop("fast")
         rows.append({"reward": reward, "label": REWARD_LABELS[reward]} | row | {
             "within_200": fast, "paper_avg_speed": None if p is None else p[0],

@@ -18,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 from .qlearning import QLearner
-from .rewards import episode_rewards, transition_reward
+from .rewards import check_shaping, episode_rewards, transition_reward
 from .subgoals import SubGoal
 
 
@@ -78,6 +78,7 @@ def run_episode(
     keep_recording: bool = False,
     online: bool = False,
     max_steps: int = 10_000,
+    shaping: str = "paper",
 ) -> Episode:
     """Run one episode of ``env`` with ``agent``; update the agent at the end (offline) if ``learn``.
 
@@ -90,9 +91,12 @@ def run_episode(
         start_state: s_s of eq. (7); default the observation ``reset`` returns.
         keep_recording: keep the final recording in the result (memory: samples × channels floats).
         online: update after every step (rewards equal the offline ones; the table changes within the episode).
+        shaping: how g becomes a reward, ``"paper"`` (eq. 7) or ``"potential"``
+            (:mod:`pts.learn.rewards`; γ is the agent's discount).
     """
+    check_shaping(shaping)
     if online and learn:
-        return _online_episode(env, agent, subgoal, seed, start_state, keep_recording, max_steps)
+        return _online_episode(env, agent, subgoal, seed, start_state, keep_recording, max_steps, shaping)
     t0 = time.perf_counter()
     obs, info = env.reset(seed=seed)
     states: list[int] = [int(obs)]
@@ -122,7 +126,8 @@ def run_episode(
         g = np.full(len(states), np.nan)
         need = list(range(1, len(states)))  # g(s_0) of the start state is never read
         g[need] = subgoal.values(info["recording"], [ends[k] for k in need], names)
-        rewards = episode_rewards(states, success, g=g, start_state=s_s)
+        rewards = episode_rewards(states, success, g=g, start_state=s_s, shaping_kind=shaping,
+                                  discount=agent.config.discount)
     else:
         rewards = episode_rewards(states, success)
     t_sub = time.perf_counter() - t0
@@ -139,7 +144,7 @@ def run_episode(
 
 def _online_episode(
     env: gym.Env, agent: QLearner, subgoal: SubGoal | None, seed: int | None, start_state: int | None,
-    keep_recording: bool, max_steps: int,
+    keep_recording: bool, max_steps: int, shaping: str,
 ) -> Episode:
     """:func:`run_episode` with ``online=True``: each transition is rewarded and learnt as it happens."""
     t0 = time.perf_counter()
@@ -170,7 +175,8 @@ def _online_episode(
             ends.append(samples_so_far(info))
             names = tuple(info["channel_names"]) if "channel_names" in info else None
             g.append(float(subgoal.values(info["recording"], [ends[-1]], names)[0]))
-            r = transition_reward(states[-2], states[-1], g[-2], g[-1], start_state=s_s, terminal=done, success=success)
+            r = transition_reward(states[-2], states[-1], g[-2], g[-1], start_state=s_s, terminal=done, success=success,
+                                  shaping_kind=shaping, discount=agent.config.discount, first=len(actions) == 1)
         else:
             ends.append(0)
             g.append(np.nan)

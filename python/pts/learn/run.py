@@ -86,6 +86,7 @@ def learn(
     start_state: int | None = None,
     keep: Callable[[int, Episode], bool] | None = None,
     online: bool = False,
+    shaping: str = "paper",
 ) -> RunResult:
     """One run of Q-learning on ``env`` (Discrete observations and actions).
 
@@ -94,6 +95,7 @@ def learn(
         seed: seeds the agent's generator and every episode's ``reset`` (independent streams).
         keep: ``keep(episode_index, episode)`` selects episodes whose recordings are kept.
         online: reward and update after every step instead of at the end of the episode.
+        shaping: ``"paper"`` (eq. 7) or ``"potential"`` (γΦ(s') − Φ(s), Φ = g; :mod:`pts.learn.rewards`).
     """
     discrete = gym.spaces.Discrete
     if not isinstance(env.observation_space, discrete) or not isinstance(env.action_space, discrete):
@@ -113,7 +115,7 @@ def learn(
     streak, speed = 0, None
     for i in range(rc.max_episodes):
         ep = run_episode(env, agent, subgoal=subgoal, seed=seeds[i], start_state=start_state,
-                         keep_recording=keep is not None, online=online)
+                         keep_recording=keep is not None, online=online, shaping=shaping)
         returns.append(ep.total_reward)
         successes.append(ep.success)
         actions.append(ep.actions)

@@ -4,6 +4,9 @@
 * ``observation_space = Discrete(3)``: the state index of eq. (12);
 * one ``step`` = one decision interval (0.0-0.6 s, 0.6-1.2 s); ``terminated``
   after the second (or when the physics diverged); never truncated;
+* ``decisions=K`` makes it the fine sit-up (:mod:`pts.sim.fine_situp`, beyond the
+  paper): K decisions at k·1.2/K s, ``Discrete(4)`` actions (a3: half-way posture),
+  ``Discrete(K + 1)`` states;
 * reward, paper eq. (5): +1 on success at t_e, -1 on failure at t_e (or
   divergence), 0 otherwise - learning code may recompute its own from ``info``;
 * ``info``: ``success``, ``recording`` (float64, samples x channels, 200 Hz, the
@@ -24,7 +27,8 @@ import gymnasium as gym
 from .env_base import DecisionEnv
 from .scene import Scene, SitUpConfig
 from .sensors import table_i_channels
-from .situp import GOAL_STATE, SitUpTask, check_action
+from .fine_situp import fine_config
+from .situp import SitUpTask, check_action
 
 
 class SitUpEnv(DecisionEnv):
@@ -34,6 +38,7 @@ class SitUpEnv(DecisionEnv):
         render_mode: None or ``"rgb_array"``.
         noise: sensor noise on (default) or off.
         config: scene parameters (default ``situp.toml``); see :class:`pts.sim.scene.SitUpConfig`.
+        decisions: None for the paper's task; K (2 … 24) for the fine sit-up with K decisions.
         width, height: rendered image size in pixels.
     """
 
@@ -43,21 +48,24 @@ class SitUpEnv(DecisionEnv):
         *,
         noise: bool = True,
         config: SitUpConfig | None = None,
+        decisions: int | None = None,
         width: int = 320,
         height: int = 240,
     ):
         self._init_render(render_mode, width, height)
+        if decisions is not None:
+            config = fine_config(decisions, config)
         self.scene = Scene(config, visual=render_mode is not None)
         self.task = SitUpTask(self.scene, noise=noise)
-        self.action_space = gym.spaces.Discrete(3)
-        self.observation_space = gym.spaces.Discrete(3)
+        self.action_space = gym.spaces.Discrete(len(self.task.action_names))
+        self.observation_space = gym.spaces.Discrete(self.task.goal_state + 1)
         self._symbols = table_i_channels("situp")
 
     def _check_action(self, action: Any) -> int:
-        return check_action(action)
+        return check_action(action, self.task.action_names)
 
     def _task_info(self) -> dict[str, Any]:
         return {
             "state_vector": self.task.state_vector(), "lean_deg": self.scene.torso_lean_deg(),
-            "diverged": self.task.diverged, "goal_state": GOAL_STATE,
+            "diverged": self.task.diverged, "goal_state": self.task.goal_state,
         }

@@ -54,6 +54,8 @@ class SitUpConfig:
     scene: dict[str, Any]
     teacher: dict[str, Any] = field(repr=False)
     actuators: dict[str, Any] = field(repr=False)
+    #: the actions by index: posture names, and "a2" = keep the last commanded posture
+    actions: tuple[str, ...] = ("a0", "a1", "a2")
 
     @classmethod
     def from_toml(cls, overrides: dict[str, Any] | None = None) -> "SitUpConfig":

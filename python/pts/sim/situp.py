@@ -22,8 +22,9 @@ from . import sensors
 from .recording import Recording
 from .scene import DivergedError, Scene
 
-#: Action names, by action index.
+#: Action names of the paper's sit-up, by action index.
 ACTIONS: tuple[str, ...] = ("a0", "a1", "a2")
+#: The "keep" action's index (in the paper's and the fine sit-up's action sets).
 KEEP = 2
 #: Channels of the state vector s = (Phi, Theta) of eq. (12).
 STATE_CHANNELS: tuple[str, ...] = (
@@ -35,15 +36,18 @@ START_STATE, GOAL_STATE = 0, 2
 _REFERENCES: dict[str, np.ndarray] = {}
 
 
-def check_action(action: object) -> int:
-    """``action`` as an int in {0, 1, 2}; TypeError / ValueError otherwise."""
+def check_action(action: object, actions: Sequence[str] = ACTIONS) -> int:
+    """``action`` as an int index into ``actions`` (default the paper's a0, a1, a2 = keep);
+    TypeError / ValueError otherwise."""
+    allowed = "{" + ", ".join(str(i) for i in range(len(actions))) + "}"
+    names = ", ".join(f"{a}=keep" if i == KEEP else a for i, a in enumerate(actions))
     if isinstance(action, (bool, np.bool_)) or not isinstance(action, (int, np.integer)):
         if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
             action = int(action)
         else:
-            raise TypeError(f"action must be an int in {{0, 1, 2}} (a0, a1, a2=keep), got {type(action).__name__} {action!r}")
-    if not 0 <= int(action) < len(ACTIONS):
-        raise ValueError(f"action must be in {{0, 1, 2}} (a0, a1, a2=keep), got {action}")
+            raise TypeError(f"action must be an int in {allowed} ({names}), got {type(action).__name__} {action!r}")
+    if not 0 <= int(action) < len(actions):
+        raise ValueError(f"action must be in {allowed} ({names}), got {action}")
     return int(action)
 
 
@@ -66,6 +70,10 @@ class SitUpTask:
         self.actions: list[int] = []
         #: called with MjData after every 5 ms sample (e.g. to render frames)
         self.on_sample: Callable[[mujoco.MjData], None] | None = None
+        #: action names by index (the configuration's action set)
+        self.action_names: tuple[str, ...] = tuple(self.scene.config.actions)
+        #: s_g: the last reference, reached at the end of the nominal sit-up
+        self.goal_state = len(self.scene.config.decision_times)
         self.references = self._references()
 
     # -- references (eq. 12) ----------------------------------------------
@@ -101,10 +109,10 @@ class SitUpTask:
         """Take ``action`` at the current decision time and run to the next one; returns the state.
 
         Raises:
-            TypeError, ValueError: for an action that is not an int in {0, 1, 2}.
+            TypeError, ValueError: for an action that is not an int index of :attr:`action_names`.
             RuntimeError: if the episode is over (call :meth:`begin`).
         """
-        self._advance(check_action(action))
+        self._advance(check_action(action, self.action_names))
         return self.state()
 
     def _advance(self, action: int) -> None:
@@ -113,7 +121,7 @@ class SitUpTask:
         cfg = self.scene.config
         times = (*cfg.decision_times, cfg.episode_s)
         if action != KEEP:
-            self.scene.command(self.scene.postures[ACTIONS[action]])
+            self.scene.command(self.scene.postures[self.action_names[action]])
         self.actions.append(action)
         try:
             self.scene.run(times[self.decision + 1] - times[self.decision], self.recorder, on_sample=self.on_sample)
@@ -138,7 +146,7 @@ class SitUpTask:
 
     def success(self) -> bool:
         """Episode over, not diverged, in the goal state and sitting (signed upright test)."""
-        return bool(self.done and not self.diverged and self.state() == GOAL_STATE and self.scene.is_sitting())
+        return bool(self.done and not self.diverged and self.state() == self.goal_state and self.scene.is_sitting())
 
     def recording(self, **meta: object) -> Recording:
         """The episode's sensor recording so far (kind "ss")."""
@@ -161,7 +169,7 @@ def run_episode(task: SitUpTask, actions: Sequence[int], seed: int | np.random.G
     actions = list(actions)
     if len(actions) != n:
         raise ValueError(f"actions must have {n} entries (one per decision time), got {len(actions)}")
-    acts = [check_action(a) for a in actions]
+    acts = [check_action(a, task.action_names) for a in actions]
     task.begin(np.random.default_rng(seed))
     states = [task.state()]
     for a in acts:
