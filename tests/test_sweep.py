@@ -180,6 +180,7 @@ def test_an_unknown_sensor_symbol_is_rejected_before_any_run(tmp_path: Path) -> 
     (["--reward", "PTS,bogus"], "'bogus' is not one of"),
     (["--n-demos", "0"], "--n-demos must be >= 1"),
     (["--address", "auto"], "--address needs --backend ray"),
+    (["--decisions", "30"], "--decisions must be in 2"),
 ])
 def test_the_command_rejects_bad_usage_with_exit_2(argv: list[str], msg: str, tmp_path: Path,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
@@ -197,6 +198,19 @@ def test_the_command_runs_a_sweep(tmp_path: Path, capsys: pytest.CaptureFixture[
     err = capsys.readouterr().err
     assert "[   2/2] n_consecutive=1 max_episodes=3 reward=none seed=1" in err and "table:" in err
     assert len(table(tmp_path)) == 2
+
+
+def test_the_command_sweeps_the_fine_sit_up_with_potential_shaping(tmp_path: Path) -> None:
+    argv = ["sweep", "situp", "--out", str(tmp_path), "--n-demos", "2", "--workers", "1", "--decisions", "3",
+            "--shaping", "potential", "--param", "n_consecutive=1", "--param", "epsilon=0.2,0.4",
+            "--param", "seed=0", "--reward", "MLCS"]
+    assert main(argv) == 0
+    meta = json.loads((tmp_path / "sweep.json").read_text())
+    assert meta["decisions"] == 3 and meta["shaping"] == "potential" and "variant" not in meta
+    rows = table(tmp_path)
+    assert len(rows) == 2 and {r["epsilon"] for r in rows} == {"0.2", "0.4"}
+    # The fine sit-up's run limit (200) applies where the grid does not set max_episodes.
+    assert all(int(r["episodes"]) <= 200 for r in rows)
 
 
 def test_rsst_windows_of_one_sensor_reencode_the_demonstrations() -> None:

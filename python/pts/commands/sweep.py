@@ -6,7 +6,8 @@ import argparse
 from typing import Any
 
 from ._common import (
-    HelpFormatter, add_backend_arguments, add_force_argument, backend_from_args, output_folder, run_experiment, seed,
+    HelpFormatter, add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, output_folder,
+    run_experiment, seed,
 )
 
 EPILOG = """\
@@ -14,7 +15,7 @@ parameters (--param NAME=VALUES; values: a comma list, integers also A..B inclus
   alpha, discount (gamma, lambda), epsilon, q_init   Q-learning constants of eq. (4)
   max_episodes, n_consecutive                        a run fails after max_episodes, converges
                                                      after n_consecutive successes in a row
-  reward                                             none, PTS, ED, TW (or --reward)
+  reward                                             none, PTS, ED, TW, MLCS (or --reward)
   c_e, c_t                                           scales of eqs. (9), (10) (default: calibrated)
   n_r.SYMBOL, n_c.SYMBOL                             RSST windows of one Table I sensor (the
                                                      demonstrations are re-encoded; eq. 1 again)
@@ -41,6 +42,7 @@ def _situp(args: argparse.Namespace) -> int:
     from ..experiments.situp import default_workers
     from ..experiments.sweep import run_sweep
     from ..experiments.sweep_params import ParamError, make_grid
+    from ..experiments.sweep_units import SweepTask
 
     parser: argparse.ArgumentParser = args.parser
     if args.n_demos < 1:
@@ -50,12 +52,15 @@ def _situp(args: argparse.Namespace) -> int:
         grid = make_grid(args.param or [], rewards=rewards)
     except ParamError as e:
         parser.error(str(e))
+    if args.decisions is not None and not 2 <= args.decisions <= 24:
+        parser.error(f"--decisions must be in 2 … 24, got {args.decisions}")
+    task = SweepTask(online=args.online, decisions=args.decisions, shaping=args.shaping, variant=args.variant)
     backend = backend_from_args(args, "sweep situp", default_workers=default_workers())
     output_folder("sweep situp", args.out)
     try:
         return run_experiment(
             "sweep situp", f"{args.out}/units.jsonl (and the table)", backend,
-            lambda b: run_sweep(args.out, grid, n_demos=args.n_demos, demo_seed=args.demo_seed, online=args.online,
+            lambda b: run_sweep(args.out, grid, n_demos=args.n_demos, demo_seed=args.demo_seed, task=task,
                                 backend=b, force=args.force),
         )
     except ParamError as e:
@@ -80,12 +85,17 @@ def register(subparsers: Any) -> None:
     s.add_argument("--param", action="append", type=_param, metavar="NAME=VALUES",
                    help="a swept parameter and its values (repeatable); see below")
     s.add_argument("--reward", default=None, metavar="LIST",
-                   help="comma list of sub-goal rewards: none, PTS, ED, TW (default PTS)")
+                   help="comma list of sub-goal rewards: none, PTS, ED, TW, MLCS (default PTS)")
     s.add_argument("--out", default="sweep-results", help="output folder (default ./sweep-results)")
     s.add_argument("--demo-seed", type=seed, default=0, help="seed of the demonstration phase (default 0)")
     s.add_argument("--n-demos", type=int, default=10, help="TS demonstrations (default 10)")
     s.add_argument("--online", action="store_true",
                    help="reward and update after every step (the paper: offline, at the end of each episode)")
+    s.add_argument("--decisions", type=int, default=None, metavar="K",
+                   help="sweep the fine sit-up with K decisions (beyond the paper; see pts experiment situp)")
+    s.add_argument("--shaping", choices=("paper", "potential"), default="paper",
+                   help="how a sub-goal value becomes a reward: paper (eq. 7, default) or potential")
+    add_variant_argument(s)
     add_force_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_situp, parser=s)

@@ -22,7 +22,7 @@ import numpy as np
 from .. import __version__
 from ..execution import Backend
 from ..learn import QConfig, RunConfig
-from . import analysis, figures, paper, report, statistics
+from . import analysis, curves, figures, paper, report, statistics
 from .demonstration import DemoPhase, demonstration_phase
 from .learning_phase import learning_phase
 from .runs import ENV_ID, run_seed
@@ -205,9 +205,12 @@ def _finish(
     t0 = time.perf_counter()
     if figures.available():
         figures.fig8a(runs, out / "fig8a.png")
+        task = "sit-up" if p.decisions is None else f"fine sit-up, K = {p.decisions}"
+        curves.fig_convergence(runs, p.run.max_episodes, out / "fig8a_bands.png",
+                               f"{task}: runs converged by episode, 95 % bands ({p.runs} runs per reward)")
         figures.fig12a(rob, out / "fig12a.png")
         figures.fig3(demo, out / "fig3.png")
-        figs = ["fig8a.png", "fig12a.png", "fig3.png"]
+        figs = ["fig8a.png", "fig8a_bands.png", "fig12a.png", "fig3.png"]
     else:
         progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
     t_fig = time.perf_counter() - t0

@@ -9,6 +9,7 @@ per unit), ``summary.csv`` (one row per point) and ``sweep.png`` are written at 
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Callable
@@ -24,7 +25,7 @@ from .folder import claim, locked, remove
 from .runs import ENV_ID
 from .store import params_key
 from .sweep_params import Grid, ParamError, label
-from .sweep_units import SweepUnit, init, resolve, run_unit
+from .sweep_units import SweepTask, SweepUnit, init, resolve, run_unit
 
 #: Bumped when a unit's row changes meaning, so that old rows are not resumed.
 SWEEP_FORMAT = 1
@@ -50,12 +51,15 @@ def run_sweep(
     workers: int = 1,
     progress: Callable[[str], None] = _print,
     force: bool = False,
+    task: SweepTask | None = None,
 ) -> dict[str, Any]:
     """Run (or resume) the sweep ``grid`` into ``out``; returns what ``sweep.json`` holds.
 
     Args:
         n_demos, demo_seed: the demonstration phase, made once for the whole sweep.
         online: reward and update after every step (the paper: at the end of each episode).
+        task: the settings every unit shares beyond the paper's (:class:`~pts.experiments.sweep_units.SweepTask`:
+            the fine sit-up, the shaping kind, the PTS variant); its ``online`` is or-ed with ``online``.
         backend: where the units run; None = the local backend with ``workers`` processes.
         force: replace a sweep of another demonstration phase (or ``online``) in ``out``; the
             grid itself may grow or change without it (units are resumed one by one).
@@ -69,31 +73,35 @@ def run_sweep(
         raise TypeError(f"grid must be a Grid (pts.experiments.sweep_params.make_grid), got {type(grid).__name__}")
     if n_demos < 1:
         raise ValueError(f"n_demos must be >= 1, got {n_demos}")
+    t = task or SweepTask()
+    if online and not t.online:
+        t = dataclasses.replace(t, online=True)
     out = Path(out)
     with locked(out):
-        claim(out, "sweep", {"format": SWEEP_FORMAT, "n_demos": n_demos, "demo_seed": demo_seed, "online": online},
-              force=force, clear=lambda: remove([out / f for f in _FILES]))
-        return _sweep(out, grid, n_demos, demo_seed, online, backend or LocalBackend(workers), progress)
+        claim(out, "sweep", {"format": SWEEP_FORMAT, "n_demos": n_demos, "demo_seed": demo_seed, "online": t.online}
+              | t.extras(), force=force, clear=lambda: remove([out / f for f in _FILES]))
+        return _sweep(out, grid, n_demos, demo_seed, t, backend or LocalBackend(workers), progress)
 
 
 #: The files a sweep writes (what ``force`` clears).
 _FILES = ("units.jsonl", "sweep.csv", "sweep.parquet", "summary.csv", "sweep.png", "sweep.json")
 
 
-def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, online: bool, backend: Backend,
+def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, task: SweepTask, backend: Backend,
            progress: Callable[[str], None]) -> dict[str, Any]:
     t_start = time.perf_counter()
+    online = task.online
     progress(f"demonstration phase: {n_demos} TS sit-ups (seed {demo_seed}) ...")
-    demo = demonstration_phase(n_demos, demo_seed)
+    demo = demonstration_phase(n_demos, demo_seed, variant=task.variant)
     symbols = {s.symbol for s in demo.specs}
     for name in grid.names:
         if "." in name and name.split(".", 1)[1] not in symbols:
             raise ParamError(f"{name}: no sensor has symbol {name.split('.', 1)[1]!r}; symbols: "
                              f"{''.join(s.symbol for s in demo.specs)}")
     base = {"format": SWEEP_FORMAT, "version": __version__, "env": ENV_ID, "online": online,
-            "demo": demo.summary() | {"seconds": None}}
+            "demo": demo.summary() | {"seconds": None}} | task.extras()
     units = units_of(grid)
-    keys = {u: params_key(base | {"unit": resolve(u).to_dict()}) for u in units}
+    keys = {u: params_key(base | {"unit": resolve(u, base_run=task.base_run()).to_dict()}) for u in units}
     log = sweep_table.UnitLog(out)
     previous = log.load()
     rows = {u: previous[keys[u]] for u in units if keys[u] in previous}
@@ -104,7 +112,7 @@ def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, online: bool, ba
     t_runs = time.perf_counter()
     failed: UnitsFailed | None = None
     try:
-        for unit, row in backend.map_unordered(run_unit, todo, init=_init_for(demo, online)):
+        for unit, row in backend.map_unordered(run_unit, todo, init=_init_for(demo, task)):
             row["key"] = keys[unit]
             log.append(row)
             rows[unit] = row
@@ -119,11 +127,12 @@ def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, online: bool, ba
     if figures_available() and table_rows:
         from .sweep_figure import figure
 
+        what = "sit-up" if task.decisions is None else f"fine sit-up (K = {task.decisions})"
         figure(grid.names, table_rows, out / "sweep.png",
-               title=f"sit-up sweep: {len(grid.seeds)} seeds per point, demonstrations seed {demo_seed}")
+               title=f"{what} sweep: {len(grid.seeds)} seeds per point, demonstrations seed {demo_seed}")
         files.append("sweep.png")
     meta = {
-        "version": __version__, "format": SWEEP_FORMAT, "env": ENV_ID, "online": online,
+        "version": __version__, "format": SWEEP_FORMAT, "env": ENV_ID, "online": online, **task.extras(),
         "grid": {"axes": {n: list(v) for n, v in grid.axes}, "rewards": list(grid.rewards),
                  "seeds": list(grid.seeds)},
         "units": total, "finished": len(table_rows), "failed": [repr(f.unit) for f in failed.failures] if failed else [],
@@ -140,10 +149,10 @@ def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, online: bool, ba
     return meta
 
 
-def _init_for(demo: Any, online: bool) -> Callable[[], None]:
+def _init_for(demo: Any, task: SweepTask) -> Callable[[], None]:
     import functools
 
-    return functools.partial(init, demo, online, ENV_ID)
+    return functools.partial(init, demo, task, ENV_ID)
 
 
 def _report(progress: Callable[[str], None], unit: SweepUnit, row: dict[str, Any], n: int, total: int,

@@ -51,6 +51,53 @@ class Resolved:
                 "c_e": self.c_e, "c_t": self.c_t, "rsst": [list(r) for r in self.rsst], "seed": self.seed}
 
 
+@dataclass(frozen=True)
+class SweepTask:
+    """What every unit of a sweep shares: the update mode and, beyond the paper, the fine sit-up
+    (``decisions``), the shaping kind and the PTS variant.
+
+    Attributes:
+        online: reward and update after every step (the paper: at the end of each episode).
+        decisions: None for the paper's sit-up; K for the fine sit-up (:mod:`pts.sim.fine_situp`).
+        shaping: ``"paper"`` (eq. 7) or ``"potential"`` (:mod:`pts.learn.rewards`).
+        variant: the PTS variant of the demonstrations and of g^P (:mod:`pts.variants`).
+    """
+
+    online: bool = False
+    decisions: int | None = None
+    shaping: str = "paper"
+    variant: str = "paper"
+
+    def __post_init__(self) -> None:
+        from ..learn import SHAPINGS
+        from ..variants import resolve as resolve_variant
+
+        object.__setattr__(self, "variant", resolve_variant(self.variant))
+        if self.shaping not in SHAPINGS:
+            raise ValueError(f"shaping must be one of {', '.join(SHAPINGS)}; got {self.shaping!r}")
+        if self.decisions is not None:
+            from ..sim.fine_situp import check_decisions
+
+            check_decisions(self.decisions)
+
+    def extras(self) -> dict[str, Any]:
+        """The settings that differ from the paper's (``online`` aside): part of the resume key."""
+        d = {"decisions": self.decisions, "shaping": self.shaping, "variant": self.variant}
+        return {k: v for k, v in d.items() if v != {"decisions": None, "shaping": "paper", "variant": "paper"}[k]}
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keyword arguments of ``gym.make("pts/SitUp-v0", ...)``."""
+        return {} if self.decisions is None else {"decisions": self.decisions}
+
+    def base_run(self) -> RunConfig:
+        """The run limits a point does not set: the paper's, or the fine sit-up's 200 episodes."""
+        if self.decisions is None:
+            return RunConfig()
+        from ..sim.fine_situp import fine_table
+
+        return RunConfig(max_episodes=int(fine_table()["max_episodes"]))
+
+
 def resolve(unit: SweepUnit, base_q: QConfig = QConfig(), base_run: RunConfig = RunConfig()) -> Resolved:
     """The unit's learning constants: its point over the defaults ``base_q``, ``base_run``."""
     d = dict(unit.point)
@@ -78,13 +125,13 @@ def with_rsst(demo: DemoPhase, rsst: tuple[tuple[str, str, int], ...]) -> DemoPh
             raise ValueError(f"{field}.{symbol}: no sensor has symbol {symbol!r}; symbols: {''.join(by_symbol)}")
         changes.setdefault(symbol, {})[field] = value
     specs = [dataclasses.replace(s, **changes.get(s.symbol, {})) for s in demo.specs]
-    return from_recordings(demo.demos, specs)
+    return from_recordings(demo.demos, specs, variant=demo.variant)
 
 
 _WORKER: dict[str, Any] = {}
 
 
-def init(demo: DemoPhase, online: bool, env_id: str) -> None:
+def init(demo: DemoPhase, task: SweepTask, env_id: str) -> None:
     """Per worker: the env and the demonstrations."""
     import gymnasium as gym
 
@@ -92,7 +139,7 @@ def init(demo: DemoPhase, online: bool, env_id: str) -> None:
 
     sim.register_envs()
     _WORKER.clear()
-    _WORKER.update(env=gym.make(env_id).unwrapped, demo=demo, online=online, phases={(): demo})
+    _WORKER.update(env=gym.make(env_id, **task.env_kwargs()).unwrapped, demo=demo, task=task, phases={(): demo})
 
 
 def _phase(rsst: tuple[tuple[str, str, int], ...]) -> DemoPhase:
@@ -104,13 +151,14 @@ def _phase(rsst: tuple[tuple[str, str, int], ...]) -> DemoPhase:
 
 def run_unit(unit: SweepUnit) -> dict[str, Any]:
     """One learning run; returns its row (point, seed, converged, speed, episodes, wall_s, returns)."""
-    r = resolve(unit)
+    task: SweepTask = _WORKER["task"]
+    r = resolve(unit, base_run=task.base_run())
     demo = _phase(r.rsst)
     demo = dataclasses.replace(demo, c_e=demo.c_e if r.c_e is None else r.c_e,
                                c_t=demo.c_t if r.c_t is None else r.c_t)
     t0 = time.perf_counter()
     res = learn(_WORKER["env"], subgoal=demo.subgoal(r.reward), seed=r.seed, q_config=r.q, run_config=r.run,
-                online=_WORKER["online"])
+                online=task.online, shaping=task.shaping)
     wall = time.perf_counter() - t0
     return {
         **dict(unit.point), "seed": unit.seed, "converged": res.converged, "speed": res.speed,

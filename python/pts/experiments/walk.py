@@ -20,7 +20,7 @@ from typing import Any
 from .. import __version__
 from ..encoding import encode
 from ..learn import QConfig, RunConfig
-from . import statistics, walk_analysis, walk_paper, walk_report
+from . import curves, statistics, walk_analysis, walk_paper, walk_report
 from .figures import available as figures_available
 from .learning_phase import learning_phase
 from .runs import run_seed
@@ -158,7 +158,9 @@ def _finish(
         walk_figures.fig8b(runs, out / "fig8b.png")
         walk_figures.fig12b(rob, out / "fig12b.png")
         figures.fig3(ph, out / "fig3_walk.png")
-        figs = ["fig8b.png", "fig12b.png", "fig3_walk.png"]
+        curves.fig_convergence(runs, p.run.max_episodes, out / "fig8b_bands.png",
+                               f"walk: runs converged by episode, 95 % bands ({p.runs} runs per reward)")
+        figs = ["fig8b.png", "fig8b_bands.png", "fig12b.png", "fig3_walk.png"]
     else:
         progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
     t_fig = time.perf_counter() - t0

@@ -58,8 +58,9 @@ class MlcsSubGoal:
         ends = [int(e) for e in ends]
         x = np.asarray(recording, dtype=np.float64)
         names = None if channel_names is None else list(channel_names)
+        codes: list[Any]
         if self.variant == "paper":
-            codes = encode_prefixes(x, self.specs, ends, channel_names=names)
+            codes = list(encode_prefixes(x, self.specs, ends, channel_names=names))
         else:
             codes = [encode(x[:e], self.specs, channel_names=names, variant=self.variant).codes if e > 0 else []
                      for e in ends]
