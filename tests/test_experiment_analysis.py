@@ -147,9 +147,10 @@ def test_shaping_usage_finds_the_sub_goal_terms() -> None:
     runs = {"PTS": [{"successes": [True, False], "rewards": [[0.0, 1.2], [0.3, -1.0]]}]}
     u = analysis.shaping_usage(runs)["PTS"]
     assert u == {"transitions": 4, "nonzero_f": 2, "nonzero_f_on_final_success": 1,
-                 "mean_f_on_final_success": pytest.approx(0.2)}
+                 "mean_f_on_final_success": pytest.approx(0.2),
+                 "mean_early_f_success": 0.0, "mean_early_f_failure": pytest.approx(0.3)}
     md = report.shaping_markdown({"PTS": u, "none": u})
-    assert "| PTS | 4 | 2 | 1 | 0.200 |" in md and "None" not in md
+    assert "| PTS | 4 | 2 | 1 | 0.200 | 0.000 | 0.300 |" in md and "None" not in md
 
 
 def test_shaping_note_says_when_sub_goals_only_rescaled_successes() -> None:

@@ -138,15 +138,19 @@ def shaping_usage(runs: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, 
 
     Per reward kind: transitions, how many had f ≠ 0, how many of those were the last transition
     of a successful episode (the only place eq. 6 keeps f when eq. 7 zeroes f out of s_s and every
-    intermediate state is s_s or leads straight to the end), and the mean f there.
+    intermediate state is s_s or leads straight to the end), and the mean f there. Also the mean
+    f summed over the *earlier* transitions of an episode, for the episodes that then succeeded and
+    for those that failed: a sub-goal that can steer the agent gives the first more than the second.
     """
     out = {}
     for kind, rs in runs.items():
         n = nonzero = on_success = 0
         f_success: list[float] = []
+        early: dict[bool, list[float]] = {True: [], False: []}
         for r in rs:
             for rewards, ok in zip(r.get("rewards", []), r["successes"]):
                 last = len(rewards) - 1
+                early[bool(ok)].append(float(sum(rewards[:last])))  # task reward is 0 before the end
                 for k, rew in enumerate(rewards):
                     task = (1.0 if ok else -1.0) if k == last else 0.0
                     f = rew - task
@@ -157,5 +161,7 @@ def shaping_usage(runs: dict[str, list[dict[str, Any]]]) -> dict[str, dict[str, 
                     if k == last and ok:
                         f_success.append(f)
         out[kind] = {"transitions": n, "nonzero_f": nonzero, "nonzero_f_on_final_success": on_success,
-                     "mean_f_on_final_success": float(np.mean(f_success)) if f_success else None}
+                     "mean_f_on_final_success": float(np.mean(f_success)) if f_success else None,
+                     "mean_early_f_success": float(np.mean(early[True])) if early[True] else None,
+                     "mean_early_f_failure": float(np.mean(early[False])) if early[False] else None}
     return out

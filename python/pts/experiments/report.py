@@ -71,10 +71,12 @@ def fig12a_markdown(rob: dict[str, Any]) -> str:
 def shaping_markdown(usage: dict[str, Any]) -> str:
     """How many transitions had a non-zero sub-goal term f, and where."""
     head = ("| sub-goal reward | transitions | f ≠ 0 | of which on the last transition of a success "
-            "| mean f there |\n|---|---|---|---|---|\n")
+            "| mean f there | Σ f before the last transition: episodes that succeed | that fail |\n"
+            "|---|---|---|---|---|---|---|\n")
     return head + "".join(
         f"| {paper.LABELS.get(k, k)} | {u['transitions']} | {u['nonzero_f']} | {u['nonzero_f_on_final_success']} "
-        f"| {_f(u['mean_f_on_final_success'], 3)} |\n"
+        f"| {_f(u['mean_f_on_final_success'], 3)} | {_f(u.get('mean_early_f_success'), 3)} "
+        f"| {_f(u.get('mean_early_f_failure'), 3)} |\n"
         for k, u in usage.items() if k != "none"
     )
 
