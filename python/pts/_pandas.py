@@ -1,12 +1,15 @@
-"""Recordings to and from pandas DataFrames (pandas is optional: imported only here, on use)."""
+"""Recordings to and from pandas DataFrames (pandas is optional: imported only here, on use).
+
+This module knows DataFrames, not :class:`pts.Recording`: it turns a frame into the Recording's
+constructor arguments and reads a Recording's attributes back, so that ``recording.py`` can
+import it lazily without an import circle.
+"""
 
 from __future__ import annotations
 
 from typing import Any
 
 import numpy as np
-
-from .recording import Recording
 
 
 def _seconds(index: Any) -> np.ndarray:
@@ -19,8 +22,9 @@ def _seconds(index: Any) -> np.ndarray:
     return np.asarray(index, dtype=np.float64)
 
 
-def from_pandas(df: Any, *, rate_hz: float | None = None, time: Any = None) -> Recording:
-    """A Recording of a DataFrame: one channel per column (names = ``str(column)``), (N, C).
+def frame_parts(df: Any, *, rate_hz: float | None = None, time: Any = None) -> dict[str, Any]:
+    """The :class:`pts.Recording` constructor arguments of a DataFrame: one channel per column
+    (names = ``str(column)``), data (N, C) float64.
 
     The clock: ``time`` (a column name, which is then not a channel, or N stamps in s); else a
     DatetimeIndex (POSIX s) or a numeric index named ``time`` (s); else ``rate_hz`` (Hz). Units
@@ -57,13 +61,14 @@ def from_pandas(df: Any, *, rate_hz: float | None = None, time: Any = None) -> R
     if len(units) != len(names):
         units = ()
     nominal = rate_hz if rate_hz is not None else df.attrs.get("rate_hz")
-    return Recording(df.to_numpy(dtype=np.float64, na_value=np.nan), rate_hz=nominal, time=stamps,
-                     channel_names=names, units=units)
+    return {"data": df.to_numpy(dtype=np.float64, na_value=np.nan), "rate_hz": nominal, "time": stamps,
+            "channel_names": names, "units": units}
 
 
-def to_pandas(rec: Recording) -> Any:
-    """``rec`` as a DataFrame: one column per channel, indexed by ``rec.times`` (s, named
-    ``time``); ``attrs["units"]`` and ``attrs["rate_hz"]`` keep the units and nominal rate."""
+def to_pandas(rec: Any) -> Any:
+    """A :class:`pts.Recording` ``rec`` as a DataFrame: one column per channel, indexed by
+    ``rec.times`` (s, named ``time``); ``attrs["units"]`` and ``attrs["rate_hz"]`` keep the units
+    and nominal rate."""
     import pandas as pd
 
     df = pd.DataFrame(np.array(rec.data), columns=list(rec.channel_names),

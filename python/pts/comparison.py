@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .baselines import similarity_ed, similarity_tw
-from .encoding import Encoding, _resolve, encode, render
+from .encoding import Encoding, encode, render, resolve_channels
 from .sequences import lcs, similarity_pts
 from .spec import SensorSpec
 
@@ -55,8 +55,8 @@ def compare_recordings(
     Args:
         window: TW's Sakoe–Chiba band (samples); None = unconstrained.
     """
-    ref_x, specs = _resolve(reference, specs, None)
-    cur_x, _ = _resolve(current, specs, None)
+    ref_x, specs = resolve_channels(reference, specs, None)
+    cur_x, _ = resolve_channels(current, specs, None)
     e_r, e_c = encode(reference, specs), encode(current, specs)
     default_c = 1.0 / max(float(np.linalg.norm(ref_x, axis=0).sum()), np.finfo(float).tiny)
     ce = default_c if c_e is None else float(c_e)

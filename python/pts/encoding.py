@@ -3,94 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from . import _core
-from ._validate import FloatArray, IntArray, as_recording, check_int
+from ._validate import IntArray, check_int
+from .encoded import Encoding, render, resolve_channels
 from .spec import SensorSpec
 
-
-def render(codes: Sequence[int] | IntArray, symbols: Sequence[str]) -> str:
-    """The PTS string of ``codes``: symbols joined, with spaces if any symbol is longer than 1."""
-    sep = "" if all(len(s) == 1 for s in symbols) else " "
-    return sep.join(symbols[int(c)] for c in codes)
-
-
-@dataclass(frozen=True)
-class Encoding:
-    """The PTS of one recording and what it was made from.
-
-    Attributes:
-        codes: int64 ``(n_events,)``, the spec index of each transition, sorted by time
-            (ties in spec order) — the PTS itself; pass it to :func:`pts.lcs_len` etc.
-        event_times: int64 ``(n_events,)``, sample index of each entry of ``codes``.
-        times: one int64 array of transition sample indices per spec.
-        scores: float64 ``(N, n_specs)``, the normalised change score of each channel.
-        symbols: the specs' symbols, in spec order.
-    """
-
-    codes: IntArray
-    event_times: IntArray
-    times: tuple[IntArray, ...]
-    scores: FloatArray
-    symbols: tuple[str, ...]
-
-    @property
-    def string(self) -> str:
-        """The PTS as text, e.g. ``"ABBA"``."""
-        return render(self.codes, self.symbols)
-
-    def __len__(self) -> int:
-        return int(self.codes.size)
-
-    def __str__(self) -> str:
-        return self.string
-
-
-def _resolve(
-    recording: Any, specs: Sequence[SensorSpec], channel_names: Sequence[str] | None
-) -> tuple[FloatArray, list[SensorSpec]]:
-    x = as_recording(recording)
-    if channel_names is None:
-        channel_names = getattr(recording, "channel_names", None)
-    if channel_names is None and hasattr(recording, "columns") and hasattr(recording, "to_numpy"):
-        channel_names = [str(c) for c in recording.columns]  # a pandas DataFrame
-    if isinstance(specs, SensorSpec) or not isinstance(specs, Sequence):
-        raise TypeError("specs must be a sequence of SensorSpec")
-    specs = list(specs)
-    if not specs:
-        raise ValueError("at least one SensorSpec is needed")
-    symbols = [s.symbol for s in specs if isinstance(s, SensorSpec)]
-    if len(symbols) != len(specs):
-        raise TypeError("every spec must be a pts.SensorSpec")
-    if len(set(symbols)) != len(symbols):
-        raise ValueError(f"symbols must be unique, got {symbols}")
-    if channel_names is not None and len(list(channel_names)) != x.shape[1]:
-        raise ValueError(
-            f"{len(list(channel_names))} channel names given for a recording with {x.shape[1]} channels"
-        )
-    cols: list[int] = []
-    for i, s in enumerate(specs):
-        ch = s.channel
-        if ch is None:
-            col = i
-        elif isinstance(ch, str):
-            if channel_names is None or ch not in list(channel_names):
-                raise ValueError(f"spec {s.symbol!r}: channel {ch!r} not among the channel names {channel_names}")
-            col = list(channel_names).index(ch)
-        else:
-            col = check_int(ch, "channel")
-        if not 0 <= col < x.shape[1]:
-            raise ValueError(
-                f"spec {s.symbol!r} reads channel {col}, but the recording has {x.shape[1]} channels"
-            )
-        cols.append(col)
-    if cols == list(range(x.shape[1])):
-        return x, specs  # as_recording's array is already C-contiguous float64
-    return np.ascontiguousarray(x[:, cols]), specs
+__all__ = ["Encoding", "encode", "encode_each", "encode_prefixes", "render", "resolve_channels"]
 
 
 def _core_specs(specs: Sequence[SensorSpec]) -> list[_core.ChannelSpec]:
@@ -144,7 +66,7 @@ def encode(
     if specs is None:
         raise TypeError("the paper variant needs specs (a sequence of SensorSpec); "
                         "variant='recommended' needs none")
-    x, specs = _resolve(recording, specs, channel_names)
+    x, specs = resolve_channels(recording, specs, channel_names)
     codes, event_times, times, scores = _core.encode(
         x, _core_specs(specs), threads=_threads(threads)
     )
@@ -164,7 +86,7 @@ def encode_each(
     Raises:
         ValueError: as :func:`encode`; an encoding error names the recording's position.
     """
-    resolved = [_resolve(r, specs, None) for r in recordings]
+    resolved = [resolve_channels(r, specs, None) for r in recordings]
     if not resolved:
         return []
     opts = _core_specs(resolved[0][1])
@@ -192,7 +114,7 @@ def encode_prefixes(
         ends: sample counts in ``[0, N]``.
         threads: as for :func:`encode`.
     """
-    x, specs = _resolve(recording, specs, channel_names)
+    x, specs = resolve_channels(recording, specs, channel_names)
     ends_arr = np.asarray(ends)
     if ends_arr.ndim != 1:
         raise ValueError(f"ends must be a 1-D sequence of prefix lengths, got shape {ends_arr.shape}")

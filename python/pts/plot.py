@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ._validate import FloatArray
-from .encoding import Encoding, _resolve, encode
+from .encoding import Encoding, encode, resolve_channels
 from .recording import Recording
 from .spec import SensorSpec
 
@@ -59,7 +59,7 @@ def plot_recording(
     Returns:
         the ``matplotlib.figure.Figure``.
     """
-    x, specs = _resolve(rec, specs, None)
+    x, specs = resolve_channels(rec, specs, None)
     enc = encoding if encoding is not None else encode(rec, specs)
     t = rec.times
     n = len(specs)

@@ -141,12 +141,17 @@ class Recording:
 
     @classmethod
     def from_pandas(cls, df: Any, *, rate_hz: float | None = None, time: Any = None) -> Recording:
-        """A Recording of a pandas DataFrame (columns → channels; see :func:`pts._pandas.from_pandas`
+        """A Recording of a pandas DataFrame (columns → channels; see :func:`pts._pandas.frame_parts`
         for the clock: ``time=`` column or stamps, a DatetimeIndex, an index named ``time``, or
-        ``rate_hz``). Needs pandas."""
-        from ._pandas import from_pandas
+        ``rate_hz``). Needs pandas.
 
-        return from_pandas(df, rate_hz=rate_hz, time=time)
+        Raises:
+            TypeError: not a DataFrame, or a column that is not numeric (named).
+            ValueError: no clock, or what the constructor rejects.
+        """
+        from ._pandas import frame_parts
+
+        return cls(**frame_parts(df, rate_hz=rate_hz, time=time))
 
     def to_pandas(self) -> Any:
         """This recording as a pandas DataFrame: columns = channels, index = :attr:`times` (s,

@@ -28,7 +28,7 @@ from itertools import combinations
 import numpy as np
 
 from ._validate import FloatArray, IntArray
-from .encoding import _resolve, encode
+from .encoding import encode, resolve_channels
 from .spec import SensorSpec
 
 DEFAULT_N_R = (4, 6, 8, 10, 12, 14, 16, 20)
@@ -126,7 +126,7 @@ class TuneResult:
 def _column(demo: object, spec: SensorSpec, position: int) -> FloatArray:
     """The ``(N, 1)`` column ``spec`` reads in ``demo`` (by name or index, as pts.encode does)."""
     one = spec if spec.channel is not None else dataclasses.replace(spec, channel=position)
-    x, _ = _resolve(demo, [one], None)
+    x, _ = resolve_channels(demo, [one], None)
     return x
 
 

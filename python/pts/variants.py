@@ -29,6 +29,7 @@ import numpy as np
 
 from . import _core
 from ._validate import IntArray, as_recording
+from .encoded import Encoding, resolve_channels
 
 VARIANTS = ("paper", "robust")
 ALIASES = {"recommended": "robust"}
@@ -101,7 +102,6 @@ def segment_states(x: np.ndarray, cps: IntArray) -> IntArray:
 def encode_robust(recording: Any, specs: Sequence[Any] | None, channel_names: Sequence[str] | None) -> Any:
     """The ``robust`` encoding (see the module doc); specs, when given, pick channels and symbols."""
     from .changepoints import detect
-    from .encoding import Encoding, _resolve
     from .spec import SensorSpec
 
     if specs is None:
@@ -109,7 +109,7 @@ def encode_robust(recording: Any, specs: Sequence[Any] | None, channel_names: Se
         names = channel_names or getattr(recording, "channel_names", None) or [str(j) for j in range(x.shape[1])]
         base = [str(n) for n in names]
     else:
-        x, sp = _resolve(recording, specs, channel_names)
+        x, sp = resolve_channels(recording, specs, channel_names)
         base = [s.symbol for s in sp if isinstance(s, SensorSpec)]
     n, d = x.shape
     per_ch = len(KINDS) + len(STATES)

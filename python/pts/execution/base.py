@@ -12,6 +12,10 @@ R = TypeVar("R")
 #: Attempts per unit when its worker dies (the first run included).
 DEFAULT_MAX_ATTEMPTS = 3
 
+#: What a user is told where the ray backend is asked for without Ray installed.
+RAY_MISSING = ('the ray backend needs Ray, an optional dependency: pip install "pts[ray]" '
+               '(from a source checkout: pip install ".[ray]")')
+
 
 class WorkerInitError(RuntimeError):
     """A worker's ``init`` raised: no unit can run, so the whole map stops (the cause is chained)."""

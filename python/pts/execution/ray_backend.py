@@ -15,9 +15,8 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
 from . import ray_safety, worker
-from .base import DEFAULT_MAX_ATTEMPTS, U, R, WorkerInitError, check_common, check_workers
+from .base import DEFAULT_MAX_ATTEMPTS, RAY_MISSING, U, R, WorkerInitError, check_common, check_workers
 from .dispatch import Outcome, dispatch
-from .registry import RAY_MISSING
 
 
 def _ray() -> Any:

@@ -5,14 +5,12 @@ from __future__ import annotations
 import importlib.util
 from typing import Any
 
-from .base import Backend
+from .base import RAY_MISSING, Backend
 from .local import LocalBackend
 
 #: The backend names ``get_backend`` knows, the default first.
 BACKENDS = ("local", "ray")
 
-RAY_MISSING = ('the ray backend needs Ray, an optional dependency: pip install "pts[ray]" '
-               '(from a source checkout: pip install ".[ray]")')
 
 
 def ray_available() -> bool:
