@@ -51,3 +51,13 @@ def test_reward_statistics_pairs_with_none_and_counts_failures_as_max():
                        [20, 22, 25, 30, 18, 21, 24, 26], method="approx", correction=False).pvalue)  # |d| ties
     text = format_statistics(st)
     assert "PTS" in text and "Wilcoxon" in text
+
+
+def test_first_success_counts_runs_without_one_past_the_limit():
+    from pts.experiments.statistics import first_success
+
+    assert first_success({"successes": [False, False, True, True]}, 40) == 3
+    assert first_success({"successes": [False] * 40}, 40) == 41
+    runs = {"none": [{"converged": True, "speed": 5, "successes": [False, True, True, True, True]},
+                     {"converged": False, "speed": None, "successes": [False] * 6}]}
+    assert reward_statistics(runs, 6, 14)["none"]["median_first_success"] == pytest.approx((2 + 7) / 2)

@@ -95,13 +95,23 @@ def episodes_used(runs: Sequence[dict[str, Any]], max_episodes: int) -> list[int
     return [int(r["speed"]) if r["converged"] else int(max_episodes) for r in runs]
 
 
+def first_success(run: dict[str, Any], max_episodes: int) -> int:
+    """The 1-based episode of ``run``'s first success; ``max_episodes`` + 1 if it had none."""
+    for i, ok in enumerate(run.get("successes", [])):
+        if ok:
+            return i + 1
+    return int(max_episodes) + 1
+
+
 def reward_statistics(runs: dict[str, list[dict[str, Any]]], max_episodes: int,
                       fast_episodes: int) -> dict[str, dict[str, Any]]:
     """Per reward: ``n``, ``mean``, ``median``, ``ci95_mean``, ``ci95_median`` ([lo, hi]),
     ``success_rate``, ``fraction_under`` (converged within ``fast_episodes``) and, for every
     reward but ``none`` when the runs pair up: ``wilcoxon_p_vs_none``,
     ``median_paired_diff_vs_none`` (reward − none, episodes; negative = faster) and its
-    ``ci95_median_paired_diff_vs_none``."""
+    ``ci95_median_paired_diff_vs_none``. Also ``median_first_success``: the median episode of a
+    run's first success (runs without one count as ``max_episodes`` + 1), the part of learning a
+    sub-goal reward must shorten before any success exists to rescale."""
     out: dict[str, dict[str, Any]] = {}
     base = episodes_used(runs.get("none", []), max_episodes)
     for reward, rs in runs.items():
@@ -115,6 +125,7 @@ def reward_statistics(runs: dict[str, list[dict[str, Any]]], max_episodes: int,
             "success_rate": len(conv) / len(rs),
             "fraction_under": sum(int(r["speed"]) <= fast_episodes for r in conv) / len(rs),
             "fast_episodes": fast_episodes,
+            "median_first_success": float(np.median([first_success(r, max_episodes) for r in rs])),
         }
         if reward != "none" and base and len(base) == len(used):
             diff = np.asarray(used, float) - np.asarray(base, float)
