@@ -1,5 +1,6 @@
-//! RSST `fast` mode above 40 × 40 (`block::FAST_EXACT_UP_TO`): leading subspaces by warm-started
-//! subspace iteration, checked per block. (Below, the exact lane route is the faster one.)
+//! RSST `fast` mode above 40 × 40 (`block::solver::FAST_EXACT_UP_TO`): leading subspaces by
+//! warm-started subspace iteration, checked per block. (Below, the exact lane route is the
+//! faster one.)
 //!
 //! Consecutive Hankel blocks differ by one sample at each end, so the leading eigenvectors of
 //! their Gram matrices G_k barely move. Instead of a full eigendecomposition per block, the
@@ -18,7 +19,7 @@
 //!   (Cauchy–Schwarz; m tail values, each taken to be at most the last Ritz value).
 //!
 //! A block that fails either check takes another step and then, if still unsure, the exact
-//! route (block.rs, the unsure blocks of a batch together in the lanes): the scores stay
+//! route (block/fast_mode.rs, the unsure blocks of a batch together in the lanes): the scores stay
 //! within ≈ 1e-3 of the exact mode's on the signals measured, and where the signal changes
 //! fast (regime changes, where the scores peak) they are the exact mode's.
 

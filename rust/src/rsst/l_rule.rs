@@ -45,3 +45,24 @@ pub(crate) fn choose_l(sigma: &[f64], rule: LRule, l_max: Option<usize>) -> usiz
         None => l,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tangent_keeps_values_at_or_above_the_mean() {
+        assert_eq!(choose_l(&[4.0, 3.0, 1.0, 0.0], LRule::Tangent, None), 2);
+        assert_eq!(choose_l(&[1.0, 1.0, 1.0], LRule::Tangent, None), 3);
+        assert_eq!(choose_l(&[4.0, 3.0, 1.0, 0.0], LRule::Tangent, Some(1)), 1);
+    }
+
+    #[test]
+    fn energy_and_gap_rules() {
+        assert_eq!(choose_l(&[10.0, 0.4, 0.3, 0.3], LRule::Energy, None), 3);
+        assert_eq!(choose_l(&[10.0, 0.2, 0.1, 0.1], LRule::Energy, None), 1);
+        assert_eq!(choose_l(&[5.0, 4.9, 1.0, 0.9], LRule::Gap, None), 2);
+        assert_eq!(choose_l(&[5.0], LRule::Gap, None), 1);
+        assert_eq!(choose_l(&[5.0, 1.0], LRule::Fixed(9), None), 2);
+    }
+}

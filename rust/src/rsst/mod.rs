@@ -108,7 +108,7 @@ pub(crate) fn preliminary_where(
     // time, up to BATCH - 1 ahead of need.
     let ring_len = dist + block::BATCH;
     // One scale for the whole series keeps Gram entries in range (|x| up to ~1e300 or down to
-    // subnormals) without breaking the shift structure that block.rs exploits. A power of two:
+    // subnormals) without breaking the shift structure that block/gram.rs exploits. A power of two:
     // IEEE arithmetic scales exactly, so the result equals the unscaled one bit for bit
     // (which the stream, that cannot know max|x|, relies on).
     let max = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));

@@ -30,7 +30,7 @@ impl<const W: usize> LaneEigen<W> {
         let mut l_v = zero;
         let mut sweeps = zero;
         // negligible[i]: bit j set where lane j's e[i] is negligible.
-        let mut negligible: [Bits; 128] = [0; 128]; // n ≤ SMALL_LIMIT (block.rs)
+        let mut negligible: [Bits; 128] = [0; 128]; // n ≤ SMALL_LIMIT (block/solver.rs)
         let (mut l_buf, mut m_buf) = (Lane::splat(0.0), Lane::splat(0.0));
         // An off-diagonal is negligible below ε·‖T‖ (‖T‖ ≥ max_i |d_i| + |e_i|; EISPACK
         // tql2's test): the Householder step already left every eigenvalue an absolute error
