@@ -4,7 +4,7 @@ Written straight from ``docs/rsst.md`` and ``docs/api.md``; they share no code o
 with the Rust core (plain loops, one ``np.linalg.svd`` per Hankel block, textbook dynamic
 programming).  Speed is irrelevant here, readability is everything.
 
-Readings of the contract chosen where it is not explicit (see docs/core_test_findings.md):
+Readings of the contract chosen where it is not explicit (see docs/rsst.md, "Where the definition leaves a choice"):
 - ``l_rule="fixed"`` with ``l_fixed > min(n_r, n_c)`` keeps all ``min(n_r, n_c)`` vectors (clamp).
 - ``l_rule="gap"`` with a single singular value keeps 1; ties → the first (largest) drop.
 - ``noise_filter="score"`` half width ``h = round(n_r / 2)`` rounds halves away from zero

@@ -139,7 +139,7 @@ CONFIGS = [
 
 def random_options(rng: np.random.Generator, n_r: int, n_c: int, g: int) -> dict:
     r = min(n_r, n_c)
-    # keep the past subspace a proper subspace of R^n_r (see docs/core_test_findings.md)
+    # keep the past subspace a proper subspace of R^n_r (see docs/rsst.md)
     cap = n_r - 1 if n_r <= n_c else None
     l_rule = str(rng.choice(R.L_RULES))
     if g < 2 - n_r - 1:  # strongly overlapping blocks: only rules that never keep everything
