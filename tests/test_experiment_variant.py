@@ -191,7 +191,7 @@ def test_rar_quick_with_the_robust_variant(tmp_path: Path) -> None:
 
     from pts.experiments.demonstration import demonstration_phase
     from pts.experiments.rar import RarParams, run_rar, ss_situps
-    from pts.sim.rar import roll_and_rise
+    from pts.sim.tasks.rar.rar import roll_and_rise
 
     p = dataclasses.replace(RarParams.quick(), variant="robust")
     res = run_rar(tmp_path, p, progress=lambda m: None)

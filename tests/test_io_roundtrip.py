@@ -18,7 +18,7 @@ SUFFIXES = (".csv", ".tsv", ".npz", ".parquet", ".pq")
 def sim_recording():  # type: ignore[no-untyped-def]
     """One teacher-supported sit-up demonstration from the simulator (about a second)."""
     from pts.sim.scene import Scene
-    from pts.sim.teacher import demonstrate_one
+    from pts.sim.tasks.situp.teacher import demonstrate_one
 
     return demonstrate_one(Scene(), seed=3)
 

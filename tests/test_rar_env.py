@@ -8,7 +8,7 @@ import pytest
 
 import conftest_sim  # noqa: F401  (loads pts.sim even without the Rust core)
 import pts.sim
-from pts.sim.rar import rar_scene, run_trial
+from pts.sim.tasks.rar.rar import rar_scene, run_trial
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def env():
 
 
 def test_registered() -> None:
-    assert gym.registry[pts.sim.RAR_ID].entry_point == pts.sim.RAR_ENTRY_POINT == "pts.sim.env_rar:RollAndRiseEnv"
+    assert gym.registry[pts.sim.RAR_ID].entry_point == pts.sim.RAR_ENTRY_POINT == "pts.sim.tasks.rar.env:RollAndRiseEnv"
     pts.sim.register_envs()  # idempotent
 
 

@@ -7,7 +7,7 @@ import pytest
 
 import conftest_sim  # noqa: F401  (loads pts.sim even without the Rust core)
 from pts.sim import presets
-from pts.sim.rar import RAR_ACTIONS, RarSchedule, rar_config, rar_scene, roll_and_rise, run_trial, success_rate
+from pts.sim.tasks.rar.rar import RAR_ACTIONS, RarSchedule, rar_config, rar_scene, roll_and_rise, run_trial, success_rate
 
 
 @pytest.fixture(scope="module")

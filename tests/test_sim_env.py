@@ -7,7 +7,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import pts.sim
-from pts.sim.env import SitUpEnv
+from pts.sim.tasks.situp.env import SitUpEnv
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def env():
 
 def test_registered():
     assert pts.sim.SITUP_ID in gym.registry
-    assert gym.registry[pts.sim.SITUP_ID].entry_point == pts.sim.SITUP_ENTRY_POINT == "pts.sim.env:SitUpEnv"
+    assert gym.registry[pts.sim.SITUP_ID].entry_point == pts.sim.SITUP_ENTRY_POINT == "pts.sim.tasks.situp.env:SitUpEnv"
     pts.sim.register_envs()  # idempotent, no "overriding" warning (warnings are errors here)
 
 

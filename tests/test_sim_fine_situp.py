@@ -7,9 +7,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import pts.sim
-from pts.sim.fine_situp import FINE_ACTIONS, check_decisions, decision_times, fine_config
+from pts.sim.tasks.situp.fine import FINE_ACTIONS, check_decisions, decision_times, fine_config
 from pts.sim.scene import Scene
-from pts.sim.situp import SitUpTask, run_episode
+from pts.sim.tasks.situp.situp import SitUpTask, run_episode
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import pytest
 import pts.sim
 from pts.sim import sensors
 from pts.sim.recording import Recording
-from pts.sim.situp import SitUpTask, run_episode
+from pts.sim.tasks.situp.situp import SitUpTask, run_episode
 
 
 @pytest.fixture(scope="module")

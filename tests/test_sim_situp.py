@@ -8,7 +8,7 @@ import pytest
 
 import pts.sim
 from pts.sim.scene import DivergedError
-from pts.sim.situp import GOAL_STATE, SitUpTask, run_episode
+from pts.sim.tasks.situp.situp import GOAL_STATE, SitUpTask, run_episode
 
 SUCCEEDING = {(1, 1), (1, 2)}  # a1 first, then a1 again or keep
 

@@ -9,8 +9,8 @@ import pytest
 import pts.sim
 from pts.sim.replay import replay
 from pts.sim.scene import Scene, SitUpConfig
-from pts.sim.situp import SitUpTask, run_episode
-from pts.sim.teacher import demonstrate_one, set_ts_mode
+from pts.sim.tasks.situp.situp import SitUpTask, run_episode
+from pts.sim.tasks.situp.teacher import demonstrate_one, set_ts_mode
 
 
 @pytest.fixture(scope="module")

@@ -7,8 +7,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import pts.sim
-from pts.sim import walk_grid
-from pts.sim.walk import WalkTask
+from pts.sim.tasks.walk import grid
+from pts.sim.tasks.walk.walk import WalkTask
 
 WALK_SYMBOLS = {
     "0": "torso_roll_enc", "1": "r_hip_pitch_enc", "2": "l_hip_pitch_enc", "3": "r_hip_roll_enc",
@@ -66,7 +66,7 @@ def task():
 
 
 def test_start_cell_and_frame(task):
-    assert task.begin(np.random.default_rng(0)) == walk_grid.START_STATE
+    assert task.begin(np.random.default_rng(0)) == grid.START_STATE
     head = task.scene.head_xyz()
     x0 = task.scene.config.scene["head_start_xy"][0]
     # the head starts where walk.toml puts it, inside the start cell (x < 0.05 m, its front edge)
@@ -164,7 +164,7 @@ def env():
 
 def test_registered_without_mujoco_entry():
     assert pts.sim.WALK_ID == "pts/Walk-v0" and pts.sim.WALK_ID in gym.registry
-    assert gym.registry["pts/Walk-v0"].entry_point == pts.sim.WALK_ENTRY_POINT == "pts.sim.env_walk:WalkEnv"
+    assert gym.registry["pts/Walk-v0"].entry_point == pts.sim.WALK_ENTRY_POINT == "pts.sim.tasks.walk.env:WalkEnv"
     pts.sim.register_envs()  # idempotent
 
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import pts.sim
-from pts.sim.walk_scene import WalkScene
-from pts.sim.walk_teacher import demonstrate_walk
+from pts.sim.tasks.walk.scene import WalkScene
+from pts.sim.tasks.walk.teacher import demonstrate_walk
 
 
 @pytest.fixture(scope="module")

@@ -64,7 +64,7 @@ def _print(msg: str) -> None:
 def ss_situps(n: int, seed: int, channels: tuple[str, ...]) -> list[np.ndarray]:
     """``n`` SS {a1, a1} sit-ups (Table I channels, (241, 11) each); episode i from child i of
     ``SeedSequence([seed, 1])`` (a stream apart from the demonstrations' and the RAR trials')."""
-    from ..sim.situp import SitUpTask, run_episode
+    from ..sim.tasks.situp.situp import SitUpTask, run_episode
 
     task = SitUpTask()
     out = []
@@ -105,7 +105,7 @@ def run_rar(
 
 
 def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, Any]:
-    from ..sim.rar import roll_and_rise
+    from ..sim.tasks.rar.rar import roll_and_rise
 
     t0 = time.perf_counter()
     progress(f"demonstration phase: {p.n_demos} TS sit-ups ..."

@@ -48,7 +48,7 @@ class SitUpParams:
     online: bool = False  # the paper updates offline, at the end of each episode
     variant: str = "paper"  # the PTS variant (pts.variants): encodings, reference rule, g^P, Fig. 12a, Table IV
     shaping: str = "paper"  # how g becomes a reward: eq. (7), or "potential" (pts.learn.rewards)
-    decisions: int | None = None  # None: the paper's task; K: the fine sit-up (pts.sim.fine_situp)
+    decisions: int | None = None  # None: the paper's task; K: the fine sit-up (pts.sim.tasks.situp.fine)
 
     def __post_init__(self) -> None:
         from ..variants import resolve
@@ -56,7 +56,7 @@ class SitUpParams:
         object.__setattr__(self, "variant", resolve(self.variant))
         check_learning_params(self.runs, self.rewards, self.shaping)
         if self.decisions is not None:
-            from ..sim.fine_situp import check_decisions
+            from ..sim.tasks.situp.fine import check_decisions
 
             check_decisions(self.decisions)
 
@@ -73,7 +73,7 @@ class SitUpParams:
     def fine(cls, decisions: int | None = None, **kw: Any) -> SitUpParams:
         """The fine sit-up (K = ``decisions``, default ``[fine].decisions`` = 4) with its run limit
         (``[fine].max_episodes``); ``kw`` sets the other parameters."""
-        from ..sim.fine_situp import default_decisions, fine_table
+        from ..sim.tasks.situp.fine import default_decisions, fine_table
 
         run = RunConfig(max_episodes=int(fine_table()["max_episodes"]))
         return cls(**({"run": run} | kw | {"decisions": default_decisions() if decisions is None else decisions}))

@@ -58,7 +58,7 @@ class SweepTask:
 
     Attributes:
         online: reward and update after every step (the paper: at the end of each episode).
-        decisions: None for the paper's sit-up; K for the fine sit-up (:mod:`pts.sim.fine_situp`).
+        decisions: None for the paper's sit-up; K for the fine sit-up (:mod:`pts.sim.tasks.situp.fine`).
         shaping: ``"paper"`` (eq. 7) or ``"potential"`` (:mod:`pts.learn.rewards`).
         variant: the PTS variant of the demonstrations and of g^P (:mod:`pts.variants`).
     """
@@ -76,7 +76,7 @@ class SweepTask:
         if self.shaping not in SHAPINGS:
             raise ValueError(f"shaping must be one of {', '.join(SHAPINGS)}; got {self.shaping!r}")
         if self.decisions is not None:
-            from ..sim.fine_situp import check_decisions
+            from ..sim.tasks.situp.fine import check_decisions
 
             check_decisions(self.decisions)
 
@@ -93,7 +93,7 @@ class SweepTask:
         """The run limits a point does not set: the paper's, or the fine sit-up's 200 episodes."""
         if self.decisions is None:
             return RunConfig()
-        from ..sim.fine_situp import fine_table
+        from ..sim.tasks.situp.fine import fine_table
 
         return RunConfig(max_episodes=int(fine_table()["max_episodes"]))
 

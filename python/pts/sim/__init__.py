@@ -32,22 +32,21 @@ from .registration import (  # noqa: E402
     WALK_ID,
     register_envs,
 )
-from .walk_grid import GOAL_STATE, START_STATE, WALK_GRID, cell_coords, cell_index  # noqa: E402  (no MuJoCo)
+from .tasks.walk.grid import GOAL_STATE, START_STATE, WALK_GRID, cell_coords, cell_index  # noqa: E402  (no MuJoCo)
 
 from typing import TYPE_CHECKING  # noqa: E402
 
 if TYPE_CHECKING:  # the real names, for type checkers; at run time they load on first use
-    from .api import demonstrate, episode, replay_demonstration
-    from .env_rar import RollAndRiseEnv
-    from .rar import RAR_ACTIONS, RarSchedule, rar_config, rar_scene, roll_and_rise
+    from .api import demonstrate, episode, replay_demonstration, walk_episode
     from .recording import Recording
     from .scene import DivergedError, Scene, SitUpConfig
     from .sensors import RATE_HZ, channel_names, table_i_channels
-    from .situp import ACTIONS, STATE_CHANNELS, SitUpTask
-    from .api import walk_episode
-    from .env_walk import WalkEnv
-    from .walk import WALK_ACTIONS, WalkTask
-    from .walk_scene import WalkConfig, WalkScene
+    from .tasks.rar.env import RollAndRiseEnv
+    from .tasks.rar.rar import RAR_ACTIONS, RarSchedule, rar_config, rar_scene, roll_and_rise
+    from .tasks.situp.situp import ACTIONS, STATE_CHANNELS, SitUpTask
+    from .tasks.walk.env import WalkEnv
+    from .tasks.walk.scene import WalkConfig, WalkScene
+    from .tasks.walk.walk import WALK_ACTIONS, WalkTask
 
 # Everything else loads MuJoCo: import it on first use (PEP 562), so that `import pts` — which
 # reads the Table I presets from this package's data — stays light for users of robot logs.
@@ -62,21 +61,21 @@ _LAZY = {
     "RATE_HZ": ".sensors",
     "channel_names": ".sensors",
     "table_i_channels": ".sensors",
-    "ACTIONS": ".situp",
-    "STATE_CHANNELS": ".situp",
-    "SitUpTask": ".situp",
-    "RAR_ACTIONS": ".rar",
-    "RarSchedule": ".rar",
-    "rar_config": ".rar",
-    "rar_scene": ".rar",
-    "roll_and_rise": ".rar",
-    "RollAndRiseEnv": ".env_rar",
+    "ACTIONS": ".tasks.situp.situp",
+    "STATE_CHANNELS": ".tasks.situp.situp",
+    "SitUpTask": ".tasks.situp.situp",
+    "RAR_ACTIONS": ".tasks.rar.rar",
+    "RarSchedule": ".tasks.rar.rar",
+    "rar_config": ".tasks.rar.rar",
+    "rar_scene": ".tasks.rar.rar",
+    "roll_and_rise": ".tasks.rar.rar",
+    "RollAndRiseEnv": ".tasks.rar.env",
     "walk_episode": ".api",
-    "WalkEnv": ".env_walk",
-    "WALK_ACTIONS": ".walk",
-    "WalkTask": ".walk",
-    "WalkConfig": ".walk_scene",
-    "WalkScene": ".walk_scene",
+    "WalkEnv": ".tasks.walk.env",
+    "WALK_ACTIONS": ".tasks.walk.walk",
+    "WalkTask": ".tasks.walk.walk",
+    "WalkConfig": ".tasks.walk.scene",
+    "WalkScene": ".tasks.walk.scene",
 }
 
 

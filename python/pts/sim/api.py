@@ -13,8 +13,8 @@ import numpy as np
 from .recording import Recording
 from .replay import replay
 from .scene import Scene, SitUpConfig
-from .situp import SitUpTask, run_episode
-from .teacher import demonstrate_one
+from .tasks.situp.situp import SitUpTask, run_episode
+from .tasks.situp.teacher import demonstrate_one
 
 TASKS = ("situp", "walk")
 
@@ -46,7 +46,7 @@ def demonstrate(
 
     Demonstration i uses the i-th child of ``SeedSequence(seed)``, so the first k of
     ``demonstrate(n=10)`` equal ``demonstrate(n=k)``. ``task="walk"``: the TS walk
-    (:mod:`pts.sim.walk_teacher`), ``support`` "good" or "bad" (a foot sticks at the
+    (:mod:`pts.sim.tasks.walk.teacher`), ``support`` "good" or "bad" (a foot sticks at the
     third step); ``scene``/``config`` are then a ``WalkScene``/``WalkConfig``.
 
     Returns:
@@ -58,7 +58,7 @@ def demonstrate(
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"n must be an int >= 1, got {n!r}")
     if task == "walk":
-        from .walk_api import demonstrate_walks
+        from .tasks.walk.api import demonstrate_walks
 
         return demonstrate_walks(int(n), seed, support=support, noise=noise, scene=scene, config=config)  # type: ignore[arg-type]
     if support != "good":
@@ -102,11 +102,11 @@ def walk_episode(
     """One self-sustained walk with ``actions`` (one per decision at 0.0, 0.4, 0.8 s, e.g. ``(0, 1, 2)``).
 
     ``action_noise_deg``: std (deg) of seeded Gaussian noise on the commanded angles of the walk-action joints (``walk.toml [task] noise_joints``)
-    (paper Sec. III-B2: 10). Pass a ``pts.sim.walk.WalkTask`` as ``task`` to reuse its scene
+    (paper Sec. III-B2: 10). Pass a ``pts.sim.tasks.walk.walk.WalkTask`` as ``task`` to reuse its scene
     (its own ``noise``/``action_noise_deg`` are then replaced by these). Equals
     ``gymnasium.make("pts/Walk-v0", ...)`` reset with ``seed`` and stepped with ``actions``.
     Without ``task`` one scene per process is built on first use and reused (~0.1 s per call after).
     """
-    from .walk_api import walk_episode as _walk_episode
+    from .tasks.walk.api import walk_episode as _walk_episode
 
     return _walk_episode(actions, _check_seed(seed), action_noise_deg=action_noise_deg, noise=noise, task=task)  # type: ignore[arg-type]

@@ -40,7 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for path in export(args.task, args.out, fmt=args.format, n=args.n, seed=args.seed):
             print(path)
     elif args.cmd == "bench":
-        from .bench import main as bench
+        from .tasks.situp.bench import main as bench
 
         bench(seeds=args.seeds, demos=args.demos, sweep=args.hip_sweep)
     elif args.cmd == "render":

@@ -12,7 +12,7 @@ Official URDF (:mod:`pts.sim.urdf`) + fitted collision primitives
   head IMU (``framequat`` + ``gyro`` at ``head_imu_0``), and teacher grasp
   sites on the lower arms;
 * two mocap "ties" and inactive welds that tie the feet to the bed once the
-  robot has settled (:mod:`pts.sim.situp`).
+  robot has settled (:mod:`pts.sim.tasks.situp.situp`).
 
 Units: metres, kilograms, seconds, radians inside MuJoCo.
 """

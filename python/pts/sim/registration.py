@@ -5,11 +5,11 @@ from __future__ import annotations
 import gymnasium as gym
 
 SITUP_ID = "pts/SitUp-v0"
-SITUP_ENTRY_POINT = "pts.sim.env:SitUpEnv"
+SITUP_ENTRY_POINT = "pts.sim.tasks.situp.env:SitUpEnv"
 RAR_ID = "pts/RollAndRise-v0"
-RAR_ENTRY_POINT = "pts.sim.env_rar:RollAndRiseEnv"
+RAR_ENTRY_POINT = "pts.sim.tasks.rar.env:RollAndRiseEnv"
 WALK_ID = "pts/Walk-v0"
-WALK_ENTRY_POINT = "pts.sim.env_walk:WalkEnv"
+WALK_ENTRY_POINT = "pts.sim.tasks.walk.env:WalkEnv"
 
 
 def register_envs() -> None:

@@ -74,8 +74,8 @@ def render_situp(
     """
     import os
 
-    from .situp import SitUpTask
-    from .teacher import demonstrate_one
+    from .tasks.situp.situp import SitUpTask
+    from .tasks.situp.teacher import demonstrate_one
 
     os.makedirs(out_dir, exist_ok=True)
     scene = Scene(visual=True)

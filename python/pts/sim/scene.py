@@ -2,8 +2,8 @@
 references, 200 Hz recording, the signed torso-upright test.
 
 This is the physics layer shared by the self-sustained episodes
-(:mod:`pts.sim.situp`) and the teacher-supported demonstrations
-(:mod:`pts.sim.teacher`). Times in s, angles in deg at the interface.
+(:mod:`pts.sim.tasks.situp.situp`) and the teacher-supported demonstrations
+(:mod:`pts.sim.tasks.situp.teacher`). Times in s, angles in deg at the interface.
 """
 
 from __future__ import annotations

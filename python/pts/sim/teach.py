@@ -19,7 +19,7 @@ import numpy as np
 from . import sensors
 from .recording import Recording
 from .scene import STEPS_PER_SAMPLE, Scene
-from .teacher import set_ts_mode
+from .tasks.situp.teacher import set_ts_mode
 
 
 def teach_situp(path: str, *, max_s: float = 20.0, seed: int = 0) -> Recording:

@@ -14,8 +14,8 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from .replay import replay
-from .scene import Scene
+from ...replay import replay
+from ...scene import Scene
 from .situp import ACTIONS, SitUpTask, run_episode
 from .teacher import demonstrate_one
 
@@ -41,7 +41,7 @@ def hip_sweep(limits: tuple[float, ...] = (14, 15, 16, 16.5, 17, 18, 20, 25), se
     """Markdown rows: SS a1 outcome vs the hip-pitch torque limit (Nm)."""
     import copy
 
-    from .scene import SitUpConfig
+    from ...scene import SitUpConfig
 
     base = SitUpConfig.from_toml()
     rows = ["| hip limit (Nm) | {a1,a1} sitting at 1.2 s | lean at 1.2 s (deg) | {a0,a1} sitting at 1.2 s "

@@ -2,7 +2,7 @@
 
 * ``action_space = Discrete(3)``: a0, a1, a2 of Table II "walk actions";
 * ``observation_space = Discrete(24)``: the grid cell of the head (Fig. 9,
-  :mod:`pts.sim.walk_grid`; start 3, goal 21);
+  :mod:`pts.sim.tasks.walk.grid`; start 3, goal 21);
 * one ``step`` = one decision interval (0.0-0.4, 0.4-0.8, 0.8-1.6 s), cut short when
   the trial ends: head in the goal cell (reward +1, ``info["success"]``), fallen or
   left the workspace (reward -1), 1.6 s without the goal (reward -1), diverged
@@ -21,12 +21,12 @@ from typing import Any
 
 import gymnasium as gym
 
-from .env_base import DecisionEnv
-from .sensors import table_i_channels
-from .situp import check_action
+from ...actions import check_action
+from ...env_base import DecisionEnv
+from ...sensors import table_i_channels
+from .grid import GOAL_STATE, WALK_GRID
+from .scene import WalkConfig, WalkScene
 from .walk import WalkTask
-from .walk_grid import GOAL_STATE, WALK_GRID
-from .walk_scene import WalkConfig, WalkScene
 
 
 class WalkEnv(DecisionEnv):

@@ -2,7 +2,7 @@
 
 Actions a0, a1, a2 (Table II "walk actions") from the "init" posture, decided at
 0.0, 0.4 and 0.8 s; no teacher. The state is the grid cell of the head
-(:mod:`pts.sim.walk_grid`). Checked every 5 ms sample, in this order, each ending the
+(:mod:`pts.sim.tasks.walk.grid`). Checked every 5 ms sample, in this order, each ending the
 trial at once: fallen (chest tilt > ``fall_deg``), left the workspace, head in the goal
 cell (success); otherwise the trial ends at 1.6 s without the goal. Diverging
 physics ends it as a failure.
@@ -19,12 +19,12 @@ from collections.abc import Callable, Sequence
 import mujoco
 import numpy as np
 
-from . import sensors
-from .recording import Recording
-from .scene import DivergedError
-from .situp import check_action
-from .walk_grid import GOAL_STATE, START_STATE, WALK_GRID
-from .walk_scene import WalkScene
+from ... import sensors
+from ...actions import check_action
+from ...recording import Recording
+from ...scene import DivergedError
+from .grid import GOAL_STATE, START_STATE, WALK_GRID
+from .scene import WalkScene
 
 #: Action names, by action index.
 WALK_ACTIONS: tuple[str, ...] = ("a0", "a1", "a2")

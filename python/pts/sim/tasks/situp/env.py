@@ -4,7 +4,7 @@
 * ``observation_space = Discrete(3)``: the state index of eq. (12);
 * one ``step`` = one decision interval (0.0-0.6 s, 0.6-1.2 s); ``terminated``
   after the second (or when the physics diverged); never truncated;
-* ``decisions=K`` makes it the fine sit-up (:mod:`pts.sim.fine_situp`, beyond the
+* ``decisions=K`` makes it the fine sit-up (:mod:`pts.sim.tasks.situp.fine`, beyond the
   paper): K decisions at k·1.2/K s, ``Discrete(4)`` actions (a3: half-way posture),
   ``Discrete(K + 1)`` states;
 * reward, paper eq. (5): +1 on success at t_e, -1 on failure at t_e (or
@@ -24,11 +24,12 @@ from typing import Any
 
 import gymnasium as gym
 
-from .env_base import DecisionEnv
-from .scene import Scene, SitUpConfig
-from .sensors import table_i_channels
-from .fine_situp import fine_config
-from .situp import SitUpTask, check_action
+from ...actions import check_action
+from ...env_base import DecisionEnv
+from ...scene import Scene, SitUpConfig
+from ...sensors import table_i_channels
+from .fine import fine_config
+from .situp import SitUpTask
 
 
 class SitUpEnv(DecisionEnv):

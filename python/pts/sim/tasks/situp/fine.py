@@ -21,8 +21,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from . import presets
-from .scene import SitUpConfig
+from ... import presets
+from ...scene import SitUpConfig
 
 #: The fine sit-up's actions by index: the paper's three, then the half-way posture.
 FINE_ACTIONS: tuple[str, ...] = ("a0", "a1", "a2", "a3")

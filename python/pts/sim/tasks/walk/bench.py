@@ -1,4 +1,4 @@
-"""Measurements of the walking task: ``python -m pts.sim.walk_bench [--seeds N] [--noise-seeds M]``.
+"""Measurements of the walking task: ``python -m pts.sim.tasks.walk.bench [--seeds N] [--noise-seeds M]``.
 
 Prints the wall time of scene building, of one SS walk (reset + up to 1.6 s with
 200 Hz recording) and of one TS demonstration, the SS outcome table over the 27
@@ -14,9 +14,9 @@ import time
 
 import numpy as np
 
+from .scene import WalkScene
+from .teacher import demonstrate_walk
 from .walk import WalkTask, run_walk
-from .walk_scene import WalkScene
-from .walk_teacher import demonstrate_walk
 
 
 def ss_table(task: WalkTask, seeds: int) -> tuple[list[str], list[float]]:
@@ -45,7 +45,7 @@ def ss_table(task: WalkTask, seeds: int) -> tuple[list[str], list[float]]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(prog="python -m pts.sim.walk_bench")
+    p = argparse.ArgumentParser(prog="python -m pts.sim.tasks.walk.bench")
     p.add_argument("--seeds", type=int, default=10, help="seeds per SS action sequence")
     p.add_argument("--demos", type=int, default=10, help="TS demonstrations per support")
     p.add_argument("--noise-seeds", type=int, default=0, help="seeds per sequence with action noise 10 deg (0: skip)")

@@ -6,7 +6,7 @@ friction from ``walk.toml``), and :class:`pts.sim.scene.Scene`'s servo reference
 recording (:meth:`~pts.sim.scene.Scene.run`). Only the standing start, the reset and
 the walking measurements (head position, chest tilt) are new here.
 
-World frame = the grid frame of :mod:`pts.sim.walk_grid`: floor z = 0, the robot faces
+World frame = the grid frame of :mod:`pts.sim.tasks.walk.grid`: floor z = 0, the robot faces
 +x, y to its left. Times in s, angles in deg at the interface, lengths in m.
 """
 
@@ -18,8 +18,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from . import control, model as model_mod, presets
-from .scene import DivergedError, Scene, task_config_fields
+from ... import control, model as model_mod, presets
+from ...scene import DivergedError, Scene, task_config_fields
 
 #: Robot frame (x backward, y right, z up) -> world (x forward, y left, z up): yaw 180 deg.
 _FACING_X = np.array([0.0, 0.0, 0.0, 1.0])

@@ -24,10 +24,10 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from . import sensors
-from .recording import Recording
-from .scene import STEPS_PER_SAMPLE, DivergedError
-from .walk_scene import WalkScene
+from ... import sensors
+from ...recording import Recording
+from ...scene import STEPS_PER_SAMPLE, DivergedError
+from .scene import WalkScene
 
 SIDES = ("l", "r")
 SUPPORTS = ("good", "bad")

@@ -22,9 +22,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from ...scene import Scene, SitUpConfig
+from ...sensors import table_i_channels
 from .rar import RAR_ACTIONS, RarRun, RarSchedule, rar_config
-from .scene import Scene, SitUpConfig
-from .sensors import table_i_channels
 
 
 class RollAndRiseEnv(gym.Env[np.int64, np.int64]):
@@ -32,7 +32,7 @@ class RollAndRiseEnv(gym.Env[np.int64, np.int64]):
 
     Args:
         noise: sensor noise on (default) or off.
-        config: scene parameters (default :func:`pts.sim.rar.rar_config`).
+        config: scene parameters (default :func:`pts.sim.tasks.rar.rar.rar_config`).
         schedule: switch times (default ``situp.toml [rar.task]``).
     """
 

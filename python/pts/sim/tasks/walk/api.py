@@ -6,10 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .recording import Recording
+from ...recording import Recording
+from .scene import WalkConfig, WalkScene
+from .teacher import SUPPORTS, demonstrate_walk
 from .walk import WalkTask, check_noise, run_walk
-from .walk_scene import WalkConfig, WalkScene
-from .walk_teacher import SUPPORTS, demonstrate_walk
 
 
 def demonstrate_walks(

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from . import sensors
-from .recording import Recording
-from .scene import STEPS_PER_SAMPLE, DivergedError, Scene
+from ... import sensors
+from ...recording import Recording
+from ...scene import STEPS_PER_SAMPLE, DivergedError, Scene
 
 SIDES = ("l", "r")
 

@@ -7,8 +7,8 @@ import os
 import mujoco
 import numpy as np
 
+from ...render import Camera, strip, write_png
 from .rar import RarRun, rar_scene
-from .render import Camera, strip, write_png
 
 
 def render_rar(out_dir: str, *, seed: int = 0, width: int = 240, height: int = 200, n_frames: int = 8) -> str:

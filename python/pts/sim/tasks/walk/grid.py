@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import presets
+from ... import presets
 
 
 @dataclass(frozen=True)

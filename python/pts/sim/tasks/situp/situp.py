@@ -18,14 +18,13 @@ from collections.abc import Callable, Sequence
 import mujoco
 import numpy as np
 
-from . import sensors
-from .recording import Recording
-from .scene import DivergedError, Scene
+from ... import sensors
+from ...actions import DEFAULT_ACTIONS, KEEP, check_action
+from ...recording import Recording
+from ...scene import DivergedError, Scene
 
-#: Action names of the paper's sit-up, by action index.
-ACTIONS: tuple[str, ...] = ("a0", "a1", "a2")
-#: The "keep" action's index (in the paper's and the fine sit-up's action sets).
-KEEP = 2
+#: Action names of the paper's sit-up, by action index (a2 = keep, index :data:`KEEP`).
+ACTIONS: tuple[str, ...] = DEFAULT_ACTIONS
 #: Channels of the state vector s = (Phi, Theta) of eq. (12).
 STATE_CHANNELS: tuple[str, ...] = (
     "head_imu_roll", "head_imu_pitch", "head_imu_yaw",
@@ -34,21 +33,6 @@ STATE_CHANNELS: tuple[str, ...] = (
 START_STATE, GOAL_STATE = 0, 2
 
 _REFERENCES: dict[str, np.ndarray] = {}
-
-
-def check_action(action: object, actions: Sequence[str] = ACTIONS) -> int:
-    """``action`` as an int index into ``actions`` (default the paper's a0, a1, a2 = keep);
-    TypeError / ValueError otherwise."""
-    allowed = "{" + ", ".join(str(i) for i in range(len(actions))) + "}"
-    names = ", ".join(f"{a}=keep" if i == KEEP else a for i, a in enumerate(actions))
-    if isinstance(action, (bool, np.bool_)) or not isinstance(action, (int, np.integer)):
-        if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
-            action = int(action)
-        else:
-            raise TypeError(f"action must be an int in {allowed} ({names}), got {type(action).__name__} {action!r}")
-    if not 0 <= int(action) < len(actions):
-        raise ValueError(f"action must be in {allowed} ({names}), got {action}")
-    return int(action)
 
 
 class SitUpTask:

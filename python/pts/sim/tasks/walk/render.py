@@ -1,4 +1,4 @@
-"""Rendered strips of the walking task: ``python -m pts.sim.walk_render --out DIR``.
+"""Rendered strips of the walking task: ``python -m pts.sim.tasks.walk.render --out DIR``.
 
 Writes ``walk_ss.png`` (the self-sustained {a2, a1, a1} walk), ``walk_ts.png`` (a TS
 walk with good support), ``walk_ts_bad.png`` (bad support: the third step's foot
@@ -15,10 +15,10 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from .render import Camera, _pick, plot_recordings, strip, write_png
+from ...render import Camera, _pick, plot_recordings, strip, write_png
+from .scene import WalkScene
+from .teacher import demonstrate_walk
 from .walk import WalkTask
-from .walk_scene import WalkScene
-from .walk_teacher import demonstrate_walk
 
 #: The self-sustained sequence that walks to the goal (docs/sim.md).
 WALKING_SEQUENCE = (2, 1, 1)
@@ -65,7 +65,7 @@ def render_walk(out_dir: str, *, seed: int = 0, width: int = 320, height: int = 
 
 
 def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(prog="python -m pts.sim.walk_render", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m pts.sim.tasks.walk.render", description=__doc__.splitlines()[0])
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)

@@ -18,9 +18,9 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from . import presets, sensors
-from .recording import Recording
-from .scene import DivergedError, Scene, SitUpConfig
+from ... import presets, sensors
+from ...recording import Recording
+from ...scene import DivergedError, Scene, SitUpConfig
 
 #: The RAR actions of Table II, by index.
 RAR_ACTIONS: tuple[str, ...] = ("a0", "a1", "a2", "a3", "a4", "a5", "a6")
