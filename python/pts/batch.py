@@ -25,7 +25,8 @@ _RATE_RTOL = 1e-3
 def common_clock(recordings: Sequence[Recording], rate_hz: float | None = None) -> list[Recording]:
     """The recordings on one evenly spaced clock, as RSST (which counts samples) needs.
 
-    With ``rate_hz``, each recording is resampled to it (linear interpolation). Without, they are
+    With ``rate_hz``, each recording is resampled to it (:meth:`Recording.resample`: linear
+    interpolation, low-passed first where it lowers the rate). Without, they are
     returned as they are, after checking that each is evenly sampled and all share one rate.
 
     Raises:

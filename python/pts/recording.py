@@ -15,11 +15,14 @@ from typing import Any, overload
 
 import numpy as np
 
+from . import _antialias
 from ._validate import FloatArray
 
 # Spread of sample intervals still called "uniform", relative to the mean interval: float noise
 # and rounded stamps in text logs, far below what would move a transition by a sample.
 _UNIFORM_RTOL = 1e-3
+# A new rate within this relative difference of the old one is the same rate (no low-pass).
+_SAME_RATE_RTOL = 1e-3
 #: The most float64 values (samples × (channels + 1)) :meth:`Recording.resample` makes: 2 GiB.
 MAX_RESAMPLED_VALUES = 2**28
 
@@ -265,12 +268,28 @@ class Recording:
         return self[int(a) : int(b)]
 
     # -- resampling -----------------------------------------------------------------------
-    def resample(self, rate_hz: float, *, start_s: float | None = None, stop_s: float | None = None) -> Recording:
-        """This recording on an even grid at ``rate_hz`` (linear interpolation of each channel).
+    def resample(self, rate_hz: float, *, start_s: float | None = None, stop_s: float | None = None,
+                 antialias: bool = True) -> Recording:
+        """This recording on an even grid at ``rate_hz`` (Hz), each channel interpolated linearly.
 
-        The grid is ``start_s + k / rate_hz`` for every k with time <= ``stop_s`` (defaults: the
+        The grid is ``start_s + k / rate_hz`` (s) for every k with time <= ``stop_s`` (defaults: the
         first and last stamps), so it never extrapolates. The result has explicit stamps
         (``time``) and ``rate_hz``.
+
+        Lowering the rate (``rate_hz`` more than 0.1 % below the recording's rate: ``rate_hz`` or
+        the mean stamp interval when uniform, the median interval when not) first low-passes each
+        channel, so that what lies above the new Nyquist frequency ``rate_hz / 2`` is removed
+        instead of folding back into the band: a linear-phase FIR (Kaiser-windowed sinc, no
+        delay) with its cutoff at 0.9 × ``rate_hz / 2``, flat (within 0.01 %) up to 0.8 ×,
+        ≥ 80 dB down from ``rate_hz / 2`` on; the ends are extended by odd reflection, so the
+        first and last values, constants and linear trends are kept (see :mod:`pts._antialias`).
+        Raising the rate, or keeping it, is plain linear interpolation.
+
+        Args:
+            rate_hz: the new rate (Hz, > 0).
+            start_s, stop_s: the grid's span (s), within the recording's.
+            antialias: ``False``: linear interpolation alone, also when lowering the rate (the
+                behaviour before the filter; aliases whatever lies above ``rate_hz / 2``).
         """
         rate = float(rate_hz)
         if not (np.isfinite(rate) and rate > 0):
@@ -290,15 +309,30 @@ class Recording:
                              f"channels ({values * 8 / 2**30:.3g} GiB, more than the {MAX_RESAMPLED_VALUES * 8 / 2**30:g} "
                              "GiB allowed); choose a lower rate")
         grid = t0 + np.arange(n) / rate
-        data = np.column_stack([np.interp(grid, t, self.data[:, c]) for c in range(self.n_channels)]) \
-            if self.n_channels else np.empty((n, 0))
+        if not self.n_channels:
+            data = np.empty((n, 0))
+        elif antialias and len(self) > 1 and rate < (1.0 - _SAME_RATE_RTOL) * (
+                src := self._rate_for_filter()):
+            data = _antialias.downsample(t, self.data, src, rate, grid, uniform=self.is_uniform,
+                                         max_values=MAX_RESAMPLED_VALUES)
+        else:
+            data = np.column_stack([np.interp(grid, t, self.data[:, c]) for c in range(self.n_channels)])
         return Recording(data, rate_hz=rate, time=grid, channel_names=self.channel_names,
                          units=self.units, meta=dict(self.meta))
 
+    def _rate_for_filter(self) -> float:
+        """The rate (Hz) the samples are taken at, for the anti-aliasing filter."""
+        if self.time is None:
+            return float(self.rate_hz)  # type: ignore[arg-type]
+        return _antialias.source_rate(self.time, self.is_uniform)
 
-def combine(recordings: Sequence[Recording], rate_hz: float) -> Recording:
+
+def combine(recordings: Sequence[Recording], rate_hz: float, *, antialias: bool = True) -> Recording:
     """Channels logged on different clocks (e.g. a 1 kHz F/T file and a 100 Hz encoder file)
-    as one Recording at ``rate_hz``, over the time span all of them cover.
+    as one Recording at ``rate_hz`` (Hz), over the time span (s) all of them cover.
+
+    Each recording is put on the grid by :meth:`Recording.resample`, so one faster than
+    ``rate_hz`` is low-passed first (``antialias=False``: linear interpolation alone).
 
     Raises:
         ValueError: no recordings, a repeated channel name, or no common time span.
@@ -312,7 +346,7 @@ def combine(recordings: Sequence[Recording], rate_hz: float) -> Recording:
     t1 = min(float(r.times[-1]) for r in recordings)
     if t1 < t0:
         raise ValueError(f"the recordings share no time span (latest start {t0} s > earliest end {t1} s)")
-    parts = [r.resample(rate_hz, start_s=t0, stop_s=t1) for r in recordings]
+    parts = [r.resample(rate_hz, start_s=t0, stop_s=t1, antialias=antialias) for r in recordings]
     n = min(len(p) for p in parts)  # equal up to float rounding of the grid ends
     return Recording(
         np.column_stack([p.data[:n] for p in parts]), rate_hz=float(rate_hz), time=parts[0].times[:n],

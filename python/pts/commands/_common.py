@@ -88,7 +88,9 @@ def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None
         g = p.add_mutually_exclusive_group()
         g.add_argument("--specs", metavar="TOML", help="sensor specs file ([[sensor]] tables)")
         g.add_argument("--preset", choices=presets.names(), help="paper Table I specs (simulator channel names)")
-    p.add_argument("--rate", type=float, metavar="HZ", help="resample every trial to HZ (linear interpolation)")
+    p.add_argument("--rate", type=float, metavar="HZ",
+                   help="resample every trial to HZ (linear interpolation; low-passed first "
+                   "where HZ is below the trial's rate, against aliasing)")
     p.add_argument("--nan", choices=("reject", "interpolate"), default="reject",
                    help="missing/NaN samples: reject the file (default) or interpolate linearly in time")
     p.add_argument("--time-column", metavar="NAME", help="name of the time column (default: time, t or timestamp)")
