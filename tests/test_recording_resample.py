@@ -131,6 +131,8 @@ def test_short_recordings_and_big_ratios() -> None:
     short = Recording(np.random.default_rng(4).standard_normal((50, 2)), rate_hz=FS)  # far shorter than the filter
     out = short.resample(10.0)
     assert len(out) == 1 and np.isfinite(out.data).all()
+    assert len(_antialias.lowpass_taps(0.01)) == 5435 and len(_antialias.lowpass_taps(0.01, 101)) == 101  # capped
+    np.testing.assert_allclose(Recording(np.arange(3.0), rate_hz=FS).resample(500.0).data[:, 0], [0.0, 2.0], atol=1e-12)
     out = _tone(0.5).resample(2.0)  # 1 kHz -> 2 Hz: 27k taps
     np.testing.assert_allclose(out.data[:, 0], np.sin(2 * np.pi * 0.5 * out.times), atol=2e-3)
 
@@ -143,7 +145,8 @@ def test_nan_is_refused_or_filled_before_resampling_as_before(tmp_path: Path) ->
     x = np.sin(2 * np.pi * 3 * T[:2000])
     x[500:520] = np.nan
     p = tmp_path / "gap.csv"
-    p.write_text("time,x\n" + "\n".join(f"{t!r},{'' if np.isnan(v) else repr(v)}" for t, v in zip(T.tolist(), x.tolist())) + "\n")
+    rows = (f"{t!r},{'' if np.isnan(v) else repr(v)}" for t, v in zip(T.tolist(), x.tolist()))
+    p.write_text("time,x\n" + "\n".join(rows) + "\n")
     with pytest.raises(ValueError, match="NaN"):
         pts.io.load(p)
     rec = pts.io.load(p, nan="interpolate")

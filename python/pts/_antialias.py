@@ -34,11 +34,12 @@ _DESIGN_DB = STOPBAND_DB + 6.0
 CUTOFF, PASSBAND_EDGE = 0.9, 0.8
 
 
-def lowpass_taps(ratio: float) -> FloatArray:
+def lowpass_taps(ratio: float, max_taps: int | None = None) -> FloatArray:
     """The FIR for lowering the rate by ``ratio = new rate / old rate`` (0 < ratio < 1).
 
     Odd length, symmetric (zero phase about the middle tap), sum 1. Its length grows as
-    1 / ratio: 273 taps for 1 kHz → 200 Hz, 545 for 1 kHz → 100 Hz.
+    1 / ratio: 273 taps for 1 kHz → 200 Hz, 545 for 1 kHz → 100 Hz. ``max_taps`` caps it (the
+    window is then shorter: same cutoff, a wider transition band, less attenuation).
     """
     if not 0.0 < ratio < 1.0:
         raise ValueError(f"the rate ratio must lie in (0, 1), got {ratio}")
@@ -47,6 +48,8 @@ def lowpass_taps(ratio: float) -> FloatArray:
     # Kaiser's estimates: the window's beta for the attenuation, the length for the transition.
     beta = 0.1102 * (_DESIGN_DB - 8.7)
     n = int(math.ceil((_DESIGN_DB - 8.0) / (2.285 * 2 * math.pi * width))) + 1
+    if max_taps is not None:
+        n = min(n, max(int(max_taps), 1))
     n += 1 - n % 2
     k = np.arange(n) - (n - 1) / 2
     h = 2 * cutoff * np.sinc(2 * cutoff * k) * np.kaiser(n, beta)
@@ -83,7 +86,9 @@ def downsample(t: FloatArray, x: FloatArray, rate_src: float, rate: float, grid:
         uniform: whether ``t`` is evenly spaced (else an even grid at ``rate_src`` comes first).
         max_values: the most float64 values an intermediate array may hold (ValueError above).
     """
-    half = len(lowpass_taps(rate / rate_src)) // 2
+    # Longer than twice the samples, the filter would reach past the reflected ends: cap it there
+    # (a recording shorter than the filter gets a gentler one).
+    half = len(lowpass_taps(rate / rate_src, 2 * len(t) + 1)) // 2
     if not uniform:
         # An even grid at the median rate over the span the filter needs, ends included.
         margin = (half + 4) / rate_src  # a few samples beyond the final filter's half
@@ -96,7 +101,7 @@ def downsample(t: FloatArray, x: FloatArray, rate_src: float, rate: float, grid:
         x = np.column_stack([np.interp(u, t, x[:, c]) for c in range(x.shape[1])])
         t = u
         rate_src = (len(u) - 1) / (hi - lo)
-    taps = lowpass_taps(rate / rate_src)
+    taps = lowpass_taps(rate / rate_src, 2 * len(t) + 1)
     half = len(taps) // 2
     # Only the samples the grid falls between, plus half the filter each side.
     i0 = max(int(np.searchsorted(t, grid[0], side="right")) - 1, 0)
