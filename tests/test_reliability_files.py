@@ -1,4 +1,4 @@
-"""Fuzzing every file reader (issue 23, item 10): CSV, NPZ, Parquet and TOML specs either give a
+"""Fuzzing every file reader (issue 23, item 10): CSV, NPZ, Parquet, ROS 2 bags and TOML specs either give a
 valid result or a ValueError that names the file, never another exception; `pts encode` over a
 fuzzed file prints one `pts encode: error:` line (exit 1, the data-error status)."""
 
@@ -74,6 +74,37 @@ def test_npz_reader_never_raises_anything_else(folder: Path, arrays: dict[str, n
             np.save(fh, next(iter(arrays.values()), np.ones(2)))
         else:
             fh.write(b"PK\x03\x04" + bytes(len(arrays)))
+    _check_load(p)
+
+
+@pytest.fixture(scope="module", params=["sqlite3", "mcap"])
+def small_bag(request: pytest.FixtureRequest, folder: Path) -> Path:
+    pytest.importorskip("rosbags")
+    try:
+        from .test_io_ros import _ft, _js, _messages, write_bag
+    except ImportError:
+        from test_io_ros import _ft, _js, _messages, write_bag
+
+    return write_bag(folder / f"bag_{request.param}", {
+        "/j": ("sensor_msgs/msg/JointState", _messages(100, 20, _js)),
+        "/ft": ("geometry_msgs/msg/WrenchStamped", _messages(200, 40, _ft)),
+    }, request.param)
+
+
+@FUZZ
+@given(st.lists(st.tuples(st.floats(0.0, 1.0), st.integers(0, 255)), min_size=1, max_size=8),
+       st.sampled_from([None, 0.5, 0.9]))
+def test_ros_reader_never_raises_anything_else(folder: Path, small_bag: Path, edits: list[tuple[float, int]],
+                                               cut: float | None) -> None:
+    import shutil
+
+    p = folder / f"bag{next(_n)}"
+    shutil.copytree(small_bag, p)
+    storage = next(f for f in p.iterdir() if f.suffix in io.ros.SUFFIXES)
+    raw = bytearray(storage.read_bytes())
+    for where, byte in edits:
+        raw[min(int(where * len(raw)), len(raw) - 1)] = byte
+    storage.write_bytes(bytes(raw[: int(len(raw) * cut)] if cut else raw))
     _check_load(p)
 
 

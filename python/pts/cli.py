@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 #: The optional packages a command may need, and the extra that installs each.
 EXTRAS = {"gymnasium": "sim", "mujoco": "sim", "icub_models": "sim", "matplotlib": "plot", "pyarrow": "io",
-          "ray": "ray"}
+          "ray": "ray", "rosbags": "ros"}
 
 
 def missing_extra(e: ModuleNotFoundError) -> str | None:

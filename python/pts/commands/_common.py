@@ -17,7 +17,8 @@ EXIT_OK, EXIT_DATA, EXIT_USAGE = 0, 1, 2
 
 EPILOG = """\
 input files: .csv/.tsv (header of channel names, a time column 'time'/'t'/'timestamp' in s,
-  units as 'name [unit]' or in a second row), .npz, .parquet/.pq (pip install 'pts[io]').
+  units as 'name [unit]' or in a second row), .npz, .parquet/.pq (pip install 'pts[io]'),
+  YARP dump folders, ROS 2 bags (a rosbag2 folder, .mcap, .db3; pip install 'pts[ros]').
 units: time in seconds, rates in Hz; n_r, n_c and peak windows count samples; channel values
   stay in the file's units.
 specs: --specs FILE.toml ([[sensor]] tables: symbol, channel, n_r, n_c, ...) or --preset

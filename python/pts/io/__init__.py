@@ -1,11 +1,12 @@
-"""Recordings from and to files: CSV, NPZ and Parquet, chosen by the file's suffix, and YARP
-``yarpdatadumper`` folders (:mod:`pts.io.yarp`).
+"""Recordings from and to files: CSV, NPZ and Parquet, chosen by the file's suffix, YARP
+``yarpdatadumper`` folders (:mod:`pts.io.yarp`) and ROS 2 bags (:mod:`pts.io.ros`, read only).
 
 ::
 
     rec = pts.io.load("trial_03.csv")                 # a pts.Recording
     rec = pts.io.load("log.csv", nan="interpolate", channels=["l_hip_pitch_enc"])
     pts.io.save(rec, "trial_03.parquet")
+    rec = pts.io.load("run_03/")                      # a rosbag2 folder (or a .mcap/.db3 file)
 
 Collections of labelled cases have their own readers (not :func:`load`, which reads one
 recording): :func:`pts.io.ts.read_cases` (UEA/sktime ``.ts``) and
@@ -24,7 +25,7 @@ from types import ModuleType
 from typing import Any
 
 from ..recording import Recording
-from . import csv, hugadb, npz, parquet, ts, yarp
+from . import csv, hugadb, npz, parquet, ros, ts, yarp
 from ._common import NAN_POLICIES, RecordingFileError
 
 _FORMATS: tuple[ModuleType, ...] = (csv, npz, parquet)
@@ -53,15 +54,18 @@ def load(
     **options: Any,
 ) -> Recording:
     """Read a recording; the format follows the suffix (.csv/.tsv, .npz, .parquet/.pq); a
-    ``yarpdatadumper`` folder (or its ``data.log``) is read by :func:`pts.io.yarp.read`.
+    ``yarpdatadumper`` folder (or its ``data.log``) is read by :func:`pts.io.yarp.read`, a ROS 2
+    bag (a folder holding ``metadata.yaml``, or a ``.mcap``/``.db3`` file) by :func:`pts.io.ros.read`.
 
     Args:
-        rate_hz: sampling rate (Hz) for files without time stamps.
+        rate_hz: sampling rate (Hz) for files without time stamps; for a ROS 2 bag, the clock its
+            topics are combined on.
         channels: channels that must be present (missing ones are an error); only these are kept.
         nan: ``"reject"`` missing/NaN values (default) or ``"interpolate"`` them linearly in time.
-        options: format-specific, e.g. ``time_column=`` (CSV, Parquet), ``delimiter=`` (CSV).
+        options: format-specific, e.g. ``time_column=`` (CSV, Parquet), ``delimiter=`` (CSV),
+            ``topics=``, ``clock=`` (ROS 2 bags).
     """
-    reader: Any = yarp if yarp.is_dump(path) else _format(path)
+    reader: Any = yarp if yarp.is_dump(path) else ros if ros.is_bag(path) else _format(path)
     try:
         return reader.read(path, rate_hz=rate_hz, channels=channels, nan=nan, **options)
     except (RecordingFileError, ImportError):
@@ -108,4 +112,5 @@ def load_many(
     return out
 
 
-__all__ = ["NAN_POLICIES", "RecordingFileError", "hugadb", "load", "load_many", "save", "suffixes", "ts", "yarp"]
+__all__ = ["NAN_POLICIES", "RecordingFileError", "hugadb", "load", "load_many", "ros", "save", "suffixes", "ts",
+           "yarp"]
