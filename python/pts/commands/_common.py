@@ -17,7 +17,8 @@ EXIT_OK, EXIT_DATA, EXIT_USAGE = 0, 1, 2
 
 EPILOG = """\
 input files: .csv/.tsv (header of channel names, a time column 'time'/'t'/'timestamp' in s,
-  units as 'name [unit]' or in a second row), .npz, .parquet/.pq (pip install 'pts[io]').
+  units as 'name [unit]' or in a second row), .npz, .parquet/.pq (pip install 'pts[io]'),
+  YARP dump folders, ROS 2 bags (a rosbag2 folder, .mcap, .db3; pip install 'pts[ros]').
 units: time in seconds, rates in Hz; n_r, n_c and peak windows count samples; channel values
   stay in the file's units.
 specs: --specs FILE.toml ([[sensor]] tables: symbol, channel, n_r, n_c, ...) or --preset
@@ -88,7 +89,9 @@ def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None
         g = p.add_mutually_exclusive_group()
         g.add_argument("--specs", metavar="TOML", help="sensor specs file ([[sensor]] tables)")
         g.add_argument("--preset", choices=presets.names(), help="paper Table I specs (simulator channel names)")
-    p.add_argument("--rate", type=float, metavar="HZ", help="resample every trial to HZ (linear interpolation)")
+    p.add_argument("--rate", type=float, metavar="HZ",
+                   help="resample every trial to HZ (linear interpolation; low-passed first "
+                   "where HZ is below the trial's rate, against aliasing)")
     p.add_argument("--nan", choices=("reject", "interpolate"), default="reject",
                    help="missing/NaN samples: reject the file (default) or interpolate linearly in time")
     p.add_argument("--time-column", metavar="NAME", help="name of the time column (default: time, t or timestamp)")
