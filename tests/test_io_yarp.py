@@ -126,7 +126,21 @@ def test_load_icub_says_which_port_is_missing(tmp_path: Path) -> None:
         yarp.load_icub(tmp_path, task="situp")
 
 
+def test_an_option_the_dump_reader_does_not_take_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from pts.cli import main
+    from pts.io import UnknownOptionError
+
+    yarp.save(Recording(np.zeros((50, 3)), rate_hz=100), tmp_path / "torso", port="/icub/torso/state:o")
+    with pytest.raises(UnknownOptionError, match="takes no time_column= option"):
+        pts.io.load(tmp_path / "torso", time_column="t")
+    assert main(["encode", str(tmp_path / "torso"), "--time-column", "t"]) == 1
+    err = capsys.readouterr().err
+    assert "--time-column does not apply to this kind of file" in err and "Traceback" not in err
+
+
 def test_a_simulated_situp_dumped_as_yarp_encodes_to_the_same_pts(tmp_path: Path) -> None:
+    import pts.sim
+
     rec = pts.sim.demonstrate("situp", n=1)[0]
     folders = yarp.save_icub(rec, tmp_path)
     assert tmp_path / "icub" / "torso" / "state_o" in folders  # named as the dumper names them

@@ -182,8 +182,14 @@ def load_trials(paths: Sequence[str], args: argparse.Namespace, *, progress: boo
     options: dict[str, Any] = {"nan": args.nan, "input_rate_hz": args.input_rate}
     if args.time_column:
         options["time_column"] = args.time_column
+    from ..io import UnknownOptionError
+
     show = Progress(len(paths), progress and not args.quiet)
-    return batch.load_trials(paths, rate_hz=args.rate, progress=lambda i, n, p: show(i, n, f"read {p}"), **options)
+    try:
+        return batch.load_trials(paths, rate_hz=args.rate, progress=lambda i, n, p: show(i, n, f"read {p}"),
+                                 **options)
+    except UnknownOptionError as e:  # name the flag, not the keyword
+        raise ValueError(f"{e.path}: --{e.option.replace('_', '-')} does not apply to this kind of file") from None
 
 
 def encode_all(recs: Sequence[Recording], specs: Sequence[SensorSpec], paths: Sequence[str],

@@ -72,7 +72,10 @@ def load(
         raise
     except TypeError as e:
         if not _from_reader(e):
-            raise  # a bad call (an unknown option), not a bad file
+            bad = _unknown_option(e, options)
+            if bad is not None:
+                raise UnknownOptionError(path, bad) from None
+            raise  # a bad call, not a bad file
         raise RecordingFileError(path, f"cannot be read ({e})") from None
     except OSError as e:
         if e.filename is not None or isinstance(e, (FileNotFoundError, PermissionError, IsADirectoryError)):
@@ -83,6 +86,20 @@ def load(
     except (ValueError, KeyError, IndexError, AttributeError, EOFError) as e:
         # Whatever a damaged file makes a reader stumble on, named after the file.
         raise RecordingFileError(path, f"cannot be read ({type(e).__name__}: {e})") from None
+
+
+class UnknownOptionError(ValueError):
+    """A format-specific option (``time_column=``, ``topics=`` …) the file's reader does not take."""
+
+    def __init__(self, path: str | Path, option: str):
+        self.path, self.option = str(path), option
+        super().__init__(f"{path}: this kind of file takes no {option}= option")
+
+
+def _unknown_option(e: TypeError, options: dict[str, Any]) -> str | None:
+    """The option of ``options`` that ``e`` (a reader's call) says is unexpected, if any."""
+    text = str(e)
+    return next((k for k in options if f"'{k}'" in text and "unexpected keyword" in text), None)
 
 
 def _from_reader(e: TypeError) -> bool:
@@ -112,5 +129,5 @@ def load_many(
     return out
 
 
-__all__ = ["NAN_POLICIES", "RecordingFileError", "hugadb", "load", "load_many", "ros", "save", "suffixes", "ts",
+__all__ = ["NAN_POLICIES", "RecordingFileError", "UnknownOptionError", "hugadb", "load", "load_many", "ros", "save", "suffixes", "ts",
            "yarp"]
