@@ -42,3 +42,25 @@ def test_console_script_and_usage_errors() -> None:
     bad = subprocess.run([sys.executable, "-m", "pts.cli", "demo", "--seed", "x"], capture_output=True, text=True)
     assert bad.returncode == 2 and "invalid int" in bad.stderr
     assert main([]) == 2
+
+
+def test_every_output_option_is_spelled_o_and_out() -> None:
+    import argparse
+
+    from pts.cli import build_parser
+
+    def parsers(p: argparse.ArgumentParser, path: str = "pts"):
+        yield path, p
+        for a in p._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                for name, sub in a.choices.items():
+                    yield from parsers(sub, f"{path} {name}")
+
+    seen = 0
+    for path, p in parsers(build_parser()):
+        for a in p._actions:
+            names = set(a.option_strings)
+            if names & {"--out", "--output", "-o"}:
+                seen += 1
+                assert {"-o", "--out"} <= names, (path, sorted(names))
+    assert seen >= 12

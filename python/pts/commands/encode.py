@@ -97,7 +97,7 @@ def register(sub: Any) -> None:
     p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
     add_input_options(p)
     p.add_argument("--format", choices=("json", "csv"), default="json", help="output format (default json)")
-    p.add_argument("-o", "--output", metavar="FILE", help="write there instead of stdout")
+    p.add_argument("-o", "--out", "--output", dest="output", metavar="FILE", help="write there instead of stdout")
     add_backend_arguments(p, workers_help="with --backend ray: at most N Ray workers (default: one per CPU "
                           "of the cluster); locally, -j/--jobs sets the threads")
     p.set_defaults(func=run)

@@ -44,7 +44,7 @@ def register(subparsers: Any) -> None:
         "sub-goal reward (none, PTS, ED, TW). Finished runs are saved as they finish; re-running with the "
         "same --out and parameters resumes.",
     )
-    s.add_argument("--out", default="situp-results", help="output folder (default ./situp-results)")
+    s.add_argument("-o", "--out", default="situp-results", help="output folder (default ./situp-results)")
     s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 2 with --quick)")
     s.add_argument("--seed", type=seed, default=0, help="experiment seed (default 0)")
     s.add_argument("--quick", action="store_true", help="smoke version: 2 runs per reward, 3 demonstrations")

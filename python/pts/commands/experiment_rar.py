@@ -47,7 +47,7 @@ def register(subparsers: Any) -> None:
         "rar_*.csv/.md/.png and rar_results.json to --out, and a section of report.md if the sit-up "
         "experiment's report is there.",
     )
-    s.add_argument("--out", default="situp-results", help="output folder (default ./situp-results, next to "
+    s.add_argument("-o", "--out", default="situp-results", help="output folder (default ./situp-results, next to "
                    "the sit-up experiment's report)")
     s.add_argument("--seed", type=seed, default=0, help="seed of the demonstrations and the trials (default 0)")
     s.add_argument("--trials", type=int, default=None, help="RAR trials (default 6; 2 with --quick)")

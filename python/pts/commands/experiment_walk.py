@@ -41,7 +41,7 @@ def register(subparsers: Any) -> None:
         "then noisy SS walks of the learned sequence (Fig. 12b). Finished runs are saved as they finish; "
         "re-running with the same --out and parameters resumes.",
     )
-    s.add_argument("--out", default="walk-results", help="output folder (default ./walk-results)")
+    s.add_argument("-o", "--out", default="walk-results", help="output folder (default ./walk-results)")
     s.add_argument("--runs", type=int, default=None, help="runs per reward (default 10; 1 with --quick)")
     s.add_argument("--seed", type=seed, default=0, help="experiment seed (default 0)")
     s.add_argument("--quick", action="store_true", help="smoke version: 1 run per reward, 3 + 1 demonstrations")

@@ -29,7 +29,7 @@ def register(sub: Any) -> None:
         epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("file", metavar="FILE", help="trial recording")
-    p.add_argument("-o", "--output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
+    p.add_argument("-o", "--out", "--output", dest="output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
     p.add_argument("--title", help="figure title (default: the PTS string)")
     add_input_options(p)
     p.set_defaults(func=run)

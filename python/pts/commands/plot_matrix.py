@@ -38,6 +38,6 @@ def register(sub: Any) -> None:
         epilog=EPILOG, formatter_class=HelpFormatter,
     )
     p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
-    p.add_argument("-o", "--output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
+    p.add_argument("-o", "--out", "--output", dest="output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
     add_input_options(p)
     p.set_defaults(func=run)

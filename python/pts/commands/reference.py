@@ -65,5 +65,5 @@ def register(sub: Any) -> None:
     p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings (demonstrations)")
     add_input_options(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("-o", "--output", metavar="FILE", help="write there instead of stdout")
+    p.add_argument("-o", "--out", "--output", dest="output", metavar="FILE", help="write there instead of stdout")
     p.set_defaults(func=run)

@@ -28,7 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "pts.io.load and every pts command read. Needs a display (or xvfb-run).",
     )
     t.add_argument("task", choices=["situp"])
-    t.add_argument("--out", default="situp_demo.npz", help="output file (default situp_demo.npz)")
+    t.add_argument("-o", "--out", default="situp_demo.npz", help="output file (default situp_demo.npz)")
     t.add_argument("--max-s", type=float, default=20.0, help="longest demonstration, s (default 20)")
     t.set_defaults(func=_teach)
     s = sub.add_parser(

@@ -51,5 +51,5 @@ def register(sub: Any) -> None:
     p.add_argument("--max-front", type=int, default=20_000, metavar="N",
                    help="points per MLCS search level before it turns into a beam search (default 20000)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("-o", "--output", metavar="FILE", help="write there instead of stdout")
+    p.add_argument("-o", "--out", "--output", dest="output", metavar="FILE", help="write there instead of stdout")
     p.set_defaults(func=run)

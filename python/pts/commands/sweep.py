@@ -86,7 +86,7 @@ def register(subparsers: Any) -> None:
                    help="a swept parameter and its values (repeatable); see below")
     s.add_argument("--reward", default=None, metavar="LIST",
                    help="comma list of sub-goal rewards: none, PTS, ED, TW, MLCS (default PTS)")
-    s.add_argument("--out", default="sweep-results", help="output folder (default ./sweep-results)")
+    s.add_argument("-o", "--out", default="sweep-results", help="output folder (default ./sweep-results)")
     s.add_argument("--demo-seed", type=seed, default=0, help="seed of the demonstration phase (default 0)")
     s.add_argument("--n-demos", type=int, default=10, help="TS demonstrations (default 10)")
     s.add_argument("--online", action="store_true",

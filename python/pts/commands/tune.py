@@ -89,5 +89,5 @@ def register(sub: Any) -> None:
     p.add_argument("--max-events", type=float, default=12.0, help="most mean transitions per demo (default 12)")
     p.add_argument("--no-chance", action="store_true",
                    help="do not correct the pair ratios for chance matches (default: corrected, 0 = chance)")
-    p.add_argument("-o", "--output", metavar="TOML", help="write the tuned specs there")
+    p.add_argument("-o", "--out", "--output", dest="output", metavar="TOML", help="write the tuned specs there")
     p.set_defaults(func=run)
