@@ -75,6 +75,19 @@ def fig12a(rob: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
+def sensor_label(spec: Any) -> str:
+    """A row label: the spec's symbol and its sensor (name, else channel), e.g. ``"4  l_hip_pitch_enc"``."""
+    what = spec.name or (str(spec.channel) if spec.channel is not None else "")
+    return f"{spec.symbol}  {what}" if what else str(spec.symbol)
+
+
+def wrapped_pts(string: str, n: int, width: int = 110) -> str:
+    """``PTS (n): …`` broken into lines of at most ``width`` characters (between symbols)."""
+    import textwrap
+
+    return "\n".join(textwrap.wrap(f"PTS ({n}): {string}", width=width, break_long_words=True))
+
+
 def fig3(demo: DemoPhase, path: Path, index: int | None = None) -> None:
     """Fig. 3-style: one demonstration's sensor signals, change scores, transitions and PTS string."""
     plt = _plt()
@@ -91,11 +104,10 @@ def fig3(demo: DemoPhase, path: Path, index: int | None = None) -> None:
         for tt in enc.times[k]:
             ax.axvline(tt / 200.0, color="tab:red", lw=0.8)
         ax.set_yticks([])
-        ax.set_ylabel(spec.symbol, rotation=0, labelpad=8)
+        ax.set_ylabel(sensor_label(spec), rotation=0, ha="right", va="center", fontsize=7)
     axes[-1].set_xlabel("time (s)")
-    s = enc.string
-    fig.suptitle(f"TS demonstration {i}: signal (grey, rescaled), change score (orange), transitions (red)\n"
-                 f"PTS ({len(enc)}): {s}", fontsize=8)
+    fig.suptitle(f"TS demonstration {i}: signal (grey, rescaled to [0, 1]), change score (orange, [0, 1]), "
+                 f"transitions (red)\n{wrapped_pts(enc.string, len(enc))}", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
