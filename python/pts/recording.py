@@ -121,6 +121,15 @@ class Recording:
 
     __hash__ = None  # type: ignore[assignment]  # holds arrays
 
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Unpickling (processes, vector environments) keeps the arrays read-only."""
+        for k, v in state.items():
+            object.__setattr__(self, k, v)
+        for k in ("data", "time"):
+            a = state.get(k)
+            if isinstance(a, np.ndarray):
+                a.setflags(write=False)
+
     # -- construction ---------------------------------------------------------------------
     @classmethod
     def from_any(cls, obj: Any, *, rate_hz: float | None = None, channel_names: Sequence[str] | None = None) -> Recording:

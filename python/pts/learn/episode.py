@@ -67,6 +67,20 @@ def samples_so_far(info: dict[str, Any]) -> int:
     raise KeyError("the environment's info has neither 'recording' nor 'n_samples'; sub-goal rewards need one")
 
 
+def recording_of(info: dict[str, Any]) -> Any:
+    """``info["recording"]`` (samples × channels: an array, or a Recording such as ``pts.sim``'s).
+
+    Raises:
+        KeyError: if the environment's info has none (the sub-goals measure it), saying how the
+            ``pts.sim`` environments are asked for it.
+    """
+    if "recording" not in info:
+        raise KeyError("sub-goal rewards need info['recording'] (the episode's samples × channels), and the "
+                       "environment's info has none; the pts.sim environments give it with record='array' "
+                       "(the default) or record='recording', not with record='none'")
+    return info["recording"]
+
+
 def run_episode(
     env: gym.Env,
     agent: QLearner,
@@ -125,7 +139,7 @@ def run_episode(
         s_s = states[0] if start_state is None else int(start_state)
         g = np.full(len(states), np.nan)
         need = list(range(1, len(states)))  # g(s_0) of the start state is never read
-        g[need] = subgoal.values(info["recording"], [ends[k] for k in need], names)
+        g[need] = subgoal.values(recording_of(info), [ends[k] for k in need], names)
         rewards = episode_rewards(states, success, g=g, start_state=s_s, shaping_kind=shaping,
                                   discount=agent.config.discount)
     else:
@@ -174,7 +188,7 @@ def _online_episode(
         if subgoal is not None:
             ends.append(samples_so_far(info))
             names = tuple(info["channel_names"]) if "channel_names" in info else None
-            g.append(float(subgoal.values(info["recording"], [ends[-1]], names)[0]))
+            g.append(float(subgoal.values(recording_of(info), [ends[-1]], names)[0]))
             r = transition_reward(states[-2], states[-1], g[-2], g[-1], start_state=s_s, terminal=done, success=success,
                                   shaping_kind=shaping, discount=agent.config.discount, first=len(actions) == 1)
         else:

@@ -10,7 +10,17 @@
   0 before the end;
 * ``info``: ``success``, ``recording`` (samples × 50 channels, 200 Hz, the trial so far),
   ``channel_names``, ``times``, ``rate``, ``symbols`` (Table I), ``lean_deg``, ``t``,
-  ``actions``, ``switch_times``, ``diverged``.
+  ``actions``, ``switch_times``, ``diverged``, ``n_samples`` (samples recorded so far);
+* ``record=``: ``"array"`` (default, the above), ``"recording"`` (``info["recording"]`` is the
+  trial so far as a read-only :class:`pts.sim.Recording`, kind ``"rar"``, no ``times`` key) or
+  ``"none"`` (no ``recording``/``times``, only ``n_samples``), as ``pts/SitUp-v0``. Vector
+  environments (``gym.make_vec``) need ``"recording"`` or ``"none"``: the jittered switch
+  times give every sub-env a recording of its own length, which Gymnasium cannot stack.
+
+``render_mode="rgb_array"`` renders the official meshes offscreen, one frame per ``render()``
+(``metadata["render_fps"]``: one frame per step, 6 steps from the first switch to the end);
+``render_mode="rgb_array_list"``: frames every ``200 / render_fps`` samples (default 50 /s) from
+t = 0, through the lying-still start that ``reset`` runs, handed over by ``render()``.
 
 The scripted trial (a1, ..., a6 in order) is :func:`pts.sim.roll_and_rise`.
 """
@@ -22,61 +32,66 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from ...env_base import DecisionEnv
 from ...scene import Scene, SitUpConfig
 from ...sensors import table_i_channels
 from .rar import RAR_ACTIONS, RarRun, RarSchedule, rar_config
 
 
-class RollAndRiseEnv(gym.Env[np.int64, np.int64]):
+class RollAndRiseEnv(DecisionEnv):
     """Roll-and-rise of the simulated iCub, one posture switch per step.
 
     Args:
+        render_mode: None, ``"rgb_array"`` or ``"rgb_array_list"``.
         noise: sensor noise on (default) or off.
         config: scene parameters (default :func:`pts.sim.tasks.rar.rar.rar_config`).
         schedule: switch times (default ``situp.toml [rar.task]``).
+        width, height: rendered image size in pixels.
+        record: what ``info`` holds of the recording, ``"array"``, ``"recording"`` or ``"none"``.
+        render_fps: frames per second rendered during the steps for ``"rgb_array_list"`` (a divisor of 200).
     """
 
-    metadata = {"render_modes": []}
-
-    def __init__(self, *, noise: bool = True, config: SitUpConfig | None = None,
-                 schedule: RarSchedule | None = None):
-        self.scene = Scene(config or rar_config())
+    def __init__(self, render_mode: str | None = None, *, noise: bool = True, config: SitUpConfig | None = None,
+                 schedule: RarSchedule | None = None, width: int = 320, height: int = 240, record: str = "array",
+                 render_fps: int | None = None):
+        self._init_render(render_mode, width, height, record, render_fps)
+        self.scene = Scene(config or rar_config(), visual=render_mode is not None)
         self.run = RarRun(self.scene, schedule, noise=noise)
+        self.task = self.run
         self.action_space = gym.spaces.Discrete(len(RAR_ACTIONS))
         self.observation_space = gym.spaces.Discrete(len(RAR_ACTIONS))
         self._symbols = table_i_channels("situp")
         self._last = 0
-        self._started = False
+        self._init_metadata()
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Start a trial; returns ``(0, info)``. ``seed`` makes it reproducible."""
         if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
             raise ValueError(f"seed must be an int >= 0 or None, got {seed!r}")
-        super().reset(seed=None if seed is None else int(seed))
-        self.run.begin(self.np_random)
-        self._last, self._started = 0, True
-        return np.int64(0), self._info()
+        gym.Env.reset(self, seed=None if seed is None else int(seed))
+        return self._reset()
 
-    def step(self, action: Any):
-        """Command posture ``action`` (0 ... 6) now; returns the Gymnasium 5-tuple."""
-        if not self._started or self.run.done:
-            raise RuntimeError("the trial is over or has not started: call reset() first")
+    def _begin(self) -> int:
+        self.run.begin(self.np_random)
+        self._last = 0
+        return 0
+
+    def _check_action(self, action: Any) -> int:
         if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(np.int64(action)) \
                 or int(action) != action:
             raise ValueError(f"action must be an int in 0 ... 6 (a0 ... a6), got {action!r}")
-        self._last = int(action)
-        self.run.act(RAR_ACTIONS[self._last])
-        terminated = self.run.done
-        reward = (1.0 if self.run.success() else -1.0) if terminated else 0.0
-        return np.int64(self._last), reward, terminated, False, self._info()
+        return int(action)
 
-    def _info(self) -> dict[str, Any]:
-        rec = self.run.recorder
-        assert rec is not None
-        return {
-            "success": self.run.success(), "recording": rec.values, "channel_names": rec.names,
-            "times": rec.times, "rate": 200.0, "symbols": dict(self._symbols),
-            "lean_deg": self.scene.torso_lean_deg(), "t": float(self.scene.data.time),
-            "actions": list(self.run.actions), "switch_times": self.run.times.tolist(),
-            "diverged": self.run.diverged,
-        }
+    def _act(self, action: Any) -> int:
+        """Command posture ``action`` (0 ... 6) now and run to the next switch."""
+        self._last = self._check_action(action)
+        self.run.act(RAR_ACTIONS[self._last])
+        return self._last
+
+    def _task_info(self) -> dict[str, Any]:
+        return {"lean_deg": self.scene.torso_lean_deg(), "switch_times": self.run.times.tolist(),
+                "diverged": self.run.diverged}
+
+    def _step_rate(self) -> float:
+        sch = self.run.schedule
+        return len(sch.switch_times) / (sch.end_s - sch.switch_times[0])

@@ -112,7 +112,7 @@ class RarRun:
         self.k = 0  # switches made
         self.diverged = False
         self.actions: list[str] = []
-        #: called with MjData after every 5 ms sample (e.g. to render frames)
+        #: called with MjData after every 5 ms sample, the one at t = 0 included (e.g. to render frames)
         self.on_sample: Callable[[mujoco.MjData], None] | None = None
 
     @property
@@ -130,6 +130,8 @@ class RarRun:
             capacity=int(self.schedule.end_s * sensors.RATE_HZ) + 8, noise=self.noise and rng is not None)
         self.recorder.sample(self.scene.data)  # t = 0
         self.k, self.diverged, self.actions = 0, False, []
+        if self.on_sample is not None:  # the t = 0 sample too: begin runs on to the first switch
+            self.on_sample(self.scene.data)
         self._run(float(self.times[0]))  # a0: lying still until the first switch
 
     def act(self, name: str) -> None:

@@ -10,9 +10,18 @@
 * ``info``: as ``pts/SitUp-v0`` - ``success``, ``recording`` (float64, samples x
   channels, 200 Hz, from t = 0), ``channel_names``, ``times`` (s), ``rate``,
   ``symbols`` (Table I walk set), ``t`` (s), ``actions``, ``diverged``,
-  ``goal_state`` - plus ``head_xyz`` (m), ``outcome``, ``fell``, ``left_area``.
+  ``goal_state``, ``n_samples`` (samples recorded so far) - plus ``head_xyz`` (m),
+  ``outcome``, ``fell``, ``left_area``;
+* ``record=``: ``"array"`` (default, the above), ``"recording"`` (``info["recording"]`` is the
+  trial so far as a read-only :class:`pts.sim.Recording`, no ``times`` key) or ``"none"``
+  (no ``recording``/``times``, only ``n_samples``), as ``pts/SitUp-v0``. Vector environments
+  (``gym.make_vec``) need ``"recording"`` or ``"none"``: the sub-envs' trials end at
+  different samples, and Gymnasium cannot stack recordings of different lengths.
 
-``render_mode="rgb_array"`` renders the official meshes offscreen.
+``render_mode="rgb_array"`` renders the official meshes offscreen, one frame per
+``render()`` call (``metadata["render_fps"]`` = 3 decisions / 1.6 s);
+``render_mode="rgb_array_list"``: frames every ``200 / render_fps`` samples (default 50 /s)
+during the steps, handed over by ``render()``, as ``pts/SitUp-v0``.
 """
 
 from __future__ import annotations
@@ -38,6 +47,8 @@ class WalkEnv(DecisionEnv):
         action_noise_deg: std (deg) of seeded Gaussian noise on the commanded angles of the walk-action joints.
         config: scene parameters (default ``walk.toml``).
         width, height: rendered image size in pixels.
+        record: what ``info`` holds of the recording, ``"array"``, ``"recording"`` or ``"none"``.
+        render_fps: frames per second rendered during the steps for ``"rgb_array_list"`` (a divisor of 200).
     """
 
     def __init__(
@@ -49,13 +60,16 @@ class WalkEnv(DecisionEnv):
         config: WalkConfig | None = None,
         width: int = 320,
         height: int = 240,
+        record: str = "array",
+        render_fps: int | None = None,
     ):
-        self._init_render(render_mode, width, height)
+        self._init_render(render_mode, width, height, record, render_fps)
         self.scene = WalkScene(config, visual=render_mode is not None)
         self.task = WalkTask(self.scene, noise=noise, action_noise_deg=action_noise_deg)
         self.action_space = gym.spaces.Discrete(3)
         self.observation_space = gym.spaces.Discrete(WALK_GRID.n_cells)
         self._symbols = table_i_channels("walk")
+        self._init_metadata()
 
     def _check_action(self, action: Any) -> int:
         return check_action(action)
@@ -66,3 +80,7 @@ class WalkEnv(DecisionEnv):
             "diverged": out == "diverged", "goal_state": GOAL_STATE, "head_xyz": self.scene.head_xyz(),
             "outcome": out, "fell": out == "fell", "left_area": out == "left_area",
         }
+
+    def _step_rate(self) -> float:
+        cfg = self.scene.config
+        return len(cfg.decision_times) / (cfg.episode_s - cfg.decision_times[0])
