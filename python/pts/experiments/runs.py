@@ -17,6 +17,7 @@ import numpy as np
 
 from ..execution import Backend, LocalBackend
 from ..learn import Episode, QConfig, RunConfig, learn
+from . import worker
 from .demonstration import DemoPhase
 
 ENV_ID = "pts/SitUp-v0"
@@ -36,18 +37,10 @@ def run_seed(seed: int, run: int) -> int:
     return int(np.random.SeedSequence([seed, run]).generate_state(1)[0])
 
 
-_WORKER: dict[str, Any] = {}
-
-
 def _init(demo: DemoPhase, q: QConfig, rc: RunConfig, online: bool = False, env_id: str = ENV_ID,
           env_kwargs: dict[str, Any] | None = None, shaping: str = "paper") -> None:
-    import gymnasium as gym
-
-    from .. import sim
-
-    sim.register_envs()
-    _WORKER.update(env=gym.make(env_id, **(env_kwargs or {})).unwrapped, demo=demo, q=q, rc=rc, online=online,
-                   shaping=shaping)
+    worker.install(worker.LearningWorker(env=worker.make_env(env_id, env_kwargs), demo=demo, q=q, run=rc,
+                                         online=online, shaping=shaping))
 
 
 def _keep_successes(i: int, ep: Episode) -> bool:
@@ -55,14 +48,15 @@ def _keep_successes(i: int, ep: Episode) -> bool:
 
 
 def _run(job: Job) -> tuple[Job, dict[str, Any], list[np.ndarray]]:
-    demo: DemoPhase = _WORKER["demo"]
+    w = worker.current()
+    demo = w.demo
     t0 = time.perf_counter()
-    res = learn(_WORKER["env"], subgoal=demo.subgoal(job.reward), seed=job.seed, q_config=_WORKER["q"],
-                run_config=_WORKER["rc"], keep=_keep_successes, online=_WORKER["online"], shaping=_WORKER["shaping"])
+    res = learn(w.env, subgoal=demo.subgoal(job.reward), seed=job.seed, q_config=w.q, run_config=w.run,
+                keep=_keep_successes, online=w.online, shaping=w.shaping)
     wall = time.perf_counter() - t0
     summary = res.to_dict() | {"reward": job.reward, "run": job.run, "seed": job.seed, "wall_s": wall}
     # The SS sit-ups a converged run ended with (its streak), Table I channels only.
-    streak = res.kept[-_WORKER["rc"].n_consecutive:] if res.converged else []
+    streak = res.kept[-w.run.n_consecutive:] if res.converged else []
     recs = []
     for ep in streak:
         assert ep.recording is not None and ep.channel_names is not None

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..learn import QConfig, RunConfig, learn
+from . import worker
 from .demonstration import DemoPhase, from_recordings
 from .sweep_params import RSST_FIELDS
 
@@ -128,36 +129,28 @@ def with_rsst(demo: DemoPhase, rsst: tuple[tuple[str, str, int], ...]) -> DemoPh
     return from_recordings(demo.demos, specs, variant=demo.variant)
 
 
-_WORKER: dict[str, Any] = {}
-
-
 def init(demo: DemoPhase, task: SweepTask, env_id: str) -> None:
-    """Per worker: the env and the demonstrations."""
-    import gymnasium as gym
-
-    from .. import sim
-
-    sim.register_envs()
-    _WORKER.clear()
-    _WORKER.update(env=gym.make(env_id, **task.env_kwargs()).unwrapped, demo=demo, task=task, phases={(): demo})
+    """Per worker: the env and the demonstrations (:mod:`pts.experiments.worker`)."""
+    worker.install(worker.LearningWorker(env=worker.make_env(env_id, task.env_kwargs()), demo=demo,
+                                         online=task.online, shaping=task.shaping, task=task, phases={(): demo}))
 
 
-def _phase(rsst: tuple[tuple[str, str, int], ...]) -> DemoPhase:
-    phases: dict[Any, DemoPhase] = _WORKER["phases"]
-    if rsst not in phases:
-        phases[rsst] = with_rsst(_WORKER["demo"], rsst)
-    return phases[rsst]
+def _phase(w: worker.LearningWorker, rsst: tuple[tuple[str, str, int], ...]) -> DemoPhase:
+    if rsst not in w.phases:
+        w.phases[rsst] = with_rsst(w.demo, rsst)
+    return w.phases[rsst]
 
 
 def run_unit(unit: SweepUnit) -> dict[str, Any]:
     """One learning run; returns its row (point, seed, converged, speed, episodes, wall_s, returns)."""
-    task: SweepTask = _WORKER["task"]
+    w = worker.current()
+    task: SweepTask = w.task
     r = resolve(unit, base_run=task.base_run())
-    demo = _phase(r.rsst)
+    demo = _phase(w, r.rsst)
     demo = dataclasses.replace(demo, c_e=demo.c_e if r.c_e is None else r.c_e,
                                c_t=demo.c_t if r.c_t is None else r.c_t)
     t0 = time.perf_counter()
-    res = learn(_WORKER["env"], subgoal=demo.subgoal(r.reward), seed=r.seed, q_config=r.q, run_config=r.run,
+    res = learn(w.env, subgoal=demo.subgoal(r.reward), seed=r.seed, q_config=r.q, run_config=r.run,
                 online=task.online, shaping=task.shaping)
     wall = time.perf_counter() - t0
     return {
