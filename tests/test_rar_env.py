@@ -52,3 +52,15 @@ def test_invalid_action(env) -> None:
 def test_nominal_trial_sits() -> None:
     rec = run_trial(rar_scene(), None)
     assert rec.success and rec.meta["switch_times"] == [0.5, 1.5, 2.5, 3.5, 4.5, 5.5]
+
+
+@pytest.mark.parametrize(("seed", "err"), [(-1, ValueError), ("3", TypeError), (1.5, TypeError), (True, TypeError)])
+def test_bad_seed_errors_match_the_other_envs(seed, err):
+    import gymnasium as gym
+
+    import pts.sim
+
+    pts.sim.register_envs()
+    env = gym.make("pts/RollAndRise-v0").unwrapped
+    with pytest.raises(err, match="seed"):
+        env.reset(seed=seed)

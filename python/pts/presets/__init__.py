@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from ..spec import SensorSpec
-from .table import TASKS, SensorSpecRow, table_i_rows
+from .table import TASKS, table_i_rows
 ROBOTS = ("sim", "real")
 
 

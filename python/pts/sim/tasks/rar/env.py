@@ -32,7 +32,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from ...env_base import DecisionEnv
+from ...env_base import DecisionEnv, check_seed
 from ...scene import Scene, SitUpConfig
 from ...sensors import table_i_channels
 from .rar import RAR_ACTIONS, RarRun, RarSchedule, rar_config
@@ -66,9 +66,8 @@ class RollAndRiseEnv(DecisionEnv):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Start a trial; returns ``(0, info)``. ``seed`` makes it reproducible."""
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
-            raise ValueError(f"seed must be an int >= 0 or None, got {seed!r}")
-        gym.Env.reset(self, seed=None if seed is None else int(seed))
+        seed = check_seed(seed)  # TypeError / ValueError, as the other pts envs
+        gym.Env.reset(self, seed=seed)
         return self._reset()
 
     def _begin(self) -> int:

@@ -137,7 +137,7 @@ class WalkTeacher:
 
         ``row`` is the robot's latest (noisy) sensor sample, with channel ``names``.
         """
-        c, d = self.cfg, self.scene.data
+        c = self.cfg
         dt = 1.0 / sensors.RATE_HZ
         if t >= c["lead_s"]:  # the person walks on, but waits for the robot's feet to follow
             base = self._feet_x() - self._feet_x0
