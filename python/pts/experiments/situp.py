@@ -97,7 +97,7 @@ def variant_dict(d: dict[str, Any]) -> dict[str, Any]:
 def check_learning_params(runs: int, rewards: tuple[str, ...], shaping: str) -> None:
     """ValueError unless ``runs`` >= 1, ``rewards`` a non-empty list of known rewards without repeats
     (:data:`pts.experiments.paper.ALL_REWARDS`) and ``shaping`` one of :data:`pts.learn.SHAPINGS`."""
-    from ..learn import SHAPINGS
+    from ..learn.rewards import check_shaping
 
     if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
         raise ValueError(f"runs must be an int >= 1, got {runs!r}")
@@ -105,8 +105,7 @@ def check_learning_params(runs: int, rewards: tuple[str, ...], shaping: str) -> 
     if bad or not rewards or len(set(rewards)) != len(rewards):
         raise ValueError(f"rewards must be a non-empty list without repeats of {', '.join(paper.ALL_REWARDS)}; "
                          f"got {list(rewards)}")
-    if shaping not in SHAPINGS:
-        raise ValueError(f"shaping must be one of {', '.join(SHAPINGS)}; got {shaping!r}")
+    check_shaping(shaping)
 
 
 def unique(recordings: list[np.ndarray]) -> list[np.ndarray]:

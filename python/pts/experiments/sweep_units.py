@@ -70,12 +70,11 @@ class SweepTask:
     variant: str = "paper"
 
     def __post_init__(self) -> None:
-        from ..learn import SHAPINGS
+        from ..learn.rewards import check_shaping
         from ..variants import resolve as resolve_variant
 
         object.__setattr__(self, "variant", resolve_variant(self.variant))
-        if self.shaping not in SHAPINGS:
-            raise ValueError(f"shaping must be one of {', '.join(SHAPINGS)}; got {self.shaping!r}")
+        check_shaping(self.shaping)
         if self.decisions is not None:
             from ..sim.tasks.situp.fine import check_decisions
 
@@ -83,8 +82,9 @@ class SweepTask:
 
     def extras(self) -> dict[str, Any]:
         """The settings that differ from the paper's (``online`` aside): part of the resume key."""
-        d = {"decisions": self.decisions, "shaping": self.shaping, "variant": self.variant}
-        return {k: v for k, v in d.items() if v != {"decisions": None, "shaping": "paper", "variant": "paper"}[k]}
+        from .situp import variant_dict
+
+        return variant_dict({"decisions": self.decisions, "shaping": self.shaping, "variant": self.variant})
 
     def env_kwargs(self) -> dict[str, Any]:
         """Keyword arguments of ``gym.make("pts/SitUp-v0", ...)``."""
