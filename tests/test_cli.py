@@ -64,3 +64,20 @@ def test_every_output_option_is_spelled_o_and_out() -> None:
                 seen += 1
                 assert {"-o", "--out"} <= names, (path, sorted(names))
     assert seen >= 12
+
+
+def test_the_command_ignores_ctrl_c_once_main_has_returned(monkeypatch: pytest.MonkeyPatch) -> None:
+    """After main() has chosen the exit status, a Ctrl-C in the interpreter's teardown (where
+    Python restores SIGINT's default action) must not kill the process by SIGINT instead."""
+    import signal
+
+    import pts.cli
+
+    monkeypatch.setattr(pts.cli, "main", lambda: 130)
+    before = signal.getsignal(signal.SIGINT)
+    try:
+        with pytest.raises(SystemExit) as e:
+            pts.cli.run()
+        assert e.value.code == 130 and signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, before)

@@ -80,6 +80,12 @@ class Outcome:
     latency_s: float  # signal -> exit
     children: dict[int, int] = field(default_factory=dict)  # every descendant seen while it ran
     left: list[int] = field(default_factory=list)  # those still alive 2 s after it exited
+    err_at_signal: str = ""  # what its stderr showed when the signal was sent
+
+    def finished_first(self, last_line: str) -> bool:
+        """It had printed its last line (starting ``last_line``) when the signal came, so the
+        signal fell in the interpreter's teardown: it must exit 0, having done everything."""
+        return self.signalled and any(line.startswith(last_line) for line in self.err_at_signal.splitlines())
 
 
 def _run(argv: list[str], cwd: Path, at: float | None = None, sig: int = signal.SIGINT,
@@ -104,6 +110,7 @@ def _run(argv: list[str], cwd: Path, at: float | None = None, sig: int = signal.
             seen.update(_descendants(p.pid))
             time.sleep(0.02)
         t_sig = time.perf_counter()
+        err_at_signal = log.read_text()
         if at is not None and p.poll() is None:
             if sig == signal.SIGINT:
                 os.killpg(p.pid, sig)
@@ -124,7 +131,7 @@ def _run(argv: list[str], cwd: Path, at: float | None = None, sig: int = signal.
     left = _alive(seen)
     for pid in left:  # not to disturb the next tests; the assertion reports them
         os.kill(pid, signal.SIGKILL)
-    return Outcome(p.returncode, log.read_text(), signalled, latency, seen, left)
+    return Outcome(p.returncode, log.read_text(), signalled, latency, seen, left, err_at_signal)
 
 
 def _interrupted(o: Outcome, what: str, bound: float = LATENCY_S) -> None:
@@ -216,7 +223,8 @@ def test_ctrl_c_and_kill_9_at_random_points_of_an_experiment(reference: tuple[Pa
     for k, (sig, (at, after)) in enumerate(zip((signal.SIGINT, signal.SIGKILL, signal.SIGINT), points)):
         o = _run([*EXPERIMENT, "--out", str(out)], tmp_path, at=at, sig=sig, min_children=2 * (sig == signal.SIGKILL),
                  after=after)
-        if not o.signalled:  # a rerun with little left ended first (the rerun below resumes all)
+        if not o.signalled or (sig == signal.SIGINT and o.finished_first("report: ")):
+            # a rerun with little left ended first (the rerun below resumes all)
             assert k > 0 and o.rc == 0, o.err[-2000:]
             n = len(_finished_runs(out, ref))
             break
@@ -310,7 +318,7 @@ def test_ctrl_c_at_random_points_of_a_sweep(tmp_path: Path) -> None:
     out, rows = tmp_path / "out", {}
     for k, (at, after) in enumerate(_chain("sweep", length, "[   1/4]")):
         o = _run([*SWEEP, "--out", str(out)], tmp_path, at=at, after=after)
-        if not o.signalled:
+        if not o.signalled or o.finished_first("table: "):
             assert k > 0 and o.rc == 0, o.err[-2000:]
             break
         _interrupted(o, f"sweep, Ctrl-C at {at} s" + (f" after {after!r}" if after else ""))
@@ -367,9 +375,9 @@ def test_ctrl_c_at_random_points_of_encode_over_many_files(trials: tuple[list[st
     assert len(json.loads(done)["trials"]) == 40
     for at in _points("encode", length):
         o = _run(argv, tmp_path, at=at)
-        if o.rc in (0, -signal.SIGINT) and f"[40/40] encode {paths[-1]}" in o.err:
-            # All encoded when the signal came, so the output is written or being written, and
-            # a signal after main() returned ends the interpreter by SIGINT (a shell's 130).
+        if o.rc == 0 and f"[40/40] encode {paths[-1]}" in o.err_at_signal:
+            # All encoded when the signal came: the output was written (a signal while it is
+            # written exits 130, below), or main() had returned and SIGINT is ignored.
             assert "Traceback" not in o.err and o.left == [], o.err[-2000:]
         else:
             _interrupted(o, f"encode -j {jobs}, Ctrl-C at {at} s", ENCODE_LATENCY_S)

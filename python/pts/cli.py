@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -95,5 +96,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
 
 
+def run() -> None:
+    """The installed ``pts`` command: :func:`main`, then exit with its status.
+
+    Once :func:`main` has returned, the command has finished or has reported its interruption and
+    chosen its status; SIGINT is ignored from there on. Otherwise a Ctrl-C during the
+    interpreter's teardown (≈ 0.3 s with the simulator loaded, when Python has put SIGINT back
+    to its default action) would kill the process by SIGINT after the fact."""
+    status = main()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()
