@@ -27,6 +27,19 @@ def test_import_pts_loads_no_simulator_and_changes_no_environment() -> None:
     assert out.split() == ["[]", "[]"]
 
 
+def test_the_tool_modules_load_on_first_use_after_import_pts() -> None:
+    out = run(
+        "import sys, pts\n"
+        "tools = ('batch', 'evaluation', 'plot', 'ranking', 'tune')\n"
+        "print([t for t in tools if f'pts.{t}' in sys.modules])\n"
+        "print(pts.batch.encode_many.__module__, pts.ranking.choose_reference.__module__, pts.tune.tune.__module__,\n"
+        "      pts.plot.plot_recording.__module__, pts.evaluation.evaluate.__module__, 'tune' in dir(pts))\n"
+        "try:\n    pts.no_such_module\nexcept AttributeError as e:\n    print(e)\n"
+    )
+    assert out.splitlines() == ["[]", "pts.batch pts.ranking pts.tune pts.plot pts.evaluation.evaluate True",
+                                "module 'pts' has no attribute 'no_such_module'"]
+
+
 @pytest.mark.parametrize("code", [
     "import gymnasium as gym, pts.sim\nenv = gym.make('pts/SitUp-v0')\n",
     "import gymnasium as gym\nenv = gym.make('pts.sim:pts/SitUp-v0')\n",

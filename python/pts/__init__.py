@@ -36,6 +36,23 @@ from .cpu import simd_path, _warn_on_bad_setting
 
 _warn_on_bad_setting()
 
+#: Submodules loaded on first use (``pts.batch.encode_many(...)`` after a plain ``import pts``):
+#: each pulls in more than ``import pts`` should (thread pools, matplotlib, the evaluation's
+#: methods), so none is imported until it is named.
+_LAZY_SUBMODULES = ("batch", "evaluation", "plot", "ranking", "tune")
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY_SUBMODULES:
+        import importlib
+
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY_SUBMODULES})
+
 
 __all__ = [
     "simd_path",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from typing import Any, TypedDict, Unpack
 
 import numpy as np
@@ -100,19 +101,23 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
         x: the series, shape ``(N,)``, any real dtype; converted to float64. Must be finite.
         n_r: window length (rows of each Hankel block), ``>= 2``.
         n_c: number of windows (columns of each block), ``>= 1``.
-        g: gap between t and the first future window; ``>= -(n_r + n_c - 2)``.
+        g: gap between t and the first future window; ``>= -(n_r + n_c - 2)``. Default ``0``.
         l_rule: how many singular vectors to keep: ``"tangent"`` (σ_k ≥ mean σ, the paper's
-            rule), ``"energy"`` (95 % of Σσ), ``"gap"`` (largest drop), ``"fixed"`` (``l_fixed``).
-        l_fixed: the l of ``l_rule="fixed"``.
-        l_max: optional cap on l.
-        score: per-vector score: ``"cos"`` (1 − cos θ), ``"cos2"``, ``"angle"`` (θ/(π/2)).
-        weights: ``"eig"`` (σ², eq. 15), ``"sv"`` (σ) or ``"uniform"``.
-        noise_filter: eq. (16) on the input (``"signal"``), on the score (``"score"``), or ``"none"``.
-        e_mu, e_sigma: exponents of |Δmean| and |Δspread|; default 1, 1 (signal) or 1.5, 0 (score).
-        spread: ``"std"`` or ``"var"`` (ddof 0).
-        normalize: ``"global"`` (÷ max, output in [0, 1]), ``"local"`` (÷ running max over
+            rule, the default), ``"energy"`` (95 % of Σσ), ``"gap"`` (largest drop), ``"fixed"``
+            (``l_fixed``).
+        l_fixed: the l of ``l_rule="fixed"``. Default ``None``.
+        l_max: optional cap on l. Default ``None`` (no cap).
+        score: per-vector score: ``"cos"`` (1 − cos θ, the default), ``"cos2"``, ``"angle"``
+            (θ/(π/2)).
+        weights: ``"eig"`` (σ², eq. 15, the default), ``"sv"`` (σ) or ``"uniform"``.
+        noise_filter: eq. (16) on the input (``"signal"``, the default), on the score
+            (``"score"``), or ``"none"``.
+        e_mu, e_sigma: exponents of |Δmean| and |Δspread|. Default ``None``: 1, 1 under the
+            signal filter, 1.5, 0 under the score filter.
+        spread: ``"std"`` (the default) or ``"var"`` (ddof 0).
+        normalize: ``"global"`` (÷ max, output in [0, 1], the default), ``"local"`` (÷ running max over
             ±(n_r + n_c) samples) or ``"none"``.
-        method: ``"exact"`` (an eigendecomposition per block, the definition) or ``"fast"``
+        method: ``"exact"`` (an eigendecomposition per block, the definition; the default) or ``"fast"``
             (approximate: within 0.01 of exact up to 40×40, by construction; above, the
             subspace iteration adds ≈ 1e-3, measured). Under the signal filter and global
             normalisation, fast mode skips the t whose filter factor |Δμ|^e_μ·|Δs|^e_σ keeps
@@ -125,7 +130,7 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
             Rayleigh–Ritz step per block, checked per block and solved exactly where the
             check fails; ≈ 1e-3 of exact). docs/speed.md has the measurements.
         fast_rank: basis size of the subspace iteration of ``method="fast"`` above 40×40
-            (default 4, clamped to min(n_r, n_c)); a block whose l rule keeps fast_rank or
+            (default ``None``: 4, clamped to min(n_r, n_c)); a block whose l rule keeps fast_rank or
             more vectors is solved exactly.
 
     Returns:
@@ -139,6 +144,17 @@ def rsst(x: Any, n_r: int, n_c: int, **options: Unpack[RsstOptions]) -> FloatArr
     """
     xs = as_series(x, "x")
     return _core.rsst(xs, check_int(n_r, "n_r"), check_int(n_c, "n_c"), rsst_options(**options))
+
+
+def _signature_with_options(fn: Any) -> inspect.Signature:
+    """``fn``'s signature with its ``**options`` spelled out as the RSST options and their
+    defaults (:func:`rsst_options`), for ``help()``, ``inspect`` and editors; type checkers read
+    :class:`RsstOptions` from the annotation."""
+    head = [p for p in inspect.signature(fn).parameters.values() if p.kind is not p.VAR_KEYWORD]
+    return inspect.signature(fn).replace(parameters=[*head, *inspect.signature(rsst_options).parameters.values()])
+
+
+rsst.__signature__ = _signature_with_options(rsst)  # type: ignore[attr-defined]
 
 
 def find_transitions(y: Any, *, w: int, threshold: float = 0.1) -> IntArray:

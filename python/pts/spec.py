@@ -23,8 +23,7 @@ class SensorSpec:
         channel: which column of the recording: an index, a channel name, or ``None`` for the
             spec's position in the list.
         name: a human label ("left arm force x").
-        g, l_rule, l_fixed, l_max, score, weights, noise_filter, e_mu, e_sigma, spread,
-            normalize, method, fast_rank: RSST options, see :func:`pts.rsst`.
+        g, l_rule, l_fixed, l_max, score, weights, noise_filter, e_mu, e_sigma, spread, normalize, method, fast_rank: the RSST options, see :func:`pts.rsst`.
         threshold: minimum peak height relative to the channel's maximum score, in [0, 1].
         peak_window: peak neighbourhood half width in samples; ``None`` means ``n_r``.
     """
