@@ -81,3 +81,20 @@ def test_the_command_ignores_ctrl_c_once_main_has_returned(monkeypatch: pytest.M
         assert e.value.code == 130 and signal.getsignal(signal.SIGINT) is signal.SIG_IGN
     finally:
         signal.signal(signal.SIGINT, before)
+
+
+def test_quiet_silences_the_progress_of_every_command(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``pts -q COMMAND`` and ``COMMAND -q``: no progress lines on stderr; the results still come."""
+    from pts.cli import build_parser
+
+    parser = build_parser()
+    for argv in (["experiment", "situp"], ["experiment", "walk"], ["experiment", "rar"], ["sweep", "situp"],
+                 ["encode", "x.csv"], ["compare", "a.csv", "b.csv"], ["evaluate", "m.csv"]):
+        assert parser.parse_args([*argv, "-q"]).quiet and parser.parse_args(["-q", *argv]).global_quiet, argv
+    sweep = ["sweep", "situp", "--param", "seed=0..1", "--param", "max_episodes=5", "--n-demos", "2",
+             "--workers", "1"]
+    assert main([*sweep, "-o", str(tmp_path / "loud")]) == 0
+    assert "demonstration phase" in capsys.readouterr().err
+    for k, argv in enumerate((["-q", *sweep], [*sweep, "-q"])):
+        assert main([*argv, "-o", str(tmp_path / f"quiet{k}")]) == 0
+        assert capsys.readouterr().err == "" and (tmp_path / f"quiet{k}" / "sweep.csv").is_file()

@@ -182,6 +182,13 @@ def test_an_output_folder_that_cannot_be_made_is_a_usage_error(command: list[str
     assert capsys.readouterr().err.startswith(f"pts {' '.join(command)}: error: --out ")
 
 
+def test_an_output_file_in_a_missing_folder_is_named_in_the_error(trials: list[Path], tmp_path: Path,
+                                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "no-such-folder" / "pts.json"
+    assert main(["encode", str(trials[0]), "-q", "-o", str(out)]) == 1
+    assert capsys.readouterr().err == f"pts encode: error: {out}: No such file or directory\n"
+
+
 def test_a_rate_too_high_is_an_error_not_a_memory_error(trials: list[Path], capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["encode", str(trials[0]), "--rate", "1e9", "-q"]) == 1
     assert "choose a lower rate" in capsys.readouterr().err

@@ -37,7 +37,10 @@ def _mode(path: Path) -> int:
 def atomic(path: Path | str) -> Iterator[IO[bytes]]:
     """A binary file that replaces ``path`` when the block ends (and vanishes if it raises)."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as e:  # name the file asked for, not the temporary one beside it
+        raise type(e)(e.errno, e.strerror, str(path)) from None
     try:
         if hasattr(os, "fchmod"):
             os.fchmod(fd, _mode(path))  # mkstemp makes it 0600

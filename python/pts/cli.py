@@ -35,6 +35,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Phase transfer sequences: RSST change points, PTS strings and LCS similarity.",
     )
     p.add_argument("--version", action="version", version=f"pts {__version__}")
+    p.add_argument("-q", "--quiet", action="store_true", dest="global_quiet",
+                   help="no progress lines on stderr from any command (errors and results still show)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     d = sub.add_parser(
         "demo",
@@ -67,6 +69,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (0 ok, 1 data error, 2 usage error, 130 interrupted)."""
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
+    if args.global_quiet:
+        args.quiet = True  # pts -q COMMAND: as the command's own -q
     if getattr(args, "command", None) == "sim":
         args.rest = [*extra, *args.rest]  # 'pts sim -h' and options go to the simulator's parser
     elif extra:

@@ -99,7 +99,20 @@ def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None
                    help="sampling rate of files that have no time column")
     p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
                    help="encode N trials at once on threads (default: all cores)")
+    add_quiet_argument(p)
+
+
+def add_quiet_argument(p: argparse.ArgumentParser) -> None:
+    """``-q/--quiet``: no progress lines on stderr (errors and results still show). ``pts -q
+    COMMAND`` sets it for any command."""
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
+
+
+def progress_of(args: argparse.Namespace) -> Callable[[str], None]:
+    """Where a long command's progress lines go: stderr, or nowhere under ``-q``."""
+    if getattr(args, "quiet", False):
+        return lambda line: None
+    return lambda line: print(line, file=sys.stderr, flush=True)
 
 
 def add_backend_arguments(p: argparse.ArgumentParser, *, workers_help: str | None = None) -> None:

@@ -7,8 +7,8 @@ import dataclasses
 from typing import Any
 
 from ._common import (
-    add_backend_arguments, add_force_argument, add_learning_arguments, add_variant_argument, backend_from_args,
-    learning_overrides, output_folder, run_experiment, seed,
+    add_backend_arguments, add_force_argument, add_learning_arguments, add_quiet_argument, add_variant_argument,
+    backend_from_args, learning_overrides, output_folder, progress_of, run_experiment, seed,
 )
 
 
@@ -27,7 +27,10 @@ def _situp(args: argparse.Namespace) -> int:
     p = dataclasses.replace(p, online=args.online, variant=args.variant,
                             **({} if args.runs is None else {"runs": args.runs}),
                             **learning_overrides(args, "experiment situp", p))
-    return run_experiment("experiment situp", f"{args.out}/runs", backend, lambda b: run_situp(args.out, p, backend=b, force=args.force))
+    def job(b: Any) -> object:
+        return run_situp(args.out, p, backend=b, force=args.force, progress=progress_of(args))
+
+    return run_experiment("experiment situp", f"{args.out}/runs", backend, job)
 
 
 def register(subparsers: Any) -> None:
@@ -56,5 +59,6 @@ def register(subparsers: Any) -> None:
     add_learning_arguments(s, "40; 200 with --decisions")
     add_variant_argument(s)
     add_force_argument(s)
+    add_quiet_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_situp)

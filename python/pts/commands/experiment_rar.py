@@ -10,7 +10,10 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import EXIT_USAGE, add_force_argument, add_variant_argument, experiment_subparsers, output_folder, seed
+from ._common import (
+    EXIT_USAGE, add_force_argument, add_quiet_argument, add_variant_argument, experiment_subparsers, output_folder,
+    progress_of, seed,
+)
 
 
 def _rar(args: argparse.Namespace) -> int:
@@ -30,7 +33,7 @@ def _rar(args: argparse.Namespace) -> int:
 
     output_folder("experiment rar", args.out)
     try:
-        run_rar(args.out, dataclasses.replace(p, **kw), force=args.force)
+        run_rar(args.out, dataclasses.replace(p, **kw), force=args.force, progress=progress_of(args))
     except (ParamsMismatch, FolderBusy) as e:
         print(f"pts experiment rar: error: {e}", file=sys.stderr)
         return EXIT_USAGE
@@ -56,4 +59,5 @@ def register(subparsers: Any) -> None:
     s.add_argument("--quick", action="store_true", help="smoke version: 3 demonstrations, 2 SS, 2 RAR trials")
     add_variant_argument(s)
     add_force_argument(s)
+    add_quiet_argument(s)
     s.set_defaults(func=_rar)

@@ -11,8 +11,8 @@ import dataclasses
 from typing import Any
 
 from ._common import (
-    add_backend_arguments, add_force_argument, add_learning_arguments, add_variant_argument, backend_from_args,
-    experiment_subparsers, learning_overrides, output_folder, run_experiment, seed,
+    add_backend_arguments, add_force_argument, add_learning_arguments, add_quiet_argument, add_variant_argument,
+    backend_from_args, experiment_subparsers, learning_overrides, output_folder, progress_of, run_experiment, seed,
 )
 
 
@@ -29,7 +29,10 @@ def _walk(args: argparse.Namespace) -> int:
     p = dataclasses.replace(p, **kw, **learning_overrides(args, "experiment walk", p))
     backend = backend_from_args(args, "experiment walk", default_workers=default_workers())
     output_folder("experiment walk", args.out)
-    return run_experiment("experiment walk", f"{args.out}/runs", backend, lambda b: run_walk(args.out, p, backend=b, force=args.force))
+    def job(b: Any) -> object:
+        return run_walk(args.out, p, backend=b, force=args.force, progress=progress_of(args))
+
+    return run_experiment("experiment walk", f"{args.out}/runs", backend, job)
 
 
 def register(subparsers: Any) -> None:
@@ -50,5 +53,6 @@ def register(subparsers: Any) -> None:
     add_learning_arguments(s, "1000; 60 with --quick")
     add_variant_argument(s)
     add_force_argument(s)
+    add_quiet_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_walk)

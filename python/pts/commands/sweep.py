@@ -6,8 +6,8 @@ import argparse
 from typing import Any
 
 from ._common import (
-    HelpFormatter, add_backend_arguments, add_force_argument, add_variant_argument, backend_from_args, output_folder,
-    run_experiment, seed,
+    HelpFormatter, add_backend_arguments, add_force_argument, add_quiet_argument, add_variant_argument,
+    backend_from_args, output_folder, progress_of, run_experiment, seed,
 )
 
 EPILOG = """\
@@ -61,7 +61,7 @@ def _situp(args: argparse.Namespace) -> int:
         return run_experiment(
             "sweep situp", f"{args.out}/units.jsonl (and the table)", backend,
             lambda b: run_sweep(args.out, grid, n_demos=args.n_demos, demo_seed=args.demo_seed, task=task,
-                                backend=b, force=args.force),
+                                backend=b, force=args.force, progress=progress_of(args)),
         )
     except ParamError as e:
         parser.error(str(e))  # exits (2)
@@ -97,5 +97,6 @@ def register(subparsers: Any) -> None:
                    help="how a sub-goal value becomes a reward: paper (eq. 7, default) or potential")
     add_variant_argument(s)
     add_force_argument(s)
+    add_quiet_argument(s)
     add_backend_arguments(s)
     s.set_defaults(func=_situp, parser=s)
