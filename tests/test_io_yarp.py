@@ -152,3 +152,32 @@ def test_a_simulated_situp_dumped_as_yarp_encodes_to_the_same_pts(tmp_path: Path
     b = pts.encode(back, specs, channel_names=back.channel_names)
     assert a.string == b.string and len(a) > 0
     np.testing.assert_array_equal(a.event_times, b.event_times)
+
+
+def test_a_folder_of_an_icubs_dumps_loads_as_one_recording(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``pts.io.load(root)`` (and so every command) reads a tree of port dumps as the iCub's logger
+    writes it: every port, named by the port map, on one clock."""
+    import json
+
+    import pts.sim
+    from pts.cli import main
+
+    rec = pts.sim.demonstrate("situp", n=1)[0]
+    yarp.save_icub(rec, tmp_path / "log")
+    whole = pts.io.load(tmp_path / "log")
+    assert whole == yarp.load_icub(tmp_path / "log", task=None) and whole.n_channels > 11
+    real = pts.presets.table_i("situp", "real")
+    some = pts.io.load(tmp_path / "log", channels=[str(s.channel) for s in real])
+    assert some == yarp.load_icub(tmp_path / "log", task="situp")
+    assert main(["encode", str(tmp_path / "log"), "--preset", "situp-real", "-q", "-o", str(tmp_path / "e.json")]) == 0
+    encoded = json.loads((tmp_path / "e.json").read_text())["trials"][0]["pts"]
+    assert encoded == pts.encode(some, real).string and len(encoded) > 0
+    with pytest.raises(RecordingFileError, match=r"no channel \['nope'\]; the dumps hold"):
+        pts.io.load(tmp_path / "log", channels=["nope"])
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(RecordingFileError, match="neither YARP dumps .* nor a ROS 2 bag"):
+        pts.io.load(tmp_path / "empty")
+    other = tmp_path / "other" / "a"
+    yarp.save(rec.select(["torso_pitch_enc"]), other, port="/my/port")
+    with pytest.raises(RecordingFileError, match=r"no dump of an iCub port .* pts.io.yarp.load_ports"):
+        pts.io.load(tmp_path / "other")

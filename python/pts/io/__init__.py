@@ -32,12 +32,36 @@ _FORMATS: tuple[ModuleType, ...] = (csv, npz, parquet)
 
 
 def _format(path: str | Path) -> ModuleType:
+    if Path(path).is_dir():
+        _refuse_folder(Path(path))
     suffix = Path(path).suffix.lower()
     for mod in _FORMATS:
         if suffix in mod.SUFFIXES:
             return mod
     known = [s for m in _FORMATS for s in m.SUFFIXES]
     raise RecordingFileError(path, f"unknown file type {suffix or '(no suffix)'!r}; known: {known}")
+
+
+def _refuse_folder(folder: Path) -> None:
+    """A folder that is neither a YARP dump, a tree of them nor a ROS 2 bag."""
+    raise RecordingFileError(folder, "a folder with neither YARP dumps (data.log + info.log) nor a ROS 2 bag "
+                             "(metadata.yaml) in it; give a file or such a folder")
+
+
+def _load_icub_tree(root: Path, rate_hz: float | None, channels: Sequence[str] | None, **options: Any) -> Recording:
+    """A folder of several ports' dumps, as an iCub's logger writes them: every iCub port under
+    it, named by the port map, on one clock (:func:`pts.io.yarp.load_icub`, ``task=None``)."""
+    try:
+        rec = yarp.load_icub(root, task=None, rate_hz=rate_hz, **options)
+    except RecordingFileError as e:
+        raise RecordingFileError(root, f"{str(e).removeprefix(f'{root}: ')}; other ports' dumps: "
+                                 "pts.io.yarp.load_ports(folders, rate_hz=...)") from None
+    if channels is None:
+        return rec
+    missing = [c for c in channels if c not in rec.channel_names]
+    if missing:
+        raise RecordingFileError(root, f"no channel {missing}; the dumps hold {list(rec.channel_names)}")
+    return rec.select(list(channels))
 
 
 def suffixes() -> tuple[str, ...]:
@@ -54,8 +78,10 @@ def load(
     **options: Any,
 ) -> Recording:
     """Read a recording; the format follows the suffix (.csv/.tsv, .npz, .parquet/.pq); a
-    ``yarpdatadumper`` folder (or its ``data.log``) is read by :func:`pts.io.yarp.read`, a ROS 2
-    bag (a folder holding ``metadata.yaml``, or a ``.mcap``/``.db3`` file) by :func:`pts.io.ros.read`.
+    ``yarpdatadumper`` folder (or its ``data.log``) is read by :func:`pts.io.yarp.read`, a folder
+    of several ports' dumps (an iCub's log) by :func:`pts.io.yarp.load_icub` (every iCub port,
+    named by the port map, on one clock: ``rate_hz`` or the fastest port's), a ROS 2 bag (a
+    folder holding ``metadata.yaml``, or a ``.mcap``/``.db3`` file) by :func:`pts.io.ros.read`.
 
     Args:
         rate_hz: sampling rate (Hz) for files without time stamps; for a ROS 2 bag, the clock its
@@ -65,6 +91,8 @@ def load(
         options: format-specific, e.g. ``time_column=`` (CSV, Parquet), ``delimiter=`` (CSV),
             ``topics=``, ``clock=`` (ROS 2 bags).
     """
+    if Path(path).is_dir() and not yarp.is_dump(path) and not ros.is_bag(path) and yarp.find_dumps(path):
+        return _load_icub_tree(Path(path), rate_hz, channels, **options)
     reader: Any = yarp if yarp.is_dump(path) else ros if ros.is_bag(path) else _format(path)
     try:
         return reader.read(path, rate_hz=rate_hz, channels=channels, nan=nan, **options)
