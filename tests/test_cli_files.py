@@ -179,3 +179,13 @@ def test_console_script_in_a_subprocess(trials: list[Path], specs_file: Path) ->
     assert bad.returncode == 1 and "pts compare: error: missing.csv" in bad.stderr
     usage = subprocess.run([sys.executable, "-m", "pts.cli", "reference"], capture_output=True, text=True, env=env)
     assert usage.returncode == 2 and "required" in usage.stderr
+
+
+def test_a_commands_file_errors_name_its_flags_not_the_readers_keywords(tmp_path: Path,
+                                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    np.savetxt(tmp_path / "plain.csv", np.arange(30.0).reshape(10, 3), delimiter=",")  # no header, no time
+    assert main(["encode", str(tmp_path / "plain.csv"), "--preset", "situp-sim", "-q"]) == 1
+    err = capsys.readouterr().err
+    assert "pass --time-column or --input-rate" in err and "time_column=" not in err and "rate_hz=" not in err
+    with pytest.raises(io.RecordingFileError, match="pass time_column= or rate_hz="):  # the library's own words
+        io.load(tmp_path / "plain.csv")

@@ -203,6 +203,18 @@ def load_trials(paths: Sequence[str], args: argparse.Namespace, *, progress: boo
                                  **options)
     except UnknownOptionError as e:  # name the flag, not the keyword
         raise ValueError(f"{e.path}: --{e.option.replace('_', '-')} does not apply to this kind of file") from None
+    except ValueError as e:  # the readers' advice names their keywords; a command's user has flags
+        raise ValueError(_as_flags(str(e))) from None
+
+
+#: The readers' keywords that a file command sets by a flag, as their messages spell them.
+_FLAGS = {"time_column=": "--time-column", "rate_hz=": "--input-rate"}
+
+
+def _as_flags(message: str) -> str:
+    for keyword, flag in _FLAGS.items():
+        message = message.replace(keyword, flag)
+    return message
 
 
 def encode_all(recs: Sequence[Recording], specs: Sequence[SensorSpec], paths: Sequence[str],
