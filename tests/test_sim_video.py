@@ -164,3 +164,22 @@ def test_record_video_one_frame_per_step(gl: None, tmp_path) -> None:
     e.close()
     n, secs = imageio_ffmpeg.count_frames_and_secs(str(folder / "situp-episode-0.mp4"))
     assert n == 3 and secs == pytest.approx(3 * 0.6, abs=0.05)
+
+
+def test_pts_record_video_keeps_every_frame_of_a_situp(gl: None, tmp_path) -> None:
+    """``pts.sim.RecordVideo`` on an ``rgb_array_list`` env: every frame of reset and the steps,
+    a real-time video at ``render_fps`` (Gymnasium's own wrapper keeps one per step, above)."""
+    pytest.importorskip("moviepy")
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
+
+    folder = tmp_path / "videos"
+    env = gym.make(pts.sim.SITUP_ID, render_mode="rgb_array_list", render_fps=10, width=64, height=48, record="none")
+    e = pts.sim.RecordVideo(env, str(folder), episode_trigger=lambda k: True, name_prefix="situp")
+    assert e.metadata["render_fps"] == 10
+    e.reset(seed=0)
+    e.step(1)
+    *_, term, _, info = e.step(1)
+    assert term and info["success"]
+    e.close()
+    n, secs = imageio_ffmpeg.count_frames_and_secs(str(folder / "situp-episode-0.mp4"))
+    assert n == 13 and secs == pytest.approx(1.3, abs=0.05)  # 0.0, 0.1, …, 1.2 s of the sit-up

@@ -47,6 +47,7 @@ if TYPE_CHECKING:  # the real names, for type checkers; at run time they load on
     from .tasks.walk.env import WalkEnv
     from .tasks.walk.scene import WalkConfig, WalkScene
     from .tasks.walk.walk import WALK_ACTIONS, WalkTask
+    from .video import RecordVideo
 
 # Everything else loads MuJoCo: import it on first use (PEP 562), so that `import pts` — which
 # reads the Table I presets from this package's data — stays light for users of robot logs.
@@ -76,6 +77,7 @@ _LAZY = {
     "WalkTask": ".tasks.walk.walk",
     "WalkConfig": ".tasks.walk.scene",
     "WalkScene": ".tasks.walk.scene",
+    "RecordVideo": ".video",
 }
 
 
@@ -104,6 +106,7 @@ __all__ = [
     "RarSchedule",
     "RATE_HZ",
     "Recording",
+    "RecordVideo",
     "RollAndRiseEnv",
     "SITUP_ENTRY_POINT",
     "SITUP_ID",
