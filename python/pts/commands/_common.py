@@ -102,6 +102,28 @@ def add_input_options(p: argparse.ArgumentParser, *, specs: bool = True) -> None
     add_quiet_argument(p)
 
 
+def add_file_command(
+    sub: Any, name: str, *, help: str, description: str, inputs: Sequence[tuple[str, str | None, str, str]],
+    output: str | None = "write there instead of stdout", output_metavar: str = "FILE",
+    output_required: bool = False,
+) -> argparse.ArgumentParser:
+    """The parser of a command that reads recordings: ``pts NAME INPUTS… [input options] [-o OUT]``.
+
+    ``inputs``: the positional arguments, ``(dest, nargs, metavar, help)`` each (nargs None: one
+    file); :func:`add_input_options` reads them; ``output``: the help of ``-o/--out`` (dest
+    ``output``), or None for a command without one. The caller adds its own options and
+    ``set_defaults(func=...)``.
+    """
+    p = sub.add_parser(name, help=help, description=description, epilog=EPILOG, formatter_class=HelpFormatter)
+    for dest, nargs, metavar, text in inputs:
+        p.add_argument(dest, nargs=nargs, metavar=metavar, help=text)
+    add_input_options(p)
+    if output is not None:
+        p.add_argument("-o", "--out", "--output", dest="output", metavar=output_metavar, required=output_required,
+                       help=output)
+    return p
+
+
 def add_quiet_argument(p: argparse.ArgumentParser) -> None:
     """``-q/--quiet``: no progress lines on stderr (errors and results still show). ``pts -q
     COMMAND`` sets it for any command."""

@@ -7,7 +7,11 @@ import json
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials,
+    EXIT_OK,
+    add_file_command,
+    choose_specs,
+    data_errors,
+    load_trials,
     write_output,
 )
 
@@ -48,17 +52,16 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub: Any) -> None:
     """Add ``pts compare`` to the sub-command parsers."""
-    p = sub.add_parser(
-        "compare", help="PTS, ED and TW similarity of two trials",
+    p = add_file_command(
+        sub, "compare", help="PTS, ED and TW similarity of two trials",
         description="Compare CURRENT with REFERENCE: their PTS and LCS, and three similarities in "
         "(0, 1]: PTS |LCS|/|o_r| (eq. 11), TW (eq. 10: 1/(1 + c_t sum_i DTW)) and ED (eq. 9: "
         "1/(1 + c_e sum_i ||cur_i - ref_i||)), over the specs' channels in their own units. "
         "c_e and c_t default to 1 / sum_i ||reference channel i||.",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("reference", None, "REFERENCE", "reference trial file"),
+                ("current", None, "CURRENT", "trial file compared with it")],
+        output=None,
     )
-    p.add_argument("reference", metavar="REFERENCE", help="reference trial file")
-    p.add_argument("current", metavar="CURRENT", help="trial file compared with it")
-    add_input_options(p)
     p.add_argument("--c-e", type=float, metavar="C", help="ED scale (1 / channel units)")
     p.add_argument("--c-t", type=float, metavar="C", help="TW scale (1 / channel units)")
     p.add_argument("--window", type=int, metavar="SAMPLES", help="TW Sakoe-Chiba band (default: none)")

@@ -11,9 +11,18 @@ from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, EXIT_USAGE, HelpFormatter, Progress, add_backend_arguments, add_input_options,
-    backend_from_args, choose_specs, data_errors, encode_all, load_trials, write_output,
+    EXIT_OK,
+    EXIT_USAGE,
+    Progress,
+    add_backend_arguments,
+    add_file_command,
+    backend_from_args,
+    choose_specs,
+    data_errors,
+    encode_all,
+    load_trials,
     refuse_input_as_output,
+    write_output,
 )
 
 
@@ -87,17 +96,15 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub: Any) -> None:
     """Add ``pts encode`` to the sub-command parsers."""
-    p = sub.add_parser(
-        "encode", help="PTS of each trial file (JSON or CSV)",
+    p = add_file_command(
+        sub, "encode", help="PTS of each trial file (JSON or CSV)",
         description="Encode each trial: RSST change score per sensor, peaks -> transitions, the "
         "symbols sorted by time. Prints, per trial, the PTS string and each event's symbol, "
         "sample index and time (s).",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("files", "+", "FILE", "trial recordings")],
+        output="write there instead of stdout",
     )
-    p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
-    add_input_options(p)
     p.add_argument("--format", choices=("json", "csv"), default="json", help="output format (default json)")
-    p.add_argument("-o", "--out", "--output", dest="output", metavar="FILE", help="write there instead of stdout")
     add_backend_arguments(p, workers_help="with --backend ray: at most N Ray workers (default: one per CPU "
                           "of the cluster); locally, -j/--jobs sets the threads")
     p.set_defaults(func=run)

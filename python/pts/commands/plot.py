@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials
+from ._common import EXIT_OK, add_file_command, choose_specs, data_errors, load_trials
 
 
 @data_errors("plot")
@@ -21,15 +21,13 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub: Any) -> None:
     """Add ``pts plot`` to the sub-command parsers."""
-    p = sub.add_parser(
-        "plot", help="Fig. 3-style figure of one trial",
+    p = add_file_command(
+        sub, "plot", help="Fig. 3-style figure of one trial",
         description="Draw, for each sensor, its signal (channel units), its normalised RSST change "
         "score (0..1, shaded; dotted: the peak threshold) and its detected transitions (dashed), "
         "and the PTS symbols along the time axis (s). Needs matplotlib (pip install 'pts[plot]').",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("file", None, "FILE", "trial recording")],
+        output="image file (.png, .pdf, .svg)", output_metavar="IMAGE", output_required=True,
     )
-    p.add_argument("file", metavar="FILE", help="trial recording")
-    p.add_argument("-o", "--out", "--output", dest="output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
     p.add_argument("--title", help="figure title (default: the PTS string)")
-    add_input_options(p)
     p.set_defaults(func=run)

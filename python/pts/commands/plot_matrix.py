@@ -7,7 +7,11 @@ from pathlib import Path
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
+    EXIT_OK,
+    add_file_command,
+    choose_specs,
+    data_errors,
+    encode_all,
     load_trials,
 )
 
@@ -31,13 +35,11 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub: Any) -> None:
     """Add ``pts plot-matrix`` to the sub-command parsers."""
-    p = sub.add_parser(
-        "plot-matrix", help="heat map of the PTS similarity of many trials",
+    p = add_file_command(
+        sub, "plot-matrix", help="heat map of the PTS similarity of many trials",
         description="Encode every trial and draw S[i, j] = |LCS(o_i, o_j)| / |o_i| (row i as the "
         "reference), with the eq. (1) reference outlined. Needs matplotlib (pip install 'pts[plot]').",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("files", "+", "FILE", "trial recordings")],
+        output="image file (.png, .pdf, .svg)", output_metavar="IMAGE", output_required=True,
     )
-    p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
-    p.add_argument("-o", "--out", "--output", dest="output", metavar="IMAGE", required=True, help="image file (.png, .pdf, .svg)")
-    add_input_options(p)
     p.set_defaults(func=run)

@@ -8,9 +8,14 @@ from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, encode_all,
-    load_trials, write_output,
+    EXIT_OK,
+    add_file_command,
+    choose_specs,
+    data_errors,
+    encode_all,
+    load_trials,
     refuse_input_as_output,
+    write_output,
 )
 
 
@@ -55,15 +60,13 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub: Any) -> None:
     """Add ``pts reference`` to the sub-command parsers."""
-    p = sub.add_parser(
-        "reference", help="choose the reference trial (eq. 1) and score every trial",
+    p = add_file_command(
+        sub, "reference", help="choose the reference trial (eq. 1) and score every trial",
         description="Encode every trial and choose the reference i^r = argmax_i sum_{j != i} "
         "|LCS(o_i, o_j)| (eq. 1; ties -> the first). Prints each trial's score and its PTS "
         "similarity |LCS(o_r, o_j)| / |o_r| to the reference.",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("files", "+", "FILE", "trial recordings (demonstrations)")],
+        output="write there instead of stdout",
     )
-    p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings (demonstrations)")
-    add_input_options(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("-o", "--out", "--output", dest="output", metavar="FILE", help="write there instead of stdout")
     p.set_defaults(func=run)

@@ -7,9 +7,13 @@ import json
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials,
-    write_output,
+    EXIT_OK,
+    add_file_command,
+    choose_specs,
+    data_errors,
+    load_trials,
     refuse_input_as_output,
+    write_output,
 )
 
 
@@ -39,17 +43,15 @@ def run(args: argparse.Namespace) -> int:
 
 def register(sub: Any) -> None:
     """Add ``pts subgoals`` to the sub-command parsers."""
-    p = sub.add_parser(
-        "subgoals", help="sub-goals common to many trials (the MLCS of their PTSs)",
+    p = add_file_command(
+        sub, "subgoals", help="sub-goals common to many trials (the MLCS of their PTSs)",
         description="Encode every trial and print the longest subsequence common to all their "
         "PTSs (paper Sec. IV-2), with each sub-goal's sensor and its mean time (s from each "
         "trial's start). Exact dominant-point MLCS; --max-front bounds its search levels.",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("files", "+", "FILE", "trial recordings")],
+        output="write there instead of stdout",
     )
-    p.add_argument("files", nargs="+", metavar="FILE", help="trial recordings")
-    add_input_options(p)
     p.add_argument("--max-front", type=int, default=20_000, metavar="N",
                    help="points per MLCS search level before it turns into a beam search (default 20000)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    p.add_argument("-o", "--out", "--output", dest="output", metavar="FILE", help="write there instead of stdout")
     p.set_defaults(func=run)

@@ -6,7 +6,11 @@ import argparse
 from typing import Any
 
 from ._common import (
-    EPILOG, EXIT_OK, HelpFormatter, add_input_options, choose_specs, data_errors, load_trials,
+    EXIT_OK,
+    add_file_command,
+    choose_specs,
+    data_errors,
+    load_trials,
     refuse_input_as_output,
 )
 
@@ -64,8 +68,8 @@ def register(sub: Any) -> None:
     """Add ``pts tune`` to the sub-command parsers."""
     from ..tune import DEFAULT_N_C, DEFAULT_N_R
 
-    p = sub.add_parser(
-        "tune", help="choose RSST n_r, n_c per sensor from demonstrations",
+    p = add_file_command(
+        sub, "tune", help="choose RSST n_r, n_c per sensor from demonstrations",
         description="For each sensor, try every (n_r, n_c) of the grid and keep the one whose "
         "transitions recur most consistently across the given demonstrations: the mean over "
         "pairs of r = matched/max(|a|, |b|), matching transitions in order within --tolerance of "
@@ -74,10 +78,9 @@ def register(sub: Any) -> None:
         "with a mean number of transitions in [--min-events, --max-events]. It uses ONLY the "
         "demonstrations given here (no trials of a learner, no labels). Prints the table in the "
         "form of paper Table I and writes it as a specs TOML (-o).",
-        epilog=EPILOG, formatter_class=HelpFormatter,
+        inputs=[("files", "+", "DEMO", "demonstration recordings (at least 2)")],
+        output="write the tuned specs there", output_metavar="TOML",
     )
-    p.add_argument("files", nargs="+", metavar="DEMO", help="demonstration recordings (at least 2)")
-    add_input_options(p)
     p.add_argument("--channels", metavar="A,B,...", help="tune only these sensors (channel, name or symbol)")
     p.add_argument("--n-r", type=_ints, default=DEFAULT_N_R, metavar="LIST",
                    help=f"n_r candidates, samples (default {','.join(map(str, DEFAULT_N_R))})")
@@ -89,5 +92,4 @@ def register(sub: Any) -> None:
     p.add_argument("--max-events", type=float, default=12.0, help="most mean transitions per demo (default 12)")
     p.add_argument("--no-chance", action="store_true",
                    help="do not correct the pair ratios for chance matches (default: corrected, 0 = chance)")
-    p.add_argument("-o", "--out", "--output", dest="output", metavar="TOML", help="write the tuned specs there")
     p.set_defaults(func=run)
