@@ -16,9 +16,11 @@ median over channels of the MAD of first differences / (√2 · 0.6745); ``rbf``
 standardised variance).
 
 Metrics: F1 with a margin of 5 samples (ruptures.metrics.precision_recall; no prediction
-scores F1 = 0) and segment covering (Arbeláez et al. 2011). Usage::
+scores F1 = 0) and segment covering (Arbeláez et al. 2011). The baselines' predictions are
+cached per series and ruptures version (the rbf cost is slow), by default in
+``~/.cache/pts/detect_grid.json``; ``--no-cache`` recomputes them. Usage::
 
-    python benches/detect_grid.py [--quick] [--json OUT]
+    python benches/detect_grid.py [--quick] [--json OUT] [--methods a,b] [--cache FILE | --no-cache]
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import os
 import sys
 import time
 from collections import defaultdict
@@ -144,12 +147,31 @@ def methods() -> dict[str, Callable[[np.ndarray], list[int]]]:
     }
 
 
+#: Methods whose predictions depend only on the series and ruptures' version (cached).
+CACHED = ("pelt l2", "binseg l2", "pelt rbf", "binseg rbf")
+
+
+def _cache_key(name: str, case: dict[str, Any]) -> str:
+    import ruptures as rpt
+
+    return f"{rpt.__version__}|{name}|" + json.dumps(case, sort_keys=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="one seed per setting")
     ap.add_argument("--methods", default=None, help="comma-separated subset of the methods")
     ap.add_argument("--json", default=None, help="write the per-family table as JSON here")
+    default_cache = os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"),
+                                 "pts", "detect_grid.json")
+    ap.add_argument("--cache", default=default_cache, help="baseline predictions cache (JSON)")
+    ap.add_argument("--no-cache", action="store_true", help="recompute the baselines")
     args = ap.parse_args(argv)
+    cache: dict[str, list[int]] = {}
+    if not args.no_cache and os.path.exists(args.cache):
+        with open(args.cache) as fh:
+            cache = json.load(fh)
+    dirty = False
     meths = methods()
     if args.methods:
         meths = {k: v for k, v in meths.items() if k in args.methods.split(",")}
@@ -158,11 +180,23 @@ def main(argv: list[str] | None = None) -> int:
     for case in grid(args.quick):
         x, bk = make(case)
         for name, fn in meths.items():
+            key = _cache_key(name, case) if name in CACHED else None
             t0 = time.perf_counter()
-            pred = fn(x)
+            if key is not None and key in cache and not args.no_cache:
+                pred = cache[key]
+            else:
+                pred = fn(x)
+                if key is not None:
+                    cache[key] = pred
+                    dirty = True
             secs[name] += time.perf_counter() - t0
             res[name][case["gen"]].append(f1(bk, pred))
             res[name][case["gen"] + ":cov"].append(covering(bk, pred, len(x)))
+    if dirty and not args.no_cache:
+        os.makedirs(os.path.dirname(os.path.abspath(args.cache)), exist_ok=True)
+        with open(args.cache + ".tmp", "w") as fh:
+            json.dump(cache, fh)
+        os.replace(args.cache + ".tmp", args.cache)
     fams = ("pw_constant", "pw_linear", "pw_wavy", "pw_normal")
     head = f"{'method':<18}" + "".join(f"{f:>20}" for f in fams) + f"{'mean':>16}{'seconds':>9}"
     print(head + "\n" + " " * 18 + "".join(f"{'F1 / cover':>20}" for f in fams) + f"{'F1 / cover':>16}")

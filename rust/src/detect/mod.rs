@@ -10,10 +10,12 @@
 
 mod ar_cost;
 mod candidates;
+mod full_cost;
 mod select;
 
 use crate::error::{ensure_finite, Error, Result};
 use ar_cost::{ArCost, MAX_ORDER};
+use full_cost::{FullCost, MAX_CHANNELS};
 
 /// Options of [`detect`]; [`DetectParams::default`] is what `pts.detect` uses.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,11 +127,12 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
         ensure_finite(c, &format!("channel {j}"))?;
     }
     let d_in = columns.len();
+    let correlated = params.products && (2..=MAX_CHANNELS).contains(&d_in);
     let mut chans: Vec<Vec<f64>> = columns
         .iter()
         .map(|c| candidates::standardised(c))
         .collect();
-    if params.products && (2..=4).contains(&d_in) {
+    if correlated {
         for i in 0..d_in {
             for j in i + 1..d_in {
                 let prod = chans[i].iter().zip(&chans[j]).map(|(a, b)| a * b).collect();
@@ -163,17 +166,35 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
         .zip(&costs)
         .map(|(cs, c)| select::screen(&[c], cs, params.window, n, penalty(1), 0.5))
         .collect();
-    let all: Vec<&ArCost> = costs.iter().collect();
     let mut union: Vec<usize> = kept.iter().flatten().copied().collect();
     union.sort_unstable();
     union.dedup();
-    let change_points = select::segment(&all, &union, n, min_size, penalty(all.len()));
+    let change_points = if correlated {
+        // The products only propose; the joint test is the full-covariance likelihood, whose
+        // parameters are d·(p + 1) coefficients and d·(d + 1)/2 covariances.
+        let joint = FullCost::new(&chans[..d_in], params.order);
+        let k = (d_in * (params.order + 1) + d_in * (d_in + 1) / 2) as f64;
+        let pen = params.beta * k * (n as f64).ln();
+        select::segment(&|a, b| joint.cost(a, b), &union, n, min_size, pen)
+    } else {
+        let all: Vec<&ArCost> = costs.iter().collect();
+        select::segment(
+            &|a, b| select::cost(&all, a, b),
+            &union,
+            n,
+            min_size,
+            penalty(all.len()),
+        )
+    };
     // One channel alone is the joint test: the same segmentation, not computed twice.
-    let per_channel = if all.len() == 1 {
+    let per_channel = if chans.len() == 1 {
         vec![change_points.clone()]
     } else {
         (0..d_in)
-            .map(|j| select::segment(&[&costs[j]], &kept[j], n, min_size, penalty(1)))
+            .map(|j| {
+                let c = &costs[j];
+                select::segment(&|a, b| c.cost(a, b), &kept[j], n, min_size, penalty(1))
+            })
             .collect()
     };
     Ok(Detection {

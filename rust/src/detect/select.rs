@@ -10,7 +10,7 @@ use super::ar_cost::ArCost;
 use super::candidates::Candidate;
 
 /// The total cost of `[a, b)` over channels.
-fn cost(costs: &[&ArCost], a: usize, b: usize) -> f64 {
+pub(crate) fn cost(costs: &[&ArCost], a: usize, b: usize) -> f64 {
     costs.iter().map(|c| c.cost(a, b)).sum()
 }
 
@@ -41,7 +41,7 @@ pub(crate) fn screen(
 /// Optimal partitioning of `[0, n)` with boundaries among `positions` (sorted), each change
 /// paying `penalty`; then every change point refined between its neighbours.
 pub(crate) fn segment(
-    costs: &[&ArCost],
+    cost: &dyn Fn(usize, usize) -> f64,
     positions: &[usize],
     n: usize,
     min_size: usize,
@@ -64,7 +64,7 @@ pub(crate) fn segment(
             if pts[j] - pts[i] < min_size || !best[i].is_finite() {
                 continue;
             }
-            let v = best[i] + cost(costs, pts[i], pts[j]) + penalty;
+            let v = best[i] + cost(pts[i], pts[j]) + penalty;
             if v < best[j] {
                 best[j] = v;
                 back[j] = i;
@@ -80,12 +80,12 @@ pub(crate) fn segment(
         }
     }
     cps.reverse();
-    refine(costs, &cps, n, min_size)
+    refine(cost, &cps, n, min_size)
 }
 
 /// Each change point moved to the cheapest split between its (already refined) left
 /// neighbour and its right neighbour.
-fn refine(costs: &[&ArCost], cps: &[usize], n: usize, min_size: usize) -> Vec<usize> {
+fn refine(cost: &dyn Fn(usize, usize) -> f64, cps: &[usize], n: usize, min_size: usize) -> Vec<usize> {
     let mut out: Vec<usize> = Vec::with_capacity(cps.len());
     for (i, &c) in cps.iter().enumerate() {
         let a = out.last().copied().unwrap_or(0);
@@ -94,7 +94,7 @@ fn refine(costs: &[&ArCost], cps: &[usize], n: usize, min_size: usize) -> Vec<us
         let hi = b.saturating_sub(min_size);
         let mut bestc = (f64::INFINITY, c);
         for t in lo..=hi {
-            let v = cost(costs, a, t) + cost(costs, t, b);
+            let v = cost(a, t) + cost(t, b);
             if v < bestc.0 {
                 bestc = (v, t);
             }
