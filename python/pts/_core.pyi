@@ -97,7 +97,7 @@ def dtw_sum(
 
 def detect(
     x: NDArray[np.float64], *, window: int = 8, columns: int | None = None, min_size: int | None = None, order: int = 1,
-    beta: float = 1.5, products: bool = True,
+    beta: float = 1.5, products: bool = True, shrink: float = 0.05,
 ) -> tuple[NDArray[np.int64], list[NDArray[np.int64]], NDArray[np.float64]]: ...
 def lcs_len_timed(
     a: NDArray[np.int64], ta: NDArray[np.float64], b: NDArray[np.int64], tb: NDArray[np.float64], tol: float

@@ -17,9 +17,14 @@ How (docs/detect.md has the measurements):
    cost + ``beta·(order+2)·d·ln n`` per change is kept (a BIC-style penalty, β = 1.5 calibrated
    on white noise, random walks and AR(1) series so that ≥ 95 % of them get no change point).
    A change of level, spread or dynamics counts; the series' own autocorrelation does not.
-3. **Channels**: the costs of all channels add up (and, with 2–4 channels, the products of
-   standardised channel pairs join them, so a change of correlation alone is seen); each
-   channel's own change points are in ``per_channel``.
+3. **Channels**: the costs of all channels add up. With 2–4 channels, the products of
+   standardised channel pairs propose candidates and a segment costs ``m·ln det Σ̂`` with Σ̂
+   the covariance of the channels' innovations (penalty ``beta·(d·(order+1) + d(d+1)/2)·ln n``),
+   so a change of correlation alone is seen. Each channel's own change points are in
+   ``per_channel``.
+4. **Placement**: each change point is placed between its neighbours with each segment's
+   variance raised by ``shrink`` times its channel's (a prior toward the channel's own level),
+   so the end of a gradual motion is not put where its last trace has died out.
 """
 
 from __future__ import annotations
@@ -81,6 +86,7 @@ def detect(
     order: int = 1,
     beta: float = 1.5,
     products: bool = True,
+    shrink: float = 0.05,
     full: bool = False,
 ) -> Any:
     """Change points of a series or a multichannel recording, with no parameter to set.
@@ -95,7 +101,11 @@ def detect(
         window: RSST n_r = n_c at the finest scale (≥ 2; the ladder doubles it).
         order: AR order of the segment model (0 = independent samples; 0–6).
         beta: penalty factor (> 0); larger finds fewer changes.
-        products: add products of channel pairs (2–4 channels) to see correlation changes.
+        products: with 2–4 channels, products of channel pairs propose candidates and the joint
+            test uses the full covariance of the channels, so correlation changes are seen.
+        shrink: localisation prior (≥ 0): while a change point is placed, each segment's
+            variance is raised by this fraction of its channel's; keeps the end of a gradual
+            motion from being placed where its last trace has died out.
         full: return a :class:`DetectResult` instead of the change points alone.
 
     Returns:
@@ -112,6 +122,8 @@ def detect(
     order = check_int(order, "order")
     if isinstance(beta, bool) or not isinstance(beta, (int, float, np.integer, np.floating)):
         raise TypeError(f"beta must be a number, got {type(beta).__name__}")
+    if isinstance(shrink, bool) or not isinstance(shrink, (int, float, np.integer, np.floating)):
+        raise TypeError(f"shrink must be a number, got {type(shrink).__name__}")
     ms: int | None = None
     if min_size is not None:
         if rate is not None:
@@ -123,7 +135,8 @@ def detect(
         else:
             ms = check_int(min_size, "min_size")
     cps, per, scores = _core.detect(
-        arr, window=window, min_size=ms, order=order, beta=float(beta), products=bool(products)
+        arr, window=window, min_size=ms, order=order, beta=float(beta), products=bool(products),
+        shrink=float(shrink),
     )
     if full:
         return DetectResult(cps, tuple(per), scores)
@@ -140,7 +153,7 @@ class Rsst:
     """
 
     def __init__(self, **options: Any) -> None:
-        allowed = {"min_size", "window", "order", "beta", "products", "rate"}
+        allowed = {"min_size", "window", "order", "beta", "products", "shrink", "rate"}
         unknown = set(options) - allowed
         if unknown:
             raise TypeError(f"unknown option(s) {sorted(unknown)}; allowed: {sorted(allowed)}")

@@ -66,6 +66,22 @@ impl ArCost {
     /// Cost of the segment `[a, b)` (`a < b ≤ n`): `m · ln σ̂²`; 0 for a segment with no
     /// residual beyond the p + 1 coefficients.
     pub(crate) fn cost(&self, a: usize, b: usize) -> f64 {
+        self.cost_plus(a, b, 0.0)
+    }
+
+    /// The innovation variance σ̂² of the segment `[a, b)` (that of the whole series for
+    /// `[0, n)`); 0 for a segment with no residual beyond the p + 1 coefficients.
+    pub(crate) fn variance(&self, a: usize, b: usize) -> f64 {
+        self.fit(a, b).map_or(0.0, |(_, v)| v)
+    }
+
+    /// `m · ln(σ̂² + add)`: the cost with the segment's variance raised by `add` ≥ 0.
+    pub(crate) fn cost_plus(&self, a: usize, b: usize, add: f64) -> f64 {
+        self.fit(a, b).map_or(0.0, |(m, v)| m * (v + add).ln())
+    }
+
+    /// The number of residuals m and the floored innovation variance of `[a, b)`.
+    fn fit(&self, a: usize, b: usize) -> Option<(f64, f64)> {
         let p = self.order;
         let k = p + 2;
         let start = (a + p).min(b);
@@ -74,7 +90,7 @@ impl ArCost {
         let m = hi[0] - lo[0];
         let q = p + 1; // coefficients
         if m <= q as f64 {
-            return 0.0;
+            return None;
         }
         // Unpack S (k×k symmetric) = hi − lo; A = S[..q, ..q], c = S[..q, q], yy = S[q, q].
         let mut s = [0.0f64; 64];
@@ -90,7 +106,7 @@ impl ArCost {
         let yy = s[q * k + q];
         let rss = yy - explained(&mut s, k, q);
         let var = (rss.max(0.0) / (m - q as f64)).max(self.floor);
-        m * var.ln()
+        Some((m, var))
     }
 }
 

@@ -90,6 +90,12 @@ impl FullCost {
     /// Cost of the segment `[a, b)` (`a < b ≤ n`): `m · ln det Σ̂`; 0 for a segment with no
     /// residual beyond the p + 1 coefficients.
     pub(crate) fn cost(&self, a: usize, b: usize) -> f64 {
+        self.cost_plus(a, b, &[0.0; MAX_CHANNELS])
+    }
+
+    /// `m · ln det(Σ̂ + diag(add))`: the cost with each channel's innovation variance raised
+    /// by `add[i]` ≥ 0.
+    pub(crate) fn cost_plus(&self, a: usize, b: usize, add: &[f64; MAX_CHANNELS]) -> f64 {
         let p = self.order;
         let k = p + 2;
         let q = p + 1;
@@ -128,7 +134,7 @@ impl FullCost {
                         v += bi[r] * block(i, j, r, c) * bj[c];
                     }
                 }
-                let v = v / (m - q as f64);
+                let v = v / (m - q as f64) + if i == j { add[i] } else { 0.0 };
                 cov[i * d + j] = v;
                 cov[j * d + i] = v;
             }

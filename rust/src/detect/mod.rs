@@ -6,7 +6,11 @@
 //! penalty makes the test one of significance against the series' own noise: white noise,
 //! random walks and AR processes are one AR process each and get no change points, at the
 //! rate measured in docs/detect.md. With 2 to 4 channels, the products of standardised channel
-//! pairs are added as channels, so that a change of correlation alone is seen.
+//! pairs propose candidates and the joint test is the likelihood with a full covariance of the
+//! channels' innovations, so that a change of correlation alone is seen. Each change point is
+//! finally placed under a likelihood whose segment variances are shrunk toward the channel's
+//! own ([`DetectParams::shrink`]): the end of a gradual motion is not put where its last trace
+//! has died out.
 
 mod ar_cost;
 mod candidates;
@@ -30,8 +34,12 @@ pub struct DetectParams {
     pub order: usize,
     /// Penalty factor β (> 0): a change must gain β·(order + 2)·d·ln n in −2·log-likelihood.
     pub beta: f64,
-    /// Add products of standardised channel pairs when there are 2 to 4 channels.
+    /// With 2 to 4 channels: products of standardised channel pairs propose candidates, and
+    /// the joint test is the full-covariance likelihood (a change of correlation alone is seen).
     pub products: bool,
+    /// Localisation prior (≥ 0): while a change point is placed, each segment's innovation
+    /// variance is raised by this fraction of its channel's variance over the whole series.
+    pub shrink: f64,
 }
 
 impl Default for DetectParams {
@@ -43,6 +51,7 @@ impl Default for DetectParams {
             order: 1,
             beta: 1.5,
             products: true,
+            shrink: 0.05,
         }
     }
 }
@@ -87,6 +96,12 @@ impl DetectParams {
             return Err(Error::invalid(format!(
                 "beta must be a finite number > 0, got {}",
                 self.beta
+            )));
+        }
+        if !(self.shrink.is_finite() && self.shrink >= 0.0) {
+            return Err(Error::invalid(format!(
+                "shrink must be a finite number >= 0, got {}",
+                self.shrink
             )));
         }
         Ok(())
@@ -166,6 +181,11 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
         .zip(&costs)
         .map(|(cs, c)| select::screen(&[c], cs, params.window, n, penalty(1), 0.5))
         .collect();
+    // Localisation prior: each channel's innovation variance over the whole series, scaled.
+    let adds: Vec<f64> = costs
+        .iter()
+        .map(|c| params.shrink * c.variance(0, n))
+        .collect();
     let mut union: Vec<usize> = kept.iter().flatten().copied().collect();
     union.sort_unstable();
     union.dedup();
@@ -175,11 +195,21 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
         let joint = FullCost::new(&chans[..d_in], params.order);
         let k = (d_in * (params.order + 1) + d_in * (d_in + 1) / 2) as f64;
         let pen = params.beta * k * (n as f64).ln();
-        select::segment(&|a, b| joint.cost(a, b), &union, n, min_size, pen)
+        let mut add = [0.0; MAX_CHANNELS];
+        add[..d_in].copy_from_slice(&adds[..d_in]);
+        select::segment(
+            &|a, b| joint.cost(a, b),
+            &|a, b| joint.cost_plus(a, b, &add),
+            &union,
+            n,
+            min_size,
+            pen,
+        )
     } else {
         let all: Vec<&ArCost> = costs.iter().collect();
         select::segment(
             &|a, b| select::cost(&all, a, b),
+            &|a, b| all.iter().zip(&adds).map(|(c, &v)| c.cost_plus(a, b, v)).sum(),
             &union,
             n,
             min_size,
@@ -192,8 +222,15 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
     } else {
         (0..d_in)
             .map(|j| {
-                let c = &costs[j];
-                select::segment(&|a, b| c.cost(a, b), &kept[j], n, min_size, penalty(1))
+                let (c, v) = (&costs[j], adds[j]);
+                select::segment(
+                    &|a, b| c.cost(a, b),
+                    &|a, b| c.cost_plus(a, b, v),
+                    &kept[j],
+                    n,
+                    min_size,
+                    penalty(1),
+                )
             })
             .collect()
     };
@@ -273,6 +310,10 @@ mod tests {
             },
             DetectParams {
                 min_size: Some(3),
+                ..p.clone()
+            },
+            DetectParams {
+                shrink: -0.1,
                 ..p.clone()
             },
         ] {

@@ -39,9 +39,11 @@ pub(crate) fn screen(
 }
 
 /// Optimal partitioning of `[0, n)` with boundaries among `positions` (sorted), each change
-/// paying `penalty`; then every change point refined between its neighbours.
+/// paying `penalty` under `cost`; then every change point refined between its neighbours
+/// under `place` (the cost that localises; see [`refine`]).
 pub(crate) fn segment(
     cost: &dyn Fn(usize, usize) -> f64,
+    place: &dyn Fn(usize, usize) -> f64,
     positions: &[usize],
     n: usize,
     min_size: usize,
@@ -80,11 +82,16 @@ pub(crate) fn segment(
         }
     }
     cps.reverse();
-    refine(cost, &cps, n, min_size)
+    refine(place, &cps, n, min_size)
 }
 
 /// Each change point moved to the cheapest split between its (already refined) left
 /// neighbour and its right neighbour.
+///
+/// The detector localises with each segment's innovation variance raised by a fraction of
+/// the channel's own (a conjugate prior's shrinkage of small variances): under the plain
+/// likelihood a quiet segment's tiny variance makes any trace of a fading motion very costly
+/// in it, so the end of a gradual motion is put where the last trace has died out, late.
 fn refine(cost: &dyn Fn(usize, usize) -> f64, cps: &[usize], n: usize, min_size: usize) -> Vec<usize> {
     let mut out: Vec<usize> = Vec::with_capacity(cps.len());
     for (i, &c) in cps.iter().enumerate() {

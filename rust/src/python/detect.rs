@@ -28,7 +28,7 @@ fn count(v: i64, name: &str, min: i64) -> PyResult<usize> {
 /// points, multi-scale scores N × C). See `pts.detect`.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)] // one keyword per DetectParams field, as Python sees them
-#[pyo3(name = "detect", signature = (x, *, window=8, columns=None, min_size=None, order=1, beta=1.5, products=true))]
+#[pyo3(name = "detect", signature = (x, *, window=8, columns=None, min_size=None, order=1, beta=1.5, products=true, shrink=0.05))]
 fn py_detect<'py>(
     py: Python<'py>,
     x: PyReadonlyArray2<'py, f64>,
@@ -38,6 +38,7 @@ fn py_detect<'py>(
     order: i64,
     beta: f64,
     products: bool,
+    shrink: f64,
 ) -> PyResult<DetectOut<'py>> {
     let params = DetectParams {
         window: count(window, "window", 2)?,
@@ -46,6 +47,7 @@ fn py_detect<'py>(
         order: count(order, "order", 0)?,
         beta,
         products,
+        shrink,
     };
     let view = x.as_array();
     let n = view.nrows();
