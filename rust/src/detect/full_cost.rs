@@ -1,8 +1,9 @@
 //! The joint cost of a segment of a few channels under a Gaussian model with a full covariance
 //! of the channels' AR(p) innovations, in O(d²·p²) per segment from prefix sums.
 //!
-//! Each channel `i` is fitted on its own by least squares, `x_{i,t} = c_i + Σ_k φ_{ik} x_{i,t-k}
-//! + e_{i,t}` (as in [`ArCost`](super::ar_cost::ArCost)); the segment then costs
+//! Each channel `i` is fitted on its own by least squares,
+//! `x_{i,t} = c_i + Σ_k φ_{ik} x_{i,t-k} + e_{i,t}` (as in [`ArCost`](super::ar_cost::ArCost));
+//! the segment then costs
 //! `m · ln det Σ̂` with `Σ̂ = EᵀE / (m − p − 1)` the covariance of the innovations over the
 //! `m` residual times. With one channel this is the AR cost. A change of the channels'
 //! correlation alone (same marginals) changes `det Σ̂` and is seen; the per-channel sum of costs
