@@ -87,9 +87,9 @@ def _table(out: Path) -> list[dict[str, str]]:
 
 def test_a_tiny_sweep_gives_the_local_table(backend: RayBackend, tmp_path: Path,
                                             monkeypatch: pytest.MonkeyPatch) -> None:
-    from pts.experiments import sweep
-    from pts.experiments.sweep import run_sweep
-    from pts.experiments.sweep_params import make_grid
+    from pts.experiments.sweep import experiment as sweep
+    from pts.experiments.sweep.experiment import run_sweep
+    from pts.experiments.sweep.params import make_grid
 
     monkeypatch.setattr(sweep, "figures_available", lambda: False)  # the figure is tested locally
 
@@ -108,7 +108,7 @@ def test_the_situp_experiment_on_ray_gives_the_local_runs(backend: RayBackend, t
     from pts.experiments import figures, run_situp
 
     monkeypatch.setattr(figures, "available", lambda: False)  # figures are the local tests' business
-    from pts.experiments.situp import SitUpParams
+    from pts.experiments.situp.experiment import SitUpParams
     from pts.learn import RunConfig
 
     p = SitUpParams(runs=1, seed=0, n_demos=2, run=RunConfig(max_episodes=4, n_consecutive=1))

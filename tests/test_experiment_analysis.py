@@ -11,7 +11,7 @@ import pytest
 import pts
 from pts.experiments import analysis, paper, report
 from pts.experiments.demonstration import DemoPhase, from_recordings
-from pts.experiments.situp import unique
+from pts.experiments.situp.experiment import unique
 from pts.experiments.store import RunStore, params_key
 
 SPECS = [pts.SensorSpec("A", 8, 8, channel="a"), pts.SensorSpec("B", 8, 8, channel="b")]

@@ -10,7 +10,7 @@ import pytest
 
 from pts.cli import main
 from pts.experiments import run_situp
-from pts.experiments.situp import SitUpParams
+from pts.experiments.situp.experiment import SitUpParams
 from pts.learn import RunConfig
 
 TINY_FINE = SitUpParams.fine(4, runs=1, seed=0, n_demos=2, rewards=("none", "PTS", "MLCS"),

@@ -11,7 +11,7 @@ import pytest
 
 from pts.cli import main
 from pts.experiments import figures, run_situp
-from pts.experiments.situp import SitUpParams
+from pts.experiments.situp.experiment import SitUpParams
 from pts.learn import RunConfig
 
 # One run per reward, 2 demonstrations, runs capped at 4 episodes: seconds, not minutes.

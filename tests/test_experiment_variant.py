@@ -16,7 +16,7 @@ from pts import variants
 from pts.cli import main
 from pts.experiments import run_situp
 from pts.experiments.demonstration import from_recordings, situp_specs
-from pts.experiments.situp import SitUpParams
+from pts.experiments.situp.experiment import SitUpParams
 from pts.learn import PTSSubGoal
 
 ENV = {"PYTHONPATH": str(Path(pts.__file__).parents[1])}
@@ -77,7 +77,7 @@ def test_variant_robust_runs_end_to_end_and_is_recorded(quick: dict[str, Path]) 
 
 
 def _ss_recordings(out: Path) -> list[np.ndarray]:
-    from pts.experiments.situp import unique
+    from pts.experiments.situp.experiment import unique
     from pts.experiments.store import RunStore
 
     store, res = RunStore(out), _results(out)
@@ -163,8 +163,8 @@ def test_tiny_situp_run_in_process_records_the_variant(tmp_path: Path) -> None:
 def test_walk_quick_with_the_robust_variant(tmp_path: Path) -> None:
     import dataclasses
 
-    from pts.experiments.walk import WalkParams, run_walk
-    from pts.experiments.walk_demonstration import walk_demonstration_phase
+    from pts.experiments.walk.experiment import WalkParams, run_walk
+    from pts.experiments.walk.demonstration import walk_demonstration_phase
 
     p = dataclasses.replace(WalkParams.quick(), variant="robust")
     res = run_walk(tmp_path, p, workers=2, progress=lambda m: None)
@@ -190,7 +190,7 @@ def test_rar_quick_with_the_robust_variant(tmp_path: Path) -> None:
     import dataclasses
 
     from pts.experiments.demonstration import demonstration_phase
-    from pts.experiments.rar import RarParams, run_rar, ss_situps
+    from pts.experiments.rar.experiment import RarParams, run_rar, ss_situps
     from pts.sim.tasks.rar.rar import roll_and_rise
 
     p = dataclasses.replace(RarParams.quick(), variant="robust")

@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pts.experiments import walk_analysis, walk_report
+from pts.experiments.walk import analysis as walk_analysis
+from pts.experiments.walk import report as walk_report
 from pts.experiments.demonstration import from_recordings
-from pts.experiments.walk import WalkParams
-from pts.experiments.walk_demonstration import WalkDemos, walk_specs
+from pts.experiments.walk.experiment import WalkParams
+from pts.experiments.walk.demonstration import WalkDemos, walk_specs
 
 
 def _run(converged: bool, speed: int | None, episodes: int, last: list[list[int]]) -> dict:

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import pts
-from pts.experiments import rar_analysis as ra
-from pts.experiments import rar_report
+from pts.experiments.rar import analysis as ra
+from pts.experiments.rar import report as rar_report
 from pts.experiments.demonstration import from_recordings
 
 SPECS = [pts.SensorSpec("A", 8, 8, channel="a"), pts.SensorSpec("B", 8, 8, channel="b")]

@@ -424,7 +424,7 @@ def test_an_atomic_output_gets_the_permissions_open_would_give(trials: tuple[lis
 TABLE_WRITER = """
 import sys
 from pathlib import Path
-from pts.experiments import sweep_table
+from pts.experiments.sweep import table as sweep_table
 out = Path(sys.argv[1])
 rows = [{"reward": "PTS", "seed": i, "converged": True, "speed": 3, "episodes": 3, "wall_s": 0.5} for i in range(400)]
 for write in (lambda: sweep_table.write_table(out, [], rows),

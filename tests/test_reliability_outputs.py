@@ -18,9 +18,9 @@ from pts.cli import main
 from pts.demo import example_recordings
 from pts.experiments import run_situp
 from pts.experiments.folder import FolderBusy, ParamsMismatch, locked
-from pts.experiments.situp import SitUpParams
+from pts.experiments.situp.experiment import SitUpParams
 from pts.experiments.store import RunStore
-from pts.experiments.sweep_table import UnitLog
+from pts.experiments.sweep.table import UnitLog
 from pts.learn import RunConfig
 from pts.recording import Recording
 
@@ -89,8 +89,8 @@ def test_the_command_says_why_a_rerun_is_refused(tmp_path: Path, capsys: pytest.
 
 
 def test_a_sweep_folder_refuses_other_demonstrations(tmp_path: Path) -> None:
-    from pts.experiments.sweep import run_sweep
-    from pts.experiments.sweep_params import make_grid
+    from pts.experiments.sweep.experiment import run_sweep
+    from pts.experiments.sweep.params import make_grid
 
     grid = make_grid(["n_consecutive=1", "max_episodes=2", "seed=0"])
     run_sweep(tmp_path, grid, n_demos=2, progress=lambda m: None)

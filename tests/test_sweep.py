@@ -11,9 +11,9 @@ import pytest
 from pts.cli import main
 from pts.execution import LocalBackend
 from pts.experiments import figures
-from pts.experiments.sweep import run_sweep, units_of
-from pts.experiments.sweep_params import ParamError, make_grid, parse_spec
-from pts.experiments.sweep_units import SweepUnit, resolve
+from pts.experiments.sweep.experiment import run_sweep, units_of
+from pts.experiments.sweep.params import ParamError, make_grid, parse_spec
+from pts.experiments.sweep.units import SweepUnit, resolve
 
 # 2 points x 2 rewards x 2 seeds, runs of at most 4 episodes converging on the first success.
 TINY_SPECS = ["epsilon=0.3,0.6", "n_consecutive=1", "max_episodes=4", "seed=0..1"]
@@ -215,7 +215,7 @@ def test_the_command_sweeps_the_fine_sit_up_with_potential_shaping(tmp_path: Pat
 
 def test_rsst_windows_of_one_sensor_reencode_the_demonstrations() -> None:
     from pts.experiments.demonstration import demonstration_phase
-    from pts.experiments.sweep_units import with_rsst
+    from pts.experiments.sweep.units import with_rsst
 
     demo = demonstration_phase(2, 0)
     sym = demo.specs[0].symbol

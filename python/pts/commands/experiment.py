@@ -13,7 +13,7 @@ from ._common import (
 
 
 def _situp(args: argparse.Namespace) -> int:
-    from ..experiments.situp import SitUpParams, default_workers, run_situp
+    from ..experiments.situp.experiment import SitUpParams, default_workers, run_situp
 
     if args.runs is not None and args.runs < 1:
         raise SystemExit(f"pts experiment situp: --runs must be >= 1, got {args.runs}")

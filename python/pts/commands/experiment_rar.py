@@ -19,7 +19,7 @@ from ._common import (
 def _rar(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from ..experiments.rar import RarParams, run_rar
+    from ..experiments.rar.experiment import RarParams, run_rar
 
     for name in ("trials", "random_per_length"):
         v = getattr(args, name)

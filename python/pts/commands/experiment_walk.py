@@ -17,8 +17,8 @@ from ._common import (
 
 
 def _walk(args: argparse.Namespace) -> int:
-    from ..experiments.situp import default_workers
-    from ..experiments.walk import WalkParams, run_walk
+    from ..experiments.situp.experiment import default_workers
+    from ..experiments.walk.experiment import WalkParams, run_walk
 
     if args.runs is not None and args.runs < 1:
         raise SystemExit(f"pts experiment walk: --runs must be >= 1, got {args.runs}")

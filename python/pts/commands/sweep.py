@@ -29,7 +29,7 @@ exit status: 0 ok, 1 some runs failed (the rest is kept), 2 usage error, 130 int
 
 
 def _param(text: str) -> str:
-    from ..experiments.sweep_params import ParamError, parse_spec
+    from ..experiments.sweep.params import ParamError, parse_spec
 
     try:
         parse_spec(text)
@@ -39,10 +39,10 @@ def _param(text: str) -> str:
 
 
 def _situp(args: argparse.Namespace) -> int:
-    from ..experiments.situp import default_workers
-    from ..experiments.sweep import run_sweep
-    from ..experiments.sweep_params import ParamError, make_grid
-    from ..experiments.sweep_units import SweepTask
+    from ..experiments.situp.experiment import default_workers
+    from ..experiments.sweep.experiment import run_sweep
+    from ..experiments.sweep.params import ParamError, make_grid
+    from ..experiments.sweep.units import SweepTask
 
     parser: argparse.ArgumentParser = args.parser
     if args.n_demos < 1:

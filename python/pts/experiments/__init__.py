@@ -7,7 +7,7 @@ Table IV walk columns; ``pts experiment walk``).
 
 from __future__ import annotations
 
-from .situp import SitUpParams, run_situp
-from .walk import WalkParams, run_walk
+from .situp.experiment import SitUpParams, run_situp
+from .walk.experiment import WalkParams, run_walk
 
 __all__ = ["SitUpParams", "WalkParams", "run_situp", "run_walk"]

@@ -25,7 +25,7 @@ class LearningWorker:
         q, run: the Q-learning constants and run limits (experiments; a sweep resolves them per unit).
         online: reward and update after every step.
         shaping: ``"paper"`` or ``"potential"``.
-        task: the sweep's shared settings (:class:`~pts.experiments.sweep_units.SweepTask`), else None.
+        task: the sweep's shared settings (:class:`~pts.experiments.sweep.units.SweepTask`), else None.
         phases: demonstration phases re-encoded with other RSST windows, by their overrides (sweeps).
     """
 

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from ..presets import table_i
-from .demonstration import DemoPhase, from_recordings
+from ...presets import table_i
+from ..demonstration import DemoPhase, from_recordings
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ def walk_demonstration_phase(n_demos: int, n_bad: int, seed: int, *, max_tries: 
     Raises:
         RuntimeError: if fewer than ``n_demos`` of ``max_tries`` good-support walks succeed.
     """
-    from .. import sim  # the simulator is imported only by the experiments that need it
+    from ... import sim  # the simulator is imported only by the experiments that need it
 
     if n_demos < 1 or n_bad < 0:
         raise ValueError(f"need n_demos >= 1 and n_bad >= 0, got {n_demos} and {n_bad}")

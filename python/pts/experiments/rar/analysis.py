@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from ..sequences import lcs_many
-from .analysis import similarities
-from .demonstration import DemoPhase
+from ...sequences import lcs_many
+from ..analysis import similarities
+from ..demonstration import DemoPhase
 
 #: The paper's Table IV: PTS length (average, "variance" as printed).
 PAPER_TABLE_IV: dict[str, tuple[float, float]] = {"TS": (35.39, 6.63), "SS": (29.0, 7.4), "RAR": (45.67, 12.22)}

@@ -19,10 +19,13 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
-from ..encoding import encode
-from . import figures, rar_analysis, rar_figures, rar_report
-from .demonstration import DemoPhase, demonstration_phase
+from ... import __version__
+from ...encoding import encode
+from .. import figures
+from . import analysis as rar_analysis
+from . import figures as rar_figures
+from . import report as rar_report
+from ..demonstration import DemoPhase, demonstration_phase
 
 #: PTS lengths of the random strings (symbols).
 RANDOM_LENGTHS: tuple[int, ...] = (0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 60, 80, 100, 150, 200, 300)
@@ -41,13 +44,13 @@ class RarParams:
     variant: str = "paper"     # the PTS variant (pts.variants): encodings, reference rule, Fig. 12c, Table IV
 
     def __post_init__(self) -> None:
-        from ..variants import resolve
+        from ...variants import resolve
 
         object.__setattr__(self, "variant", resolve(self.variant))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready parameters; ``variant`` only when it is not ``paper``."""
-        from .situp import variant_dict
+        from ..situp.experiment import variant_dict
 
         return variant_dict(asdict(self) | {"random_lengths": list(self.random_lengths)})
 
@@ -64,7 +67,7 @@ def _print(msg: str) -> None:
 def ss_situps(n: int, seed: int, channels: tuple[str, ...]) -> list[np.ndarray]:
     """``n`` SS {a1, a1} sit-ups (Table I channels, (241, 11) each); episode i from child i of
     ``SeedSequence([seed, 1])`` (a stream apart from the demonstrations' and the RAR trials')."""
-    from ..sim.tasks.situp.situp import SitUpTask, run_episode
+    from ...sim.tasks.situp.situp import SitUpTask, run_episode
 
     task = SitUpTask()
     out = []
@@ -95,7 +98,7 @@ def run_rar(
     ``out`` may hold RAR results of other parameters only with ``force`` (else
     :class:`~pts.experiments.folder.ParamsMismatch`); they are replaced.
     """
-    from .folder import claim, locked
+    from ..folder import claim, locked
 
     p = params or RarParams()
     out = Path(out)
@@ -105,7 +108,7 @@ def run_rar(
 
 
 def _run(out: Path, p: RarParams, progress: Callable[[str], None]) -> dict[str, Any]:
-    from ..sim.tasks.rar.rar import roll_and_rise
+    from ...sim.tasks.rar.rar import roll_and_rise
 
     t0 = time.perf_counter()
     progress(f"demonstration phase: {p.n_demos} TS sit-ups ..."

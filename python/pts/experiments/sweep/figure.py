@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .figures import _plt
-from .sweep_table import episodes_used
+from ..figures import _plt
+from .table import episodes_used
 
 COLORS = {"none": "0.35", "PTS": "tab:red", "ED": "tab:blue", "TW": "tab:green"}
 

@@ -8,9 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from . import paper, walk_paper
-from .analysis import similarities, speed_summary
-from .walk_demonstration import WalkDemos
+from .. import paper
+from . import paper as walk_paper
+from ..analysis import similarities, speed_summary
+from .demonstration import WalkDemos
 
 REWARD_LABELS = paper.LABELS
 

@@ -17,18 +17,21 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from .. import __version__
-from ..encoding import encode
-from ..learn import QConfig, RunConfig
-from . import curves, statistics, walk_analysis, walk_paper, walk_report
-from .figures import available as figures_available
-from .learning_phase import learning_phase
-from .runs import run_seed
-from .folder import locked
-from .situp import check_learning_params, claim_runs, default_workers, unique, variant_dict
-from .store import RunStore, params_key
-from .walk_demonstration import WalkDemos, walk_demonstration_phase
-from .walk_noise import noisy_walks
+from ... import __version__
+from ...encoding import encode
+from ...learn import QConfig, RunConfig
+from .. import curves, statistics
+from . import analysis as walk_analysis
+from . import paper as walk_paper
+from . import report as walk_report
+from ..figures import available as figures_available
+from ..learning_phase import learning_phase
+from ..runs import run_seed
+from ..folder import locked
+from ..situp.experiment import check_learning_params, claim_runs, default_workers, unique, variant_dict
+from ..store import RunStore, params_key
+from .demonstration import WalkDemos, walk_demonstration_phase
+from .noise import noisy_walks
 
 ENV_ID = "pts/Walk-v0"
 #: Bumped when a run file's content changes, so that old run files are not resumed.
@@ -55,7 +58,7 @@ class WalkParams:
     shaping: str = "paper"  # how g becomes a reward: eq. (7), or "potential" (pts.learn.rewards)
 
     def __post_init__(self) -> None:
-        from ..variants import resolve
+        from ...variants import resolve
 
         object.__setattr__(self, "variant", resolve(self.variant))
         if self.runs < 1 or self.n_demos < 2 or self.n_bad < 0:
@@ -153,7 +156,8 @@ def _finish(
     figs: list[str] = []
     t0 = time.perf_counter()
     if figures_available():
-        from . import figures, walk_figures
+        from .. import figures
+        from . import figures as walk_figures
 
         walk_figures.fig8b(runs, out / "fig8b.png")
         walk_figures.fig12b(rob, out / "fig12b.png")

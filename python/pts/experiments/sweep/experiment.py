@@ -16,16 +16,16 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .. import __version__
-from ..execution import Backend, LocalBackend, UnitsFailed
-from . import sweep_table
-from .demonstration import demonstration_phase
-from .figures import available as figures_available
-from .folder import claim, locked, remove
-from .runs import ENV_ID
-from .store import params_key
-from .sweep_params import Grid, ParamError, label
-from .sweep_units import SweepTask, SweepUnit, init, resolve, run_unit
+from ... import __version__
+from ...execution import Backend, LocalBackend, UnitsFailed
+from . import table as sweep_table
+from ..demonstration import demonstration_phase
+from ..figures import available as figures_available
+from ..folder import claim, locked, remove
+from ..runs import ENV_ID
+from ..store import params_key
+from .params import Grid, ParamError, label
+from .units import SweepTask, SweepUnit, init, resolve, run_unit
 
 #: Bumped when a unit's row changes meaning, so that old rows are not resumed.
 SWEEP_FORMAT = 1
@@ -58,7 +58,7 @@ def run_sweep(
     Args:
         n_demos, demo_seed: the demonstration phase, made once for the whole sweep.
         online: reward and update after every step (the paper: at the end of each episode).
-        task: the settings every unit shares beyond the paper's (:class:`~pts.experiments.sweep_units.SweepTask`:
+        task: the settings every unit shares beyond the paper's (:class:`~pts.experiments.sweep.units.SweepTask`:
             the fine sit-up, the shaping kind, the PTS variant); its ``online`` is or-ed with ``online``.
         backend: where the units run; None = the local backend with ``workers`` processes.
         force: replace a sweep of another demonstration phase (or ``online``) in ``out``; the
@@ -70,7 +70,7 @@ def run_sweep(
         UnitsFailed: after writing the table of the others, if some units failed.
     """
     if not isinstance(grid, Grid):
-        raise TypeError(f"grid must be a Grid (pts.experiments.sweep_params.make_grid), got {type(grid).__name__}")
+        raise TypeError(f"grid must be a Grid (pts.experiments.sweep.make_grid), got {type(grid).__name__}")
     if n_demos < 1:
         raise ValueError(f"n_demos must be >= 1, got {n_demos}")
     t = task or SweepTask()
@@ -125,7 +125,7 @@ def _sweep(out: Path, grid: Grid, n_demos: int, demo_seed: int, task: SweepTask,
     summary = sweep_table.summarise(grid.names, table_rows)
     sweep_table.write_summary(out, summary)
     if figures_available() and table_rows:
-        from .sweep_figure import figure
+        from .figure import figure
 
         what = "sit-up" if task.decisions is None else f"fine sit-up (K = {task.decisions})"
         figure(grid.names, table_rows, out / "sweep.png",

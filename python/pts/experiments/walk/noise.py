@@ -44,7 +44,7 @@ def noisy_walks(
     Raises:
         ValueError: for a negative σ or counts, or ``max_tries`` < 1.
     """
-    from .. import sim
+    from ... import sim
 
     if sigma_deg < 0 or n_success < 0 or n_failure < 0 or max_tries < 1:
         raise ValueError(f"need sigma_deg >= 0, counts >= 0, max_tries >= 1; got {sigma_deg}, {n_success}, "

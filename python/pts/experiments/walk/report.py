@@ -6,9 +6,9 @@ import csv
 from pathlib import Path
 from typing import Any
 
-from . import walk_paper
-from .report import statistics_markdown, report_tail, variant_line, write_speed_table_csv, write_table_iv_csv
-from .store import write_json
+from . import paper as walk_paper
+from ..report import statistics_markdown, report_tail, variant_line, write_speed_table_csv, write_table_iv_csv
+from ..store import write_json
 
 
 def _f(v: Any, nd: int = 1) -> str:

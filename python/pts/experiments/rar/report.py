@@ -7,8 +7,8 @@ import re
 from pathlib import Path
 from typing import Any
 
-from .rar_analysis import MEASURES, PAPER_FIG_12C
-from .store import write_json
+from .analysis import MEASURES, PAPER_FIG_12C
+from ..store import write_json
 
 #: Markers of the RAR section inside the sit-up experiment's report.md.
 BEGIN, END = "<!-- rar: begin -->", "<!-- rar: end -->"

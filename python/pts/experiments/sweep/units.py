@@ -12,10 +12,10 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from ..learn import QConfig, RunConfig, learn
-from . import worker
-from .demonstration import DemoPhase, from_recordings
-from .sweep_params import RSST_FIELDS
+from ...learn import QConfig, RunConfig, learn
+from .. import worker
+from ..demonstration import DemoPhase, from_recordings
+from .params import RSST_FIELDS
 
 _Q_FIELDS = ("alpha", "discount", "epsilon", "q_init")
 _RUN_FIELDS = ("max_episodes", "n_consecutive")
@@ -29,7 +29,7 @@ class SweepUnit:
     seed: int
 
     def __repr__(self) -> str:
-        from .sweep_params import label
+        from .params import label
 
         return f"SweepUnit({label(self.point, self.seed)})"
 
@@ -70,19 +70,19 @@ class SweepTask:
     variant: str = "paper"
 
     def __post_init__(self) -> None:
-        from ..learn.rewards import check_shaping
-        from ..variants import resolve as resolve_variant
+        from ...learn.rewards import check_shaping
+        from ...variants import resolve as resolve_variant
 
         object.__setattr__(self, "variant", resolve_variant(self.variant))
         check_shaping(self.shaping)
         if self.decisions is not None:
-            from ..sim.tasks.situp.fine import check_decisions
+            from ...sim.tasks.situp.fine import check_decisions
 
             check_decisions(self.decisions)
 
     def extras(self) -> dict[str, Any]:
         """The settings that differ from the paper's (``online`` aside): part of the resume key."""
-        from .situp import variant_dict
+        from ..situp.experiment import variant_dict
 
         return variant_dict({"decisions": self.decisions, "shaping": self.shaping, "variant": self.variant})
 
@@ -94,7 +94,7 @@ class SweepTask:
         """The run limits a point does not set: the paper's, or the fine sit-up's 200 episodes."""
         if self.decisions is None:
             return RunConfig()
-        from ..sim.tasks.situp.fine import fine_table
+        from ...sim.tasks.situp.fine import fine_table
 
         return RunConfig(max_episodes=int(fine_table()["max_episodes"]))
 

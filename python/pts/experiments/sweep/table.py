@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from .._atomic import atomic
-from .store import write_json
+from ..._atomic import atomic
+from ..store import write_json
 
 #: Result columns after the parameters (reward, seed first).
 RESULT_COLUMNS = ("converged", "speed", "episodes", "wall_s")

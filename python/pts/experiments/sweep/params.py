@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .paper import ALL_REWARDS as REWARDS
+from ..paper import ALL_REWARDS as REWARDS
 
 #: Aliases people write for the paper's symbols.
 ALIASES = {"gamma": "discount", "lambda": "discount", "lam": "discount", "eps": "epsilon", "c^E": "c_e",

@@ -7,10 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from . import walk_paper
-from .analysis import mean_convergence, smooth
-from .figures import AXIS_LABELS, _plt
-from .walk_analysis import REWARD_LABELS
+from . import paper as walk_paper
+from ..analysis import mean_convergence, smooth
+from ..figures import AXIS_LABELS, _plt
+from .analysis import REWARD_LABELS
 
 
 def fig8b(runs: dict[str, list[dict[str, Any]]], path: Path) -> None:

@@ -19,16 +19,16 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
-from ..execution import Backend
-from ..learn import QConfig, RunConfig
-from . import analysis, curves, figures, paper, report, statistics
-from .demonstration import DemoPhase, demonstration_phase
-from .learning_phase import learning_phase
-from .runs import ENV_ID, run_seed
-from .folder import claim, locked, remove
-from .store import RunStore, params_key
-from .subgoal_section import subgoal_results
+from ... import __version__
+from ...execution import Backend
+from ...learn import QConfig, RunConfig
+from .. import analysis, curves, figures, paper, report, statistics
+from ..demonstration import DemoPhase, demonstration_phase
+from ..learning_phase import learning_phase
+from ..runs import ENV_ID, run_seed
+from ..folder import claim, locked, remove
+from ..store import RunStore, params_key
+from ..subgoal_section import subgoal_results
 
 
 #: Bumped when a run file's content changes, so that old run files are not resumed.
@@ -51,12 +51,12 @@ class SitUpParams:
     decisions: int | None = None  # None: the paper's task; K: the fine sit-up (pts.sim.tasks.situp.fine)
 
     def __post_init__(self) -> None:
-        from ..variants import resolve
+        from ...variants import resolve
 
         object.__setattr__(self, "variant", resolve(self.variant))
         check_learning_params(self.runs, self.rewards, self.shaping)
         if self.decisions is not None:
-            from ..sim.tasks.situp.fine import check_decisions
+            from ...sim.tasks.situp.fine import check_decisions
 
             check_decisions(self.decisions)
 
@@ -73,7 +73,7 @@ class SitUpParams:
     def fine(cls, decisions: int | None = None, **kw: Any) -> SitUpParams:
         """The fine sit-up (K = ``decisions``, default ``[fine].decisions`` = 4) with its run limit
         (``[fine].max_episodes``); ``kw`` sets the other parameters."""
-        from ..sim.tasks.situp.fine import default_decisions, fine_table
+        from ...sim.tasks.situp.fine import default_decisions, fine_table
 
         run = RunConfig(max_episodes=int(fine_table()["max_episodes"]))
         return cls(**({"run": run} | kw | {"decisions": default_decisions() if decisions is None else decisions}))
@@ -97,7 +97,7 @@ def variant_dict(d: dict[str, Any]) -> dict[str, Any]:
 def check_learning_params(runs: int, rewards: tuple[str, ...], shaping: str) -> None:
     """ValueError unless ``runs`` >= 1, ``rewards`` a non-empty list of known rewards without repeats
     (:data:`pts.experiments.paper.ALL_REWARDS`) and ``shaping`` one of :data:`pts.learn.SHAPINGS`."""
-    from ..learn.rewards import check_shaping
+    from ...learn.rewards import check_shaping
 
     if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
         raise ValueError(f"runs must be an int >= 1, got {runs!r}")

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from .figures import AXIS_LABELS, _plt
+from ..figures import AXIS_LABELS, _plt
 
 #: Row of each group in Fig. 12(c), bottom to top, with its label.
 ROWS: dict[str, tuple[int, str]] = {"RAR": (0, "RAR"), "SS": (1, "without support (SS)"),
