@@ -6,14 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from ._common import (
-    EXIT_OK,
-    add_file_command,
-    choose_specs,
-    data_errors,
-    load_trials,
-    write_output,
-)
+from ._common import EXIT_OK, add_file_command, choose_specs, data_errors, load_trials, write_output
 
 
 def format_comparison(c: Any, ref_name: str, cur_name: str) -> str:

@@ -11,18 +11,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EXIT_OK,
-    EXIT_USAGE,
-    Progress,
-    add_backend_arguments,
-    add_file_command,
-    backend_from_args,
-    choose_specs,
-    data_errors,
-    encode_all,
-    load_trials,
-    refuse_input_as_output,
-    write_output,
+    EXIT_OK, EXIT_USAGE, Progress, add_backend_arguments, add_file_command, backend_from_args, choose_specs,
+    data_errors, encode_all, load_trials, refuse_input_as_output, write_output,
 )
 
 

@@ -6,14 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from ._common import (
-    EXIT_OK,
-    add_file_command,
-    choose_specs,
-    data_errors,
-    encode_all,
-    load_trials,
-)
+from ._common import EXIT_OK, add_file_command, choose_specs, data_errors, encode_all, load_trials
 
 
 @data_errors("plot-matrix")

@@ -8,13 +8,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ._common import (
-    EXIT_OK,
-    add_file_command,
-    choose_specs,
-    data_errors,
-    encode_all,
-    load_trials,
-    refuse_input_as_output,
+    EXIT_OK, add_file_command, choose_specs, data_errors, encode_all, load_trials, refuse_input_as_output,
     write_output,
 )
 

@@ -7,13 +7,7 @@ import json
 from typing import Any
 
 from ._common import (
-    EXIT_OK,
-    add_file_command,
-    choose_specs,
-    data_errors,
-    load_trials,
-    refuse_input_as_output,
-    write_output,
+    EXIT_OK, add_file_command, choose_specs, data_errors, load_trials, refuse_input_as_output, write_output,
 )
 
 

@@ -5,14 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ._common import (
-    EXIT_OK,
-    add_file_command,
-    choose_specs,
-    data_errors,
-    load_trials,
-    refuse_input_as_output,
-)
+from ._common import EXIT_OK, add_file_command, choose_specs, data_errors, load_trials, refuse_input_as_output
 
 
 def _ints(text: str) -> tuple[int, ...]:

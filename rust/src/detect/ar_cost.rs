@@ -110,20 +110,27 @@ impl ArCost {
     }
 }
 
-/// `cᵀ A⁻¹ c` for the leading q×q block A of the k×k matrix `s` (row-major) and c its column q,
-/// by a Cholesky factorisation with a relative ridge (collinear regressors, e.g. a constant
-/// segment, make A singular; the ridge then drops the redundant direction).
+/// `cᵀ A⁻¹ c` for the leading q×q block A of the k×k matrix `s` (row-major) and c its column q:
+/// |w|² for the w of [`cholesky_forward`].
 fn explained(s: &mut [f64; 64], k: usize, q: usize) -> f64 {
+    let w = cholesky_forward(s, k, q);
+    w[..q].iter().map(|v| v * v).fold(0.0, |total, v2| total + v2)
+}
+
+/// The Cholesky factor L of A + ridge·I (A the leading q×q block of the k×k matrix `s`,
+/// row-major; the factor overwrites its lower triangle) and the solution w of L w = c, c the
+/// block's column q. The ridge is relative (1e-10 of A's trace): collinear regressors, e.g. the
+/// lag of a constant segment, make A singular; a numerically dependent column gets a zero
+/// column of L and w = 0 there, so it contributes nothing.
+pub(super) fn cholesky_forward(s: &mut [f64; 64], k: usize, q: usize) -> [f64; 8] {
     let trace: f64 = (0..q).map(|i| s[i * k + i]).sum();
     let ridge = 1e-10 * trace.max(1e-300);
-    // In-place Cholesky of A + ridge·I (lower triangle), then forward substitution of c.
     for j in 0..q {
         let mut d = s[j * k + j] + ridge;
         for l in 0..j {
             d -= s[j * k + l] * s[j * k + l];
         }
         if d <= ridge * 1e-6 {
-            // Numerically dependent column: contributes nothing.
             for i in j..q {
                 s[i * k + j] = 0.0;
             }
@@ -140,11 +147,9 @@ fn explained(s: &mut [f64; 64], k: usize, q: usize) -> f64 {
         }
     }
     let mut w = [0.0f64; 8];
-    let mut total = 0.0;
     for i in 0..q {
         let d = s[i * k + i];
         if d == 0.0 {
-            w[i] = 0.0;
             continue;
         }
         let mut v = s[i * k + q];
@@ -152,16 +157,15 @@ fn explained(s: &mut [f64; 64], k: usize, q: usize) -> f64 {
             v -= s[i * k + l] * w[l];
         }
         w[i] = v / d;
-        total += w[i] * w[i];
     }
-    total
+    w
 }
 
 /// Largest supported AR order (the stack buffers above hold (p+2)² ≤ 64 entries).
 pub(crate) const MAX_ORDER: usize = 6;
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     /// Least squares by the normal equations on the segment, written out directly.
@@ -213,7 +217,8 @@ mod tests {
         m * (rss / (m - q as f64)).ln()
     }
 
-    fn noise(n: usize, seed: u64) -> Vec<f64> {
+    /// Uniform noise in [−0.5, 0.5) from a 64-bit LCG (also the full-covariance cost's tests').
+    pub(in crate::detect) fn noise(n: usize, seed: u64) -> Vec<f64> {
         let mut s = seed;
         (0..n)
             .map(|_| {

@@ -9,6 +9,8 @@
 //! correlation alone (same marginals) changes `det Σ̂` and is seen; the per-channel sum of costs
 //! is blind to it.
 
+use super::ar_cost::cholesky_forward;
+
 /// Prefix sums of `z_{i,t} z_{j,t}ᵀ` for every pair of channels `i ≤ j`, where
 /// `z_{i,t} = (1, x_{i,t-1}, …, x_{i,t-p}, x_{i,t})`.
 #[derive(Debug, Clone)]
@@ -167,42 +169,8 @@ impl FullCost {
 /// column q) into `out`, by Cholesky with a relative ridge; a numerically dependent regressor
 /// (e.g. the lag of a constant segment) gets coefficient 0.
 fn solve(s: &mut [f64; 64], k: usize, q: usize, out: &mut [f64; 8]) {
-    let trace: f64 = (0..q).map(|i| s[i * k + i]).sum();
-    let ridge = 1e-10 * trace.max(1e-300);
-    for j in 0..q {
-        let mut d = s[j * k + j] + ridge;
-        for l in 0..j {
-            d -= s[j * k + l] * s[j * k + l];
-        }
-        if d <= ridge * 1e-6 {
-            for i in j..q {
-                s[i * k + j] = 0.0;
-            }
-            continue;
-        }
-        let d = d.sqrt();
-        s[j * k + j] = d;
-        for i in j + 1..q {
-            let mut v = s[i * k + j];
-            for l in 0..j {
-                v -= s[i * k + l] * s[j * k + l];
-            }
-            s[i * k + j] = v / d;
-        }
-    }
-    // L w = c, then Lᵀ b = w.
-    let mut w = [0.0f64; 8];
-    for i in 0..q {
-        let d = s[i * k + i];
-        if d == 0.0 {
-            continue;
-        }
-        let mut v = s[i * k + q];
-        for l in 0..i {
-            v -= s[i * k + l] * w[l];
-        }
-        w[i] = v / d;
-    }
+    // L w = c (shared with the AR cost), then Lᵀ b = w.
+    let w = cholesky_forward(s, k, q);
     for i in (0..q).rev() {
         let d = s[i * k + i];
         if d == 0.0 {
@@ -222,20 +190,9 @@ pub(crate) const MAX_CHANNELS: usize = 4;
 
 #[cfg(test)]
 mod tests {
+    use super::super::ar_cost::tests::noise;
     use super::super::ar_cost::ArCost;
     use super::*;
-
-    fn noise(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-            })
-            .collect()
-    }
 
     #[test]
     fn one_channel_is_the_ar_cost() {
