@@ -24,10 +24,10 @@ from ...execution import Backend
 from ...learn import QConfig, RunConfig
 from .. import analysis, curves, figures, paper, report, statistics
 from ..demonstration import DemoPhase, demonstration_phase
-from ..learning_phase import learning_phase
+from ..learning_phase import resumable_runs, timing
 from ..runs import ENV_ID, run_seed
 from ..folder import claim, locked, remove
-from ..store import RunStore, params_key
+from ..store import RunStore
 from ..subgoal_section import subgoal_results
 
 
@@ -175,13 +175,8 @@ def _run(out: Path, p: SitUpParams, workers: int | None, backend: Backend | None
     demo = demonstration_phase(p.n_demos, p.seed, variant=p.variant)
     progress(f"  reference i^r = {demo.reference}, PTS lengths {[len(e) for e in demo.encodings]}, "
              f"c^E = {demo.c_e:.3g}, c^T = {demo.c_t:.3g}")
-    # A finished run is reused only under the same parameters, code version and demonstrations.
-    key = params_key({"format": RESULTS_FORMAT, "params": p.to_dict(), "version": __version__,
-                      "demo": demo.summary() | {"seconds": None}})
-    store = RunStore(out)
-    done, t_runs = learning_phase(store, key, p, demo,
-                                  workers=workers or default_workers(), env_id=ENV_ID, progress=progress,
-                                  backend=backend)
+    store, key, done, t_runs = resumable_runs(out, p, demo, {"format": RESULTS_FORMAT}, env_id=ENV_ID,
+                                              workers=workers or default_workers(), progress=progress, backend=backend)
     return _finish(out, p, demo, done, store, key, t_start, t_runs, progress)
 
 
@@ -199,7 +194,6 @@ def _finish(
     usage = analysis.shaping_usage(runs)
     goals = subgoal_results(demo.demos, ss, demo.specs, demo.channels)
     t_analysis = time.perf_counter() - t0
-    sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
     figs: list[str] = []
     t0 = time.perf_counter()
     if figures.available():
@@ -219,16 +213,7 @@ def _finish(
         "demonstrations": demo.summary(),
         "table_iii": rows, "statistics": stats, "fig12a": rob, "table_iv": t4, "shaping_usage": usage, "subgoals": goals,
         "runs": {r: rs for r, rs in runs.items()},
-        "timing": {
-            "wall_s": time.perf_counter() - t_start,
-            "demonstrations_s": sum(demo.seconds.values()),
-            "runs_wall_s": t_runs,
-            "physics_s (summed over runs)": sec["env"],
-            "subgoal_rewards_s (summed over runs)": sec["subgoal"],
-            "q_updates_s (summed over runs)": sec["learn"],
-            "analysis_s": t_analysis,
-            "figures_s": t_fig,
-        },
+        "timing": timing(t_start, demo.seconds, t_runs, runs, analysis_s=t_analysis, figures_s=t_fig),
     }
     report.write_tables(out, rows, t4, rob)
     report.write_report(out, results, figs)

@@ -25,11 +25,11 @@ from . import analysis as walk_analysis
 from . import paper as walk_paper
 from . import report as walk_report
 from ..figures import available as figures_available
-from ..learning_phase import learning_phase
+from ..learning_phase import resumable_runs, timing
 from ..runs import run_seed
 from ..folder import locked
 from ..situp.experiment import check_learning_params, claim_runs, default_workers, unique, variant_dict
-from ..store import RunStore, params_key
+from ..store import RunStore
 from .demonstration import WalkDemos, walk_demonstration_phase
 from .noise import noisy_walks
 
@@ -118,12 +118,8 @@ def _run(out: Path, p: WalkParams, workers: int | None, backend: Any,
     ph = demos.phase
     progress(f"  reference i^r = {ph.reference}, PTS lengths {[len(e) for e in ph.encodings]}, "
              f"c^E = {ph.c_e:.3g}, c^T = {ph.c_t:.3g}, bad support completed: {list(demos.bad_success)}")
-    key = params_key({"format": RESULTS_FORMAT, "task": "walk", "params": p.to_dict(), "version": __version__,
-                      "demo": ph.summary() | {"seconds": None}})
-    store = RunStore(out)
-    done, t_runs = learning_phase(store, key, p, ph,
-                                  workers=workers or default_workers(), env_id=ENV_ID, progress=progress,
-                                  backend=backend)
+    store, key, done, t_runs = resumable_runs(out, p, ph, {"format": RESULTS_FORMAT, "task": "walk"}, env_id=ENV_ID,
+                                              workers=workers or default_workers(), progress=progress, backend=backend)
     return _finish(out, p, demos, done, store, key, t_start, t_runs, progress)
 
 
@@ -168,8 +164,6 @@ def _finish(
     else:
         progress("matplotlib is not installed: figures skipped (pip install matplotlib)")
     t_fig = time.perf_counter() - t0
-    sec = {part: sum(r["seconds"][part] for rs in runs.values() for r in rs) for part in ("env", "subgoal", "learn")}
-    episodes = sum(r["episodes"] for rs in runs.values() for r in rs)
     results = {
         "version": __version__, "task": "walk", "variant": p.variant, "params": p.to_dict(), "key": key,
         "run_seeds": [run_seed(p.seed, k) for k in range(p.runs)],
@@ -178,19 +172,8 @@ def _finish(
         "noisy_walks": {"actions": list(seq), "tries": nw.tries, "n_success": len(nw.successes),
                         "n_failure": len(nw.failures), "seeds": [list(s) for s in nw.seeds]},
         "runs": runs,
-        "timing": {
-            "wall_s": time.perf_counter() - t_start,
-            "demonstrations_s": sum(ph.seconds.values()),
-            "runs_wall_s": t_runs,
-            "episodes (all runs)": float(episodes),
-            "physics_s (summed over runs)": sec["env"],
-            "physics_s per episode": sec["env"] / episodes if episodes else 0.0,
-            "subgoal_rewards_s (summed over runs)": sec["subgoal"],
-            "q_updates_s (summed over runs)": sec["learn"],
-            "noisy_walks_s": t_noise,
-            "analysis_s": t_analysis,
-            "figures_s": t_fig,
-        },
+        "timing": timing(t_start, ph.seconds, t_runs, runs, per_episode=True, noisy_walks_s=t_noise,
+                         analysis_s=t_analysis, figures_s=t_fig),
     }
     walk_report.write_tables(out, rows, t4, rob)
     walk_report.write_report(out, results, figs)
