@@ -367,30 +367,162 @@ pub(crate) fn lcs_len_bytes(a: &[u8], b: &[u8]) -> usize {
     if a.len() <= 64 {
         return k + lcs_le64_bytes(a, b);
     }
-    k + with_scratch(|s| {
-        let mut map = [0u16; 256];
-        let mut sigma = 0u16;
-        for &c in a {
-            let e = &mut map[c as usize];
-            if *e == 0 {
-                sigma += 1;
-                *e = sigma;
+    k + with_scratch(|s| bytes_pass(a, b, &mut s.pattern.table, &mut s.v))
+}
+
+/// The multi-word pass of byte sequences, |a| > 64: a's bytes get slots 1..=σ (`map`) and
+/// their match masks a table. With AVX-512 or AVX2 the table is filled by vector compares,
+/// one per slot and word (no read-modify-write of the table per symbol of `a`, whose
+/// store-to-load chains and address speculation cost more than the pass itself below 500
+/// symbols), and 5–8 words run in one AVX-512 register ([`x86::run8`]).
+fn bytes_pass(a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    let tier = crate::lcs_short::x86::tier();
+    #[cfg(not(target_arch = "x86_64"))]
+    let tier = 0;
+    bytes_pass_on(tier, a, b, t, v)
+}
+
+/// [`bytes_pass`] on the path of `tier` (a [`crate::lcs_short::x86`] tier the CPU has; any
+/// other value: portable).
+fn bytes_pass_on(tier: u8, a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
+    let mut map = [0u16; 256];
+    let mut syms = [0u8; 256];
+    let mut sigma = 0usize;
+    for &c in a {
+        let e = &mut map[c as usize];
+        if *e == 0 {
+            syms[sigma] = c;
+            sigma += 1;
+            *e = sigma as u16;
+        }
+    }
+    let syms = &syms[..sigma];
+    let words = a.len().div_ceil(64);
+    let slots = b.iter().map(|&c| map[c as usize] as usize);
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = tier;
+    #[cfg(target_arch = "x86_64")]
+    {
+        use crate::lcs_short::x86::{AVX2, AVX512};
+        match tier {
+            AVX512 => {
+                let stride = if (5..=8).contains(&words) { 8 } else { words };
+                t.clear();
+                t.resize((sigma + 1) * stride, 0);
+                // SAFETY: the AVX-512 tier has AVX-512F/BW/VL and POPCNT.
+                unsafe { x86::fill_avx512(a, syms, stride, t) };
+                if stride == 8 {
+                    // SAFETY: as above; every slot of `slots` is ≤ σ, a row of `t`.
+                    return unsafe { x86::run8(t, slots) };
+                }
+                return run(t, words, v, slots);
+            }
+            AVX2 if sigma <= 96 => {
+                t.clear();
+                t.resize((sigma + 1) * words, 0);
+                // SAFETY: the AVX2 tier has AVX2.
+                unsafe { x86::fill_avx2(a, syms, words, t) };
+                return run(t, words, v, slots);
+            }
+            _ => {}
+        }
+    }
+    t.clear();
+    t.resize((sigma + 1) * words, 0);
+    for (i, &c) in a.iter().enumerate() {
+        t[map[c as usize] as usize * words + i / 64] |= 1u64 << (i % 64);
+    }
+    run(t, words, v, slots)
+}
+
+/// The AVX-512 and AVX2 parts of [`bytes_pass`].
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use std::arch::x86_64::*;
+
+    /// Fills the rows of slots 1..=σ of `t` (row s at `s * stride`, word w of it a's bytes
+    /// 64w..64w + 64 equal to `syms[s - 1]`); row 0 and words beyond a's stay as they are.
+    ///
+    /// # Safety
+    /// The CPU has AVX-512F/BW/VL; `t` holds (σ + 1) × `stride` words, `stride` ≥ ⌈|a|/64⌉.
+    #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+    pub(super) unsafe fn fill_avx512(a: &[u8], syms: &[u8], stride: usize, t: &mut [u64]) {
+        for (w, chunk) in a.chunks(64).enumerate() {
+            let k: u64 = if chunk.len() == 64 {
+                !0
+            } else {
+                (1u64 << chunk.len()) - 1
+            };
+            // SAFETY: a masked load reads only the bytes its mask selects, chunk[..len].
+            let x = unsafe { _mm512_maskz_loadu_epi8(k, chunk.as_ptr().cast()) };
+            for (s, &c) in syms.iter().enumerate() {
+                t[(s + 1) * stride + w] = _mm512_mask_cmpeq_epi8_mask(k, x, _mm512_set1_epi8(c as i8));
             }
         }
-        let words = a.len().div_ceil(64);
-        let t = &mut s.pattern.table;
-        t.clear();
-        t.resize((sigma as usize + 1) * words, 0);
-        for (i, &c) in a.iter().enumerate() {
-            t[map[c as usize] as usize * words + i / 64] |= 1u64 << (i % 64);
+    }
+
+    /// [`fill_avx512`] with AVX2 compares (`stride` = ⌈|a|/64⌉); the last chunk is read from a
+    /// zero-padded copy and its masks cut to its length.
+    ///
+    /// # Safety
+    /// The CPU has AVX2; `t` holds (σ + 1) × `stride` words.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn fill_avx2(a: &[u8], syms: &[u8], stride: usize, t: &mut [u64]) {
+        for (w, chunk) in a.chunks(64).enumerate() {
+            let mut pad = [0u8; 64];
+            pad[..chunk.len()].copy_from_slice(chunk);
+            let valid: u64 = if chunk.len() == 64 {
+                !0
+            } else {
+                (1u64 << chunk.len()) - 1
+            };
+            // SAFETY: `pad` is 64 bytes.
+            let (lo, hi) = unsafe {
+                (
+                    _mm256_loadu_si256(pad.as_ptr().cast()),
+                    _mm256_loadu_si256(pad.as_ptr().add(32).cast()),
+                )
+            };
+            for (s, &c) in syms.iter().enumerate() {
+                let x = _mm256_set1_epi8(c as i8);
+                let m0 = u64::from(_mm256_movemask_epi8(_mm256_cmpeq_epi8(lo, x)) as u32);
+                let m1 = u64::from(_mm256_movemask_epi8(_mm256_cmpeq_epi8(hi, x)) as u32);
+                t[(s + 1) * stride + w] = (m0 | m1 << 32) & valid;
+            }
         }
-        run(
-            t,
-            words,
-            &mut s.v,
-            b.iter().map(|&c| map[c as usize] as usize),
-        )
-    })
+    }
+
+    /// The bit-vector pass over 8 words (5–8 used, the rest all ones with zero masks) in one
+    /// AVX-512 register: the lane sums x + (x & m), the carries between lanes from the lanes
+    /// that overflow (g) and those that pass a carry on (p: the sum is all ones) as
+    /// ((g << 1) + p) ^ p, one add in a general register instead of eight dependent `adc`s
+    /// whose operands do not fit the sixteen registers.
+    ///
+    /// # Safety
+    /// The CPU has AVX-512F and POPCNT; `t` holds 8 words per slot and has a row for every
+    /// slot in `b`.
+    #[target_feature(enable = "avx512f,popcnt")]
+    pub(super) unsafe fn run8(t: &[u64], b: impl Iterator<Item = usize>) -> usize {
+        let ones = _mm512_set1_epi64(-1);
+        let mut x = ones;
+        for s in b {
+            let row = &t[s * 8..s * 8 + 8];
+            // SAFETY: `row` is 8 words.
+            let m = unsafe { _mm512_loadu_si512(row.as_ptr().cast()) };
+            let sum = _mm512_add_epi64(x, _mm512_and_si512(x, m));
+            let g = u32::from(_mm512_cmplt_epu64_mask(sum, x));
+            let p = u32::from(_mm512_cmpeq_epi64_mask(sum, ones));
+            let c = ((g << 1).wrapping_add(p) ^ p) as u8;
+            let sum = _mm512_mask_sub_epi64(sum, c, sum, ones);
+            // sum | (x & !m)
+            x = _mm512_ternarylogic_epi64::<0xF4>(sum, x, m);
+        }
+        let mut lanes = [0u64; 8];
+        // SAFETY: `lanes` is 64 bytes.
+        unsafe { _mm512_storeu_si512(lanes.as_mut_ptr().cast(), x) };
+        lanes.iter().map(|w| w.count_zeros() as usize).sum()
+    }
 }
 
 /// |LCS(a, b)| of `u32` symbol sequences.
@@ -460,6 +592,36 @@ mod tests {
                     let bb: Vec<u8> = b.iter().map(|&c| c as u8).collect();
                     assert_eq!(lcs_len_bytes(&ab, &bb), want, "{n} {alpha}");
                     assert_eq!(lcs_len_bytes(&bb, &ab), want, "{n} {alpha}");
+                }
+            }
+        }
+    }
+
+    /// Every path of the byte pass the CPU has (portable, AVX2, AVX-512) equals the DP, at
+    /// every word count of the one-register kernel and around it.
+    #[test]
+    fn every_byte_path_equals_the_dp() {
+        let mut tiers = vec![0u8];
+        #[cfg(target_arch = "x86_64")]
+        {
+            use crate::lcs_short::x86::{tier, AVX2, AVX512};
+            if tier() >= AVX2 {
+                tiers.push(AVX2);
+            }
+            if tier() == AVX512 {
+                tiers.push(AVX512);
+            }
+        }
+        let mut seed = 29u64;
+        for &n in &[65usize, 100, 128, 200, 257, 300, 448, 449, 500, 511, 512, 513, 700] {
+            for &alpha in &[2u64, 11, 71, 97, 256] {
+                let m = n + (lcg(&mut seed) % 90) as usize;
+                let a: Vec<u8> = (0..n).map(|_| (lcg(&mut seed) % alpha) as u8).collect();
+                let b: Vec<u8> = (0..m).map(|_| (lcg(&mut seed) % alpha) as u8).collect();
+                let want = dp_len(&a, &b);
+                for &t in &tiers {
+                    let (mut tab, mut v) = (Vec::new(), Vec::new());
+                    assert_eq!(bytes_pass_on(t, &a, &b, &mut tab, &mut v), want, "{n} {alpha} {t}");
                 }
             }
         }

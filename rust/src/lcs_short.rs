@@ -49,13 +49,15 @@ pub(crate) mod x86 {
 
     const UNKNOWN: u8 = 0;
     const NONE: u8 = 1;
-    const AVX2: u8 = 2;
-    const AVX512: u8 = 3;
+    /// The AVX2 (+ POPCNT) tier.
+    pub(crate) const AVX2: u8 = 2;
+    /// The AVX-512 BW/VL (+ POPCNT) tier.
+    pub(crate) const AVX512: u8 = 3;
 
     /// The CPU's tier ([`crate::cpu`]'s path), found once (each feature check costs a load).
     static TIER: AtomicU8 = AtomicU8::new(UNKNOWN);
 
-    fn tier() -> u8 {
+    pub(crate) fn tier() -> u8 {
         match TIER.load(Ordering::Relaxed) {
             UNKNOWN => {
                 let t = if crate::cpu::avx512_bytes() {
