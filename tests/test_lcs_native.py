@@ -129,6 +129,35 @@ def test_lists_tuples_bytes_and_encodings() -> None:
     assert pts.lcs_len([True, 1, 2], [1, 2]) == 2  # numpy reads [True, 1, 2] as ints
 
 
+def test_small_int_lists_read_in_one_pass() -> None:
+    """Lists and tuples of ints 0..255 are read by address of the cached small ints; ints of
+    the same value that are not the cached objects, values at and past 255, negative values,
+    bools and other item types must give the same lengths (or the same errors)."""
+    rng = np.random.default_rng(5)
+    for n, m in [(1, 1), (10, 7), (64, 64), (65, 100), (300, 500), (600, 600)]:
+        a = rng.integers(0, 256, n).tolist()
+        b = rng.integers(0, 256, m).tolist()
+        want = dp_len(a, b)
+        assert pts.lcs_len(a, b) == want
+        assert pts.lcs_len(tuple(a), b) == want
+        assert pts.lcs_len(a, tuple(b)) == want
+        # equal ints that are fresh objects (not the interpreter's cached small ints)
+        fresh = [int.from_bytes(bytes([v, 0]), "little") for v in a]
+        assert pts.lcs_len(fresh, b) == want
+        big = [v + 1000 for v in a]
+        assert pts.lcs_len(big, [v + 1000 for v in b]) == want
+        assert pts.lcs_len(a + [255, 256], b + [256, 255]) == dp_len(a + [255, 256], b + [256, 255])
+    assert pts.lcs_len([], []) == 0 and pts.lcs_len([], [1, 2]) == 0
+    assert pts.lcs_len([0, 255, 0], [255, 0]) == 2
+    with pytest.raises(TypeError):
+        pts.lcs_len([1, 2, 2**70], [2, 3])  # beyond int64: the reference reader's error
+    assert pts.lcs_len([False, 1, 2], [0, 2]) == 2
+    with pytest.raises(ValueError):
+        pts.lcs_len([1, -1, 2], [1, 2])
+    with pytest.raises((TypeError, ValueError)):
+        pts.lcs_len([1, 2.5], [1, 2])
+
+
 def test_wide_symbols_are_remapped_jointly() -> None:
     a = [2**40, 5, 2**40 + 1, 2**62, 5]
     b = [5, 2**40 + 1, 2**62, 2**40]

@@ -78,6 +78,19 @@ pub(super) fn lcs_len_objects(
     a: &Bound<'_, PyAny>,
     b: &Bound<'_, PyAny>,
 ) -> PyResult<usize> {
+    // Two short lists (tuples) of small ints: read to the stack in one pass each.
+    if let (Some((pa, na, ta)), Some((pb, nb, tb))) = (int_items(a), int_items(b)) {
+        const SMALL: usize = 1024;
+        if na + nb <= SMALL {
+            let mut buf = [0u8; SMALL];
+            let (bx, rest) = buf.split_at_mut(na);
+            // SAFETY: the GIL is held; `pa`/`pb` are live exact lists (tuples) of `na`/`nb`
+            // items, and nothing runs Python code before the slices are read.
+            if unsafe { seqs::small_ints(pa, ta, bx) && seqs::small_ints(pb, tb, &mut rest[..nb]) } {
+                return Ok(lcs::lcs_len_u8(bx, &rest[..nb]));
+            }
+        }
+    }
     // Two short int64 arrays of small symbols (PTS codes): copied to the stack, no allocation.
     // SAFETY: the slices are read here, with the GIL held and no Python code running.
     if let (Some(x), Some(y)) = unsafe { (seqs::int64_slice(a), seqs::int64_slice(b)) } {
@@ -114,6 +127,16 @@ pub(super) fn lcs_len_objects(
             detach_if_long(py, x.len(), y.len(), || lcs::lcs_len(x, y))
         }
     })
+}
+
+/// An exact list or tuple: (the object, its length, whether it is a tuple).
+fn int_items(o: &Bound<'_, PyAny>) -> Option<(*mut pyo3::ffi::PyObject, usize, bool)> {
+    if let Ok(l) = o.cast_exact::<PyList>() {
+        return Some((o.as_ptr(), l.len(), false));
+    }
+    o.cast_exact::<PyTuple>()
+        .ok()
+        .map(|t| (o.as_ptr(), t.len(), true))
 }
 
 /// The `u32` codes of a sequence without wide symbols.

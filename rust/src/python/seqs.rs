@@ -198,34 +198,195 @@ fn from_values(it: impl Iterator<Item = i64>) -> Option<Seq> {
     values(&it.collect::<Vec<i64>>())
 }
 
+/// Where CPython keeps its cached small ints 0..=255 (one statically allocated object each, in
+/// one array): the address of 0 and log2 of the distance between consecutive ones (a power of
+/// two: 32 bytes in 3.11–3.14), checked once against `PyLong_FromLongLong` for every value;
+/// `None` where they are not laid out so (another interpreter), and every item is then read
+/// through the C API.
+fn small_int_array() -> Option<(usize, u32)> {
+    static SMALL: std::sync::OnceLock<Option<(usize, u32)>> = std::sync::OnceLock::new();
+    *SMALL.get_or_init(|| {
+        // SAFETY: called with the GIL held (from the readers below); each new reference is
+        // released at once. Small ints live as long as the interpreter (immortal from 3.12,
+        // static in 3.11), so their addresses stay theirs.
+        let addr = |v: i64| unsafe {
+            let o = ffi::PyLong_FromLongLong(v);
+            if o.is_null() {
+                ffi::PyErr_Clear();
+                return None;
+            }
+            ffi::Py_DecRef(o);
+            Some(o as usize)
+        };
+        let base = addr(0)?;
+        let stride = addr(1)?
+            .checked_sub(base)
+            .filter(|d| d.is_power_of_two())?;
+        (2..256)
+            .all(|v| addr(v) == Some(base + v as usize * stride))
+            .then_some((base, stride.trailing_zeros()))
+    })
+}
+
+/// The head of a CPython list: the variable-size object header, then the item array.
+#[repr(C)]
+struct ListHead {
+    head: ffi::PyVarObject,
+    ob_item: *mut *mut ffi::PyObject,
+}
+
+/// The head of a CPython tuple: the variable-size object header, the items inline after it.
+#[repr(C)]
+struct TupleHead {
+    head: ffi::PyVarObject,
+    ob_item: [*mut ffi::PyObject; 0],
+}
+
+/// Whether exact lists, and exact tuples, have the layout of [`ListHead`] and [`TupleHead`]
+/// (lists: every CPython that loads an abi3 module; tuples: 3.11–3.13, 3.14 caches a hash
+/// before the items), checked once on a probe list and tuple against `PyList_GetItem` /
+/// `PyTuple_GetItem`. Where it holds, the readers take the items straight from the item
+/// arrays (`PyList_GET_ITEM`, which the limited API does not offer, is that read; the call
+/// was two thirds of reading a short list); elsewhere every item goes through the API call.
+fn raw_items() -> (bool, bool) {
+    static RAW: std::sync::OnceLock<(bool, bool)> = std::sync::OnceLock::new();
+    // SAFETY: called with the GIL held (from `small_ints`); the probe objects are new
+    // references, released before returning. The raw reads touch the list only after its
+    // header says 3 items and 3 allocated, at the offsets every layout of these types uses.
+    *RAW.get_or_init(|| unsafe {
+        let items: Vec<*mut ffi::PyObject> = (0..3)
+            .map(|i| ffi::PyLong_FromLongLong(7_000_001 + i))
+            .collect();
+        let (l, t) = (ffi::PyList_New(3), ffi::PyTuple_New(3));
+        let mut ok = (false, false);
+        if !l.is_null() && !t.is_null() && items.iter().all(|o| !o.is_null()) {
+            for (i, &o) in items.iter().enumerate() {
+                ffi::Py_IncRef(o);
+                ffi::PyList_SetItem(l, i as ffi::Py_ssize_t, o);
+                ffi::Py_IncRef(o);
+                ffi::PyTuple_SetItem(t, i as ffi::Py_ssize_t, o);
+            }
+            let lh = l.cast::<ListHead>();
+            let th = t.cast::<TupleHead>();
+            // `allocated` follows `ob_item` in CPython's list.
+            let allocated = *(std::ptr::addr_of!((*lh).ob_item).add(1).cast::<ffi::Py_ssize_t>());
+            ok.0 = (*lh).head.ob_size == 3
+                && allocated >= 3
+                && (0..3).all(|i| {
+                    let api = ffi::PyList_GetItem(l, i as ffi::Py_ssize_t);
+                    api == items[i] && *(*lh).ob_item.add(i) == api
+                });
+            let inline = std::ptr::addr_of!((*th).ob_item).cast::<*mut ffi::PyObject>();
+            ok.1 = (*th).head.ob_size == 3
+                && (0..3).all(|i| {
+                    let api = ffi::PyTuple_GetItem(t, i as ffi::Py_ssize_t);
+                    api == items[i] && *inline.add(i) == api
+                });
+        }
+        ffi::PyErr_Clear();
+        for o in [l, t].into_iter().chain(items) {
+            if !o.is_null() {
+                ffi::Py_DecRef(o);
+            }
+        }
+        ok
+    })
+}
+
+/// The items of the list (`tuple` false) or tuple `seq` of `n` items into `out` (`n` bytes),
+/// if every item is an exact `int` in 0..=255; false otherwise (nothing raised). The cached
+/// small ints are recognised by address ([`small_int_array`]): one subtraction per item, no
+/// C API call (the items read from the item array, [`raw_items`]); other ints go through
+/// `PyLong_AsLongLongAndOverflow`.
+///
+/// # Safety
+/// The GIL is held and `seq` is a live exact list (tuple) of at least `n` items; nothing here
+/// runs Python code, so it cannot change meanwhile.
+pub(super) unsafe fn small_ints(seq: *mut ffi::PyObject, tuple: bool, out: &mut [u8]) -> bool {
+    // No array: an empty span, every item through the C API.
+    let (base, shift, span) = match small_int_array() {
+        Some((base, shift)) => (base, shift, 256usize << shift),
+        None => (0, 0, 0),
+    };
+    let low = (1usize << shift) - 1;
+    let (raw_list, raw_tuple) = raw_items();
+    let raw: *const *mut ffi::PyObject = if tuple && raw_tuple {
+        // SAFETY: `seq` is a tuple of the layout `raw_items` checked.
+        unsafe { std::ptr::addr_of!((*seq.cast::<TupleHead>()).ob_item).cast() }
+    } else if !tuple && raw_list {
+        // SAFETY: `seq` is a list of the layout `raw_items` checked.
+        unsafe { (*seq.cast::<ListHead>()).ob_item }
+    } else {
+        std::ptr::null()
+    };
+    for (i, d) in out.iter_mut().enumerate() {
+        // SAFETY: as the caller promises; `raw` (when set) holds the `n` items; the borrowed
+        // item is used at once.
+        let o = unsafe {
+            if !raw.is_null() {
+                *raw.add(i)
+            } else if tuple {
+                ffi::PyTuple_GetItem(seq, i as ffi::Py_ssize_t)
+            } else {
+                ffi::PyList_GetItem(seq, i as ffi::Py_ssize_t)
+            }
+        };
+        let off = (o as usize).wrapping_sub(base);
+        if off < span && off & low == 0 {
+            *d = (off >> shift) as u8;
+            continue;
+        }
+        // SAFETY: as above.
+        match unsafe { exact_int(o) } {
+            Some(x @ 0..=255) => *d = x as u8,
+            _ => return false,
+        }
+    }
+    true
+}
+
+/// The value of `o` if it is an exact `int` within `i64`.
+///
+/// # Safety
+/// The GIL is held; `o` is null (an index error, which is cleared) or a live object.
+#[inline]
+unsafe fn exact_int(o: *mut ffi::PyObject) -> Option<i64> {
+    // SAFETY: as the caller promises.
+    unsafe {
+        if o.is_null() {
+            ffi::PyErr_Clear();
+            return None;
+        }
+        if ffi::PyLong_CheckExact(o) == 0 {
+            return None;
+        }
+        let mut overflow = 0;
+        let x = ffi::PyLong_AsLongLongAndOverflow(o, &mut overflow);
+        (overflow == 0).then_some(x)
+    }
+}
+
 /// The items of a list (`tuple` false) or tuple, if they are all exact `int`s within `i64`
-/// (not `bool`, not numpy scalars); `None` otherwise. Raw API calls: about a third of the
-/// cost of PyO3's per-item extraction.
+/// (not `bool`, not numpy scalars); `None` otherwise. Small symbols (0..=255) are read in one
+/// pass into bytes ([`small_ints`]); the rest through raw API calls (about a third of the cost
+/// of PyO3's per-item extraction).
 fn ints(seq: &Bound<'_, PyAny>, n: usize, tuple: bool) -> Option<Seq> {
+    let mut bytes = vec![0u8; n];
+    // SAFETY: the GIL is held and `seq` is a live exact list (tuple) of `n` items.
+    if unsafe { small_ints(seq.as_ptr(), tuple, &mut bytes) } {
+        return Some(Seq::Bytes(bytes));
+    }
     let mut v = Vec::with_capacity(n);
     for i in 0..n {
         // SAFETY: the GIL is held, `seq` is a live list (tuple) of at least `n` items (nothing
         // runs Python code here, so it cannot shrink), and the borrowed item is used at once.
         let x = unsafe {
-            let o = if tuple {
+            exact_int(if tuple {
                 ffi::PyTuple_GetItem(seq.as_ptr(), i as ffi::Py_ssize_t)
             } else {
                 ffi::PyList_GetItem(seq.as_ptr(), i as ffi::Py_ssize_t)
-            };
-            if o.is_null() {
-                ffi::PyErr_Clear();
-                return None;
-            }
-            if ffi::PyLong_CheckExact(o) == 0 {
-                return None;
-            }
-            let mut overflow = 0;
-            let x = ffi::PyLong_AsLongLongAndOverflow(o, &mut overflow);
-            if overflow != 0 {
-                return None;
-            }
-            x
-        };
+            })
+        }?;
         v.push(x);
     }
     values(&v)
