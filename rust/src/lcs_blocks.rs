@@ -397,14 +397,14 @@ fn bytes_pass_on(tier: u8, a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64
             *e = sigma as u16;
         }
     }
-    let syms = &syms[..sigma];
     let words = a.len().div_ceil(64);
     let slots = b.iter().map(|&c| map[c as usize] as usize);
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = tier;
+    let _ = (tier, syms);
     #[cfg(target_arch = "x86_64")]
     {
         use crate::lcs_short::x86::{AVX2, AVX512};
+        let syms = &syms[..sigma];
         match tier {
             AVX512 => {
                 let stride = if (5..=8).contains(&words) { 8 } else { words };
@@ -601,17 +601,20 @@ mod tests {
     /// every word count of the one-register kernel and around it.
     #[test]
     fn every_byte_path_equals_the_dp() {
-        let mut tiers = vec![0u8];
+        #[cfg(not(target_arch = "x86_64"))]
+        let tiers = [0u8];
         #[cfg(target_arch = "x86_64")]
-        {
+        let tiers = {
             use crate::lcs_short::x86::{tier, AVX2, AVX512};
+            let mut t = vec![0u8];
             if tier() >= AVX2 {
-                tiers.push(AVX2);
+                t.push(AVX2);
             }
             if tier() == AVX512 {
-                tiers.push(AVX512);
+                t.push(AVX512);
             }
-        }
+            t
+        };
         let mut seed = 29u64;
         for &n in &[65usize, 100, 128, 200, 257, 300, 448, 449, 500, 511, 512, 513, 700] {
             for &alpha in &[2u64, 11, 71, 97, 256] {
