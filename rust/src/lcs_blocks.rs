@@ -407,6 +407,13 @@ fn bytes_pass(a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
 /// [`bytes_pass`] on the path of `tier` (a [`crate::lcs_short::x86`] tier the CPU has; any
 /// other value: portable).
 fn bytes_pass_on(tier: u8, a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    let vector = tier >= crate::lcs_short::x86::AVX2;
+    #[cfg(not(target_arch = "x86_64"))]
+    let vector = false; // no vector fill off x86
+    if !vector && a.len() > 128 {
+        return bytes_pass_portable(a, b, t, v);
+    }
     let mut map = [0u16; 256];
     let mut syms = [0u8; 256];
     let mut sigma = 0usize;
@@ -455,6 +462,29 @@ fn bytes_pass_on(tier: u8, a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64
         t[map[c as usize] as usize * words + i / 64] |= 1u64 << (i % 64);
     }
     run(t, words, v, slots)
+}
+
+/// [`bytes_pass`] without vector compares, for more than two words: slots assigned and masks
+/// set in one pass over `a`, the table growing by a row per new symbol (500 × 500: 3.25
+/// against 3.4 µs for a pass to assign the slots and one to set the masks; at 100 × 100 the
+/// two passes are faster, 282 against 305 ns).
+fn bytes_pass_portable(a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
+    let mut map = [0u16; 256];
+    let words = a.len().div_ceil(64);
+    t.clear();
+    t.resize(words, 0);
+    let mut sigma = 0u16;
+    for (i, &c) in a.iter().enumerate() {
+        let mut e = map[c as usize];
+        if e == 0 {
+            sigma += 1;
+            e = sigma;
+            map[c as usize] = e;
+            t.resize((usize::from(sigma) + 1) * words, 0);
+        }
+        t[usize::from(e) * words + i / 64] |= 1u64 << (i % 64);
+    }
+    run(t, words, v, b.iter().map(|&c| usize::from(map[c as usize])))
 }
 
 /// The AVX-512 and AVX2 parts of [`bytes_pass`].
