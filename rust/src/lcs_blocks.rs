@@ -411,7 +411,7 @@ fn bytes_pass_on(tier: u8, a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64
     let vector = tier >= crate::lcs_short::x86::AVX2;
     #[cfg(not(target_arch = "x86_64"))]
     let vector = false; // no vector fill off x86
-    if !vector && a.len() > 128 {
+    if !vector && a.len() > 320 {
         return bytes_pass_portable(a, b, t, v);
     }
     let mut map = [0u16; 256];
@@ -464,10 +464,11 @@ fn bytes_pass_on(tier: u8, a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64
     run(t, words, v, slots)
 }
 
-/// [`bytes_pass`] without vector compares, for more than two words: slots assigned and masks
-/// set in one pass over `a`, the table growing by a row per new symbol (500 × 500: 3.25
-/// against 3.4 µs for a pass to assign the slots and one to set the masks; at 100 × 100 the
-/// two passes are faster, 282 against 305 ns).
+/// [`bytes_pass`] without vector compares, for more than five words: slots assigned and masks
+/// set in one pass over `a`, the table growing by a row per new symbol (500 × 500 over 11
+/// symbols: 3.25 against 3.4 µs for a pass to assign the slots and one to set the masks; for
+/// fewer words the two passes are faster: 282 against 305 ns at 100 × 100, and 256 symbols of
+/// text, 71 symbols, lose a fifth).
 fn bytes_pass_portable(a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
     let mut map = [0u16; 256];
     let words = a.len().div_ceil(64);
