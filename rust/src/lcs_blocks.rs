@@ -182,9 +182,11 @@ fn step_adc(x: u64, m: u64, carry: bool) -> (u64, bool) {
     (s2 | (x - u), c1 | c2)
 }
 
-/// [`step_adc`] through the `adc` intrinsic: for 5–8 words on x86-64 (no AVX-512), where
-/// LLVM then keeps the chain in the flags and spills less (8 words: 5.3 against 6.1 ns per
-/// symbol); for fewer words the plain form is faster (2 words: 1.0 against 3.3 ns).
+/// [`step_adc`] through the `adc` intrinsic, for 5 words and more (the fixed passes of 5–8
+/// words where the AVX-512 register kernel does not run, and the dynamic pass): LLVM then
+/// keeps the chain in the flags and spills less (8 words: 5.3 against 6.1 ns per symbol of
+/// `b`; 11–16 words ≈ 10 % faster); for fewer words the plain form is faster (2 words: 1.0
+/// against 3.3 ns).
 #[inline(always)]
 fn step_adc_wide(x: u64, m: u64, carry: bool) -> (u64, bool) {
     #[cfg(target_arch = "x86_64")]
@@ -393,9 +395,9 @@ pub(crate) fn lcs_len_bytes(a: &[u8], b: &[u8]) -> usize {
 
 /// The multi-word pass of byte sequences, |a| > 64: a's bytes get slots 1..=σ (`map`) and
 /// their match masks a table. With AVX-512 or AVX2 the table is filled by vector compares,
-/// one per slot and word (no read-modify-write of the table per symbol of `a`, whose
-/// store-to-load chains and address speculation cost more than the pass itself below 500
-/// symbols), and 5–8 words run in one AVX-512 register ([`x86::run8`]).
+/// one per slot and word, instead of a read-modify-write of the table per symbol of `a` (which
+/// cost more than the pass itself below ≈ 500 symbols: 240 of 410 ns at 100 × 100), and 5–8
+/// words run in one AVX-512 register ([`x86::run8`]).
 fn bytes_pass(a: &[u8], b: &[u8], t: &mut Vec<u64>, v: &mut Vec<u64>) -> usize {
     #[cfg(target_arch = "x86_64")]
     let tier = crate::lcs_short::x86::tier();
@@ -509,7 +511,8 @@ mod x86 {
             // SAFETY: a masked load reads only the bytes its mask selects, chunk[..len].
             let x = unsafe { _mm512_maskz_loadu_epi8(k, chunk.as_ptr().cast()) };
             for (s, &c) in syms.iter().enumerate() {
-                t[(s + 1) * stride + w] = _mm512_mask_cmpeq_epi8_mask(k, x, _mm512_set1_epi8(c as i8));
+                t[(s + 1) * stride + w] =
+                    _mm512_mask_cmpeq_epi8_mask(k, x, _mm512_set1_epi8(c as i8));
             }
         }
     }
@@ -668,7 +671,9 @@ mod tests {
             t
         };
         let mut seed = 29u64;
-        for &n in &[65usize, 100, 128, 200, 257, 300, 448, 449, 500, 511, 512, 513, 700] {
+        for &n in &[
+            65usize, 100, 128, 200, 257, 300, 448, 449, 500, 511, 512, 513, 700,
+        ] {
             for &alpha in &[2u64, 11, 71, 97, 256] {
                 let m = n + (lcg(&mut seed) % 90) as usize;
                 let a: Vec<u8> = (0..n).map(|_| (lcg(&mut seed) % alpha) as u8).collect();
@@ -676,7 +681,11 @@ mod tests {
                 let want = dp_len(&a, &b);
                 for &t in &tiers {
                     let (mut tab, mut v) = (Vec::new(), Vec::new());
-                    assert_eq!(bytes_pass_on(t, &a, &b, &mut tab, &mut v), want, "{n} {alpha} {t}");
+                    assert_eq!(
+                        bytes_pass_on(t, &a, &b, &mut tab, &mut v),
+                        want,
+                        "{n} {alpha} {t}"
+                    );
                 }
             }
         }

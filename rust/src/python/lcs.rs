@@ -86,7 +86,9 @@ pub(super) fn lcs_len_objects(
             let (bx, rest) = buf.split_at_mut(na);
             // SAFETY: the GIL is held; `pa`/`pb` are live exact lists (tuples) of `na`/`nb`
             // items, and nothing runs Python code before the slices are read.
-            if unsafe { seqs::small_ints(pa, ta, bx) && seqs::small_ints(pb, tb, &mut rest[..nb]) } {
+            if unsafe {
+                seqs::small_ints(py, pa, ta, bx) && seqs::small_ints(py, pb, tb, &mut rest[..nb])
+            } {
                 return Ok(lcs::lcs_len_u8(bx, &rest[..nb]));
             }
         }

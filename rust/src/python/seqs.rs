@@ -203,9 +203,11 @@ fn from_values(it: impl Iterator<Item = i64>) -> Option<Seq> {
 /// two: 32 bytes in 3.11–3.14), checked once against `PyLong_FromLongLong` for every value;
 /// `None` where they are not laid out so (another interpreter), and every item is then read
 /// through the C API.
-fn small_int_array() -> Option<(usize, u32)> {
-    static SMALL: std::sync::OnceLock<Option<(usize, u32)>> = std::sync::OnceLock::new();
-    *SMALL.get_or_init(|| {
+fn small_int_array(py: Python<'_>) -> Option<(usize, u32)> {
+    // PyOnceLock, not OnceLock: the probe allocates, which may run the GC and so Python code
+    // that lets another thread in; a plain OnceLock could then block that thread holding the GIL.
+    static SMALL: PyOnceLock<Option<(usize, u32)>> = PyOnceLock::new();
+    *SMALL.get_or_init(py, || {
         // SAFETY: called with the GIL held (from the readers below); each new reference is
         // released at once. Small ints live as long as the interpreter (immortal from 3.12,
         // static in 3.11), so their addresses stay theirs.
@@ -219,9 +221,7 @@ fn small_int_array() -> Option<(usize, u32)> {
             Some(o as usize)
         };
         let base = addr(0)?;
-        let stride = addr(1)?
-            .checked_sub(base)
-            .filter(|d| d.is_power_of_two())?;
+        let stride = addr(1)?.checked_sub(base).filter(|d| d.is_power_of_two())?;
         (2..256)
             .all(|v| addr(v) == Some(base + v as usize * stride))
             .then_some((base, stride.trailing_zeros()))
@@ -248,12 +248,13 @@ struct TupleHead {
 /// `PyTuple_GetItem`. Where it holds, the readers take the items straight from the item
 /// arrays (`PyList_GET_ITEM`, which the limited API does not offer, is that read; the call
 /// was two thirds of reading a short list); elsewhere every item goes through the API call.
-fn raw_items() -> (bool, bool) {
-    static RAW: std::sync::OnceLock<(bool, bool)> = std::sync::OnceLock::new();
+fn raw_items(py: Python<'_>) -> (bool, bool) {
+    // PyOnceLock: as in `small_int_array`.
+    static RAW: PyOnceLock<(bool, bool)> = PyOnceLock::new();
     // SAFETY: called with the GIL held (from `small_ints`); the probe objects are new
     // references, released before returning. The raw reads touch the list only after its
     // header says 3 items and 3 allocated, at the offsets every layout of these types uses.
-    *RAW.get_or_init(|| unsafe {
+    *RAW.get_or_init(py, || unsafe {
         let items: Vec<*mut ffi::PyObject> = (0..3)
             .map(|i| ffi::PyLong_FromLongLong(7_000_001 + i))
             .collect();
@@ -269,7 +270,9 @@ fn raw_items() -> (bool, bool) {
             let lh = l.cast::<ListHead>();
             let th = t.cast::<TupleHead>();
             // `allocated` follows `ob_item` in CPython's list.
-            let allocated = *(std::ptr::addr_of!((*lh).ob_item).add(1).cast::<ffi::Py_ssize_t>());
+            let allocated = *(std::ptr::addr_of!((*lh).ob_item)
+                .add(1)
+                .cast::<ffi::Py_ssize_t>());
             ok.0 = (*lh).head.ob_size == 3
                 && allocated >= 3
                 && (0..3).all(|i| {
@@ -302,14 +305,19 @@ fn raw_items() -> (bool, bool) {
 /// # Safety
 /// The GIL is held and `seq` is a live exact list (tuple) of at least `n` items; nothing here
 /// runs Python code, so it cannot change meanwhile.
-pub(super) unsafe fn small_ints(seq: *mut ffi::PyObject, tuple: bool, out: &mut [u8]) -> bool {
+pub(super) unsafe fn small_ints(
+    py: Python<'_>,
+    seq: *mut ffi::PyObject,
+    tuple: bool,
+    out: &mut [u8],
+) -> bool {
     // No array: an empty span, every item through the C API.
-    let (base, shift, span) = match small_int_array() {
+    let (base, shift, span) = match small_int_array(py) {
         Some((base, shift)) => (base, shift, 256usize << shift),
         None => (0, 0, 0),
     };
     let low = (1usize << shift) - 1;
-    let (raw_list, raw_tuple) = raw_items();
+    let (raw_list, raw_tuple) = raw_items(py);
     let raw: *const *mut ffi::PyObject = if tuple && raw_tuple {
         // SAFETY: `seq` is a tuple of the layout `raw_items` checked.
         unsafe { std::ptr::addr_of!((*seq.cast::<TupleHead>()).ob_item).cast() }
@@ -373,7 +381,7 @@ unsafe fn exact_int(o: *mut ffi::PyObject) -> Option<i64> {
 fn ints(seq: &Bound<'_, PyAny>, n: usize, tuple: bool) -> Option<Seq> {
     let mut bytes = vec![0u8; n];
     // SAFETY: the GIL is held and `seq` is a live exact list (tuple) of `n` items.
-    if unsafe { small_ints(seq.as_ptr(), tuple, &mut bytes) } {
+    if unsafe { small_ints(seq.py(), seq.as_ptr(), tuple, &mut bytes) } {
         return Some(Seq::Bytes(bytes));
     }
     let mut v = Vec::with_capacity(n);
