@@ -154,8 +154,12 @@ class Scene:
             friction *= 1.0 + sc["friction_jitter"] * rng.uniform(-1.0, 1.0)
         m.geom_friction[self._bed, 0] = friction
         d.ctrl[:] = a0
-        for _ in range(150):  # let the perturbed posture come to rest on the bed
-            mujoco.mj_step(m, d)
+        flags = m.opt.disableflags  # no one reads the sensors until mj_forward below
+        m.opt.disableflags = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        try:
+            mujoco.mj_step(m, d, 150)  # let the perturbed posture come to rest on the bed
+        finally:
+            m.opt.disableflags = flags
         for side, link in model_mod.TIE_LINKS.items():
             if not sc.get("tie_feet", True):  # roll-and-rise: the legs swing, the feet stay free
                 break
@@ -212,14 +216,16 @@ class Scene:
         refs = None
         if self.traj is not None:  # all servo references of this call in one evaluation
             refs, vs, accs = self.traj.sample(d.time - self.traj_t0 + np.arange(n_steps) * m.opt.timestep)
+        if before_step is None:
+            self._run_open_loop(n_samples, (refs, vs, accs) if refs is not None else None, warn, recorder, on_sample)
+            return
         k = 0
         for _ in range(n_samples):
             for _ in range(STEPS_PER_SAMPLE):
                 if refs is not None:
                     self.ref, self._ref_v, self._ref_a = refs[k], vs[k], accs[k]
                 d.ctrl[:] = self.ref
-                if before_step is not None:
-                    before_step(d)
+                before_step(d)
                 mujoco.mj_step(m, d)
                 k += 1
             if warn.number > 0:
@@ -228,6 +234,51 @@ class Scene:
                 recorder.sample(d)
             if on_sample is not None:
                 on_sample(d)
+
+    def _run_open_loop(self, n_samples: int, traj: tuple[np.ndarray, np.ndarray, np.ndarray] | None, warn: Any,
+                       recorder: sensors.Recorder | None, on_sample: Callable[[mujoco.MjData], None] | None) -> None:
+        """:meth:`run` without a per-step callback: the same steps, bit for bit, with less Python per step.
+
+        Nothing reads the sensors between two samples, so MuJoCo computes them only on the step that
+        ends a sample (they do not feed back into the dynamics); a constant reference runs the
+        sample's first steps in one ``mj_step(m, d, nstep)`` call. ``traj``: the references,
+        velocities and accelerations of every step, (n_steps, n_joints) each, or None.
+        """
+        m, d = self.model, self.data
+        refs = traj[0] if traj is not None else None
+        step, ctrl, opt = mujoco.mj_step, d.ctrl, m.opt
+        flags = opt.disableflags
+        quiet = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        inner = STEPS_PER_SAMPLE - 1
+        k = 0
+        try:
+            for _ in range(n_samples):
+                opt.disableflags = quiet
+                if refs is None:
+                    ctrl[:] = self.ref
+                    if inner:
+                        step(m, d, inner)
+                    opt.disableflags = flags
+                    step(m, d)
+                else:
+                    for r in refs[k : k + inner]:
+                        ctrl[:] = r
+                        step(m, d)
+                    k += inner
+                    opt.disableflags = flags
+                    ctrl[:] = refs[k]
+                    step(m, d)
+                    k += 1
+                if warn.number > 0:
+                    raise DivergedError(f"physics diverged at t = {d.time:.3f} s (mjWARN_BADQACC)")
+                if recorder is not None:
+                    recorder.sample(d)
+                if on_sample is not None:
+                    on_sample(d)
+        finally:
+            opt.disableflags = flags
+            if traj is not None and k:  # the reference of the last step taken, as in run()
+                self.ref, self._ref_v, self._ref_a = traj[0][k - 1], traj[1][k - 1], traj[2][k - 1]
 
     # -- measurements -------------------------------------------------------
     def diverged(self) -> bool:

@@ -62,9 +62,12 @@ def noise_std(names: tuple[str, ...]) -> np.ndarray:
     return out
 
 
-def euler_ypr(quat: np.ndarray) -> np.ndarray:
-    """(roll, pitch, yaw) in rad of R = Ry(pitch) Rx(roll) Rz(yaw) for a (w, x, y, z) quaternion."""
-    flat = np.empty(9)
+def euler_ypr(quat: np.ndarray, scratch: np.ndarray | None = None) -> np.ndarray:
+    """(roll, pitch, yaw) in rad of R = Ry(pitch) Rx(roll) Rz(yaw) for a (w, x, y, z) quaternion.
+
+    ``scratch``: an optional float64 array of 9 to hold the rotation matrix.
+    """
+    flat = np.empty(9) if scratch is None else scratch
     mujoco.mju_quat2Mat(flat, quat)
     r = flat.reshape(3, 3)
     roll = np.arcsin(np.clip(-r[1, 2], -1.0, 1.0))
@@ -75,23 +78,41 @@ def euler_ypr(quat: np.ndarray) -> np.ndarray:
 
 def read(robot: Robot, data: mujoco.MjData, out: np.ndarray) -> None:
     """Write one noise-free sample of all channels into ``out`` (shape (n_channels,))."""
-    sd, adr = data.sensordata, robot.sensor_adr
-    k = 0
-    for ft in FT_SENSORS:
-        a = adr[f"{ft}_force"]
-        out[k : k + 3] = sd[a : a + 3]
-        k += 3
-    nj = robot.n_joints
-    out[k : k + nj] = np.rad2deg(data.qpos[robot.qadr])
-    k += nj
-    q = adr["head_imu_quat"]
-    out[k : k + 3] = np.rad2deg(euler_ypr(sd[q : q + 4]))
-    g = adr["head_gyro"]
-    out[k + 3 : k + 6] = np.rad2deg(sd[g : g + 3])
+    _Reader(robot)(data, out)
+
+
+#: the entries of the row-major rotation matrix that euler_ypr reads: r[1,2], r[0,2], r[2,2], r[1,0], r[1,1]
+_ROT = np.array([5, 2, 8, 3, 4])
+
+
+class _Reader:
+    """:func:`read` with the sensor addresses looked up once (a recorder reads every 5 ms)."""
+
+    def __init__(self, robot: Robot):
+        adr = robot.sensor_adr
+        self.ft = np.array([adr[f"{ft}_force"] + i for ft in FT_SENSORS for i in range(3)])
+        self.qadr = robot.qadr
+        self.nj = robot.n_joints
+        self.quat = adr["head_imu_quat"]
+        self.gyro = adr["head_gyro"]
+        self._flat = np.empty(9)
+
+    def __call__(self, data: mujoco.MjData, out: np.ndarray) -> None:
+        sd, k, nj = data.sensordata, len(self.ft), self.nj
+        out[:k] = sd[self.ft]
+        out[k : k + nj] = np.rad2deg(data.qpos[self.qadr])
+        k += nj
+        out[k : k + 3] = np.rad2deg(euler_ypr(sd[self.quat : self.quat + 4], self._flat))
+        out[k + 3 : k + 6] = np.rad2deg(sd[self.gyro : self.gyro + 3])
 
 
 class Recorder:
     """Collects 200 Hz samples with seeded Gaussian noise.
+
+    A sample stores MuJoCo's raw values (and draws its noise) when it is taken; the channel
+    values (deg, deg/s, N) are computed for all pending samples at once when they are read
+    (:attr:`last`, :attr:`values`), with the same numpy operations as :func:`read`, so the
+    numbers are the same bit for bit.
 
     Args:
         robot: index maps of the model.
@@ -106,33 +127,66 @@ class Recorder:
         self.rng = rng
         self.noise = noise
         self._std = noise_std(self.names)
+        r = _Reader(robot)
+        self._sd_idx = np.concatenate([r.ft, r.gyro + np.arange(3)])  # F/T forces, then the gyro
+        self._qadr, self._quat, self._flat = r.qadr, r.quat, r._flat
+        self._nft, self._nj = len(r.ft), r.nj
+        width = len(self._sd_idx) + self._nj + len(_ROT)
+        self._raw = np.zeros((capacity, width))
+        self._z = np.zeros((capacity, len(self.names)))
         self._buf = np.zeros((capacity, len(self.names)))
         self._t = np.zeros(capacity)
         self.n = 0
+        self._ready = 0  # rows of _buf computed from _raw
 
-    def sample(self, data: mujoco.MjData) -> np.ndarray:
-        """Append one sample at ``data.time``; returns the (noisy) row."""
-        if self.n == len(self._buf):
-            self._buf = np.concatenate([self._buf, np.zeros_like(self._buf)])
-            self._t = np.concatenate([self._t, np.zeros_like(self._t)])
-        row = self._buf[self.n]
-        read(self.robot, data, row)
+    def sample(self, data: mujoco.MjData) -> None:
+        """Append one sample at ``data.time``."""
+        n = self.n
+        if n == len(self._buf):
+            self._raw, self._z, self._buf, self._t = (
+                np.concatenate([a, np.zeros_like(a)]) for a in (self._raw, self._z, self._buf, self._t))
+        raw, ns, nj = self._raw[n], len(self._sd_idx), self._nj
+        sd = data.sensordata
+        raw[:ns] = sd[self._sd_idx]
+        raw[ns : ns + nj] = data.qpos[self._qadr]
+        mujoco.mju_quat2Mat(self._flat, sd[self._quat : self._quat + 4])
+        raw[ns + nj :] = self._flat[_ROT]
         if self.noise:
-            row += self._std * self.rng.standard_normal(len(row))
-        self._t[self.n] = data.time
-        self.n += 1
-        return row
+            self.rng.standard_normal(out=self._z[n])
+        self._t[n] = data.time
+        self.n = n + 1
+
+    def _compute(self) -> None:
+        """The channel values of the samples taken since the last read (as :func:`read`, plus noise)."""
+        a, b = self._ready, self.n
+        if a == b:
+            return
+        raw, out = self._raw[a:b], self._buf[a:b]
+        k, nj, ng = self._nft, self._nj, 3
+        out[:, :k] = raw[:, :k]
+        out[:, k : k + nj] = np.rad2deg(raw[:, k + ng : k + ng + nj])
+        rot = raw[:, k + ng + nj :]
+        roll = np.arcsin(np.clip(-rot[:, 0], -1.0, 1.0))
+        pitch = np.arctan2(rot[:, 1], rot[:, 2])
+        yaw = np.arctan2(rot[:, 3], rot[:, 4])
+        out[:, k + nj : k + nj + 3] = np.rad2deg(np.stack([roll, pitch, yaw], axis=1))
+        out[:, k + nj + 3 : k + nj + 6] = np.rad2deg(raw[:, k : k + ng])
+        if self.noise:
+            out += self._std * self._z[a:b]
+        self._ready = b
 
     @property
     def last(self) -> np.ndarray:
         """The latest sample (a view), shape (n_channels,)."""
         if self.n == 0:
             raise RuntimeError("no sample recorded yet")
+        self._compute()
         return self._buf[self.n - 1]
 
     @property
     def values(self) -> np.ndarray:
         """The samples so far, float64 (n_samples, n_channels) (a copy)."""
+        self._compute()
         return self._buf[: self.n].copy()
 
     @property
