@@ -154,12 +154,7 @@ class Scene:
             friction *= 1.0 + sc["friction_jitter"] * rng.uniform(-1.0, 1.0)
         m.geom_friction[self._bed, 0] = friction
         d.ctrl[:] = a0
-        flags = m.opt.disableflags  # no one reads the sensors until mj_forward below
-        m.opt.disableflags = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
-        try:
-            mujoco.mj_step(m, d, 150)  # let the perturbed posture come to rest on the bed
-        finally:
-            m.opt.disableflags = flags
+        self._rest(150)  # let the perturbed posture come to rest on the bed
         for side, link in model_mod.TIE_LINKS.items():
             if not sc.get("tie_feet", True):  # roll-and-rise: the legs swing, the feet stay free
                 break
@@ -177,6 +172,17 @@ class Scene:
         self.traj = None
         self._ref_v = np.zeros_like(a0)
         self._ref_a = np.zeros_like(a0)
+
+    def _rest(self, steps: int) -> None:
+        """``steps`` physics steps at the current controls without MuJoCo's sensors: a reset's
+        rest phase, which nothing records (the reset's ``mj_forward`` computes them after it)."""
+        m, d = self.model, self.data
+        flags = m.opt.disableflags
+        m.opt.disableflags = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        try:
+            mujoco.mj_step(m, d, steps)
+        finally:
+            m.opt.disableflags = flags
 
     # -- control ------------------------------------------------------------
     def command(self, target: np.ndarray) -> None:

@@ -124,8 +124,7 @@ class WalkScene(Scene):
             friction *= 1.0 + sc["friction_jitter"] * rng.uniform(-1.0, 1.0)
         m.geom_friction[self._floor, 0] = friction
         d.ctrl[:] = q
-        for _ in range(int(round(sc["rest_s"] / m.opt.timestep))):
-            mujoco.mj_step(m, d)
+        self._rest(int(round(sc["rest_s"] / m.opt.timestep)))
         d.time = 0.0
         for w in range(len(d.warning)):  # the rest phase is not part of the episode
             d.warning[w].number = 0
