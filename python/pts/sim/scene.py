@@ -25,6 +25,17 @@ class DivergedError(RuntimeError):
     """MuJoCo reported bad accelerations (mjWARN_BADQACC): the physics diverged."""
 
 
+def _end_sample(d: mujoco.MjData, warn: Any, recorder: sensors.Recorder | None,
+                on_sample: Callable[[mujoco.MjData], None] | None) -> None:
+    """What ends every 5 ms block of :meth:`Scene.run`: the divergence check, the sample, the hook."""
+    if warn.number > 0:
+        raise DivergedError(f"physics diverged at t = {d.time:.3f} s (mjWARN_BADQACC)")
+    if recorder is not None:
+        recorder.sample(d)
+    if on_sample is not None:
+        on_sample(d)
+
+
 def task_config_fields(cfg: dict[str, Any]) -> dict[str, Any]:
     """The fields every task config (sit-up, walk) reads alike from its TOML tables."""
     t, task = cfg["trajectory"], cfg["task"]
@@ -234,12 +245,7 @@ class Scene:
                 before_step(d)
                 mujoco.mj_step(m, d)
                 k += 1
-            if warn.number > 0:
-                raise DivergedError(f"physics diverged at t = {d.time:.3f} s (mjWARN_BADQACC)")
-            if recorder is not None:
-                recorder.sample(d)
-            if on_sample is not None:
-                on_sample(d)
+            _end_sample(d, warn, recorder, on_sample)
 
     def _run_open_loop(self, n_samples: int, traj: tuple[np.ndarray, np.ndarray, np.ndarray] | None, warn: Any,
                        recorder: sensors.Recorder | None, on_sample: Callable[[mujoco.MjData], None] | None) -> None:
@@ -275,12 +281,7 @@ class Scene:
                     ctrl[:] = refs[k]
                     step(m, d)
                     k += 1
-                if warn.number > 0:
-                    raise DivergedError(f"physics diverged at t = {d.time:.3f} s (mjWARN_BADQACC)")
-                if recorder is not None:
-                    recorder.sample(d)
-                if on_sample is not None:
-                    on_sample(d)
+                _end_sample(d, warn, recorder, on_sample)
         finally:
             opt.disableflags = flags
             if traj is not None and k:  # the reference of the last step taken, as in run()
