@@ -44,6 +44,9 @@ def test_tiny_experiment_writes_every_output(tiny: tuple[Path, dict, list[str]])
     assert any(m.startswith("[  4/4]") for m in msgs)  # progress per finished run
     report = (out / "report.md").read_text()
     assert "Table III" in report and "disagree" in report and "can score at most" in report
+    physics = on_disk["timing"]["physics_s (summed over runs)"]
+    shown = f"{physics:.3g}" if physics < 10 else f"{physics:.1f}"
+    assert f"| physics_s (summed over runs) | {shown} |" in report  # small times keep 3 digits
     if figures.available():
         assert all((out / f).is_file() for f in ("fig8a.png", "fig12a.png", "fig3.png"))
 

@@ -112,12 +112,19 @@ def write_speed_table_csv(path: Path, rows: list[dict[str, Any]]) -> None:
         w.writerows(flat)
 
 
+def _timing_cell(key: str, value: float) -> str:
+    """A timing value as the report shows it: counts whole, small times to 3 significant digits."""
+    if key.startswith("episodes"):
+        return f"{int(value):,}"
+    return f"{value:.3g}" if abs(value) < 10 else f"{value:.1f}"
+
+
 def report_tail(results: dict[str, Any], figures: list[str]) -> list[str]:
     """The closing sections every experiment report shares: time, reference PTS, figures."""
     d = results["demonstrations"]
     ref = d["reference"]
-    lines = ["", "## Time", "", "| part | s |", "|---|---|"]
-    lines += [f"| {k} | {v:.1f} |" for k, v in results["timing"].items()]
+    lines = ["", "## Time", "", "| part (… _s: seconds) | value |", "|---|---|"]
+    lines += [f"| {k} | {_timing_cell(k, v)} |" for k, v in results["timing"].items()]
     lines += ["", "## Reference PTS", "", f"`{d['pts'][ref]}` ({d['pts_lengths'][ref]} symbols); "
               f"c^E = {d['c_e']:.3g}, c^T = {d['c_t']:.3g} (1 / median distance of the other demonstrations).", ""]
     if figures:
