@@ -22,7 +22,9 @@ import os
 import platform
 import subprocess
 import sys
+import time
 from pathlib import Path
+from typing import Any
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # the numpy peer single-threaded, like pts
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -158,14 +160,51 @@ def measure(quick: bool) -> list[Row]:
     return rows
 
 
-def encode_batch_row(repeat: int) -> Row:
-    """encode_many of 64 episodes on two threads against one (the peer is pts on one core)."""
+def _batch() -> tuple[list[np.ndarray], list[pts.SensorSpec]]:
+    """64 sit-up-like episodes (240 samples × Table I's 11 channels) and their specs."""
     table_i = [(8, 8), (6, 6), (8, 8), (8, 6), (10, 10), (10, 10), (10, 10), (10, 10), (10, 10), (8, 4), (16, 4)]
     specs = [pts.SensorSpec(symbol=str(i), n_r=a, n_c=b) for i, (a, b) in enumerate(table_i)]
-    recs = [np.column_stack([signal(240, seed=100 * e + s) for s in range(11)]) for e in range(64)]
+    return [np.column_stack([signal(240, seed=100 * e + s) for s in range(11)]) for e in range(64)], specs
+
+
+def _rounds(recs: list[np.ndarray], specs: list[pts.SensorSpec], rounds: int) -> float:
+    """Mean wall time of ``rounds`` back-to-back encodings of ``recs`` on one thread (s)."""
+    encode_each(recs, specs, threads=1)
+    t0 = time.perf_counter()
+    for _ in range(rounds):
+        encode_each(recs, specs, threads=1)
+    return (time.perf_counter() - t0) / rounds
+
+
+def _encode_half(args: tuple[int, int, Any]) -> float:
+    """In a worker process: half of the batch, ``rounds`` times, started with the other half."""
+    half, rounds, barrier = args
+    recs, specs = _batch()
+    part = recs[half * 32:(half + 1) * 32]
+    encode_each(part, specs, threads=1)
+    barrier.wait()
+    return _rounds(part, specs, rounds)
+
+
+def encode_batch_rows(repeat: int) -> list[Row]:
+    """encode_many of 64 episodes on two threads against one (the peer is pts on one core), and
+    the machine's own ceiling: two processes, each encoding half, started together (means of
+    10·``repeat`` rounds on both sides, so that the two halves run at the same time throughout)."""
+    import multiprocessing
+
+    recs, specs = _batch()
     t1 = best_of(lambda: encode_each(recs, specs, threads=1), repeat)
     t2 = best_of(lambda: encode_each(recs, specs, threads=2), repeat)
-    return ("PTS of 64 episodes, 2 threads (peer: 1 thread)", t2, t1, "pts encode, threads=1", "(target ≥ 1.8x)")
+    rounds = 10 * repeat
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Manager() as manager:
+        barrier = manager.Barrier(2)
+        with ctx.Pool(2) as pool:
+            t_procs = max(pool.map(_encode_half, [(0, rounds, barrier), (1, rounds, barrier)]))
+    t_one = _rounds(recs, specs, rounds)
+    return [("PTS of 64 episodes, 2 threads (peer: 1 thread)", t2, t1, "pts encode, threads=1", "(target ≥ 1.8x)"),
+            ("PTS of 64 episodes, 2 processes × 32 at once (mean)", t_procs, t_one, "pts encode, threads=1 (mean)",
+             "(this machine's two-core ceiling)")]
 
 
 def print_table(rows: list[Row]) -> None:
@@ -222,7 +261,7 @@ def main() -> None:
             print(text) if args.json == "-" else Path(args.json).write_text(text + "\n")
         return
     rows = measure(args.quick)
-    rows.append(encode_batch_row(2 if args.quick else 5))
+    rows += encode_batch_rows(2 if args.quick else 5)
     report = {"machine": machine(), "rows": rows}
     if args.json == "-":
         print(json.dumps(report))
