@@ -8,6 +8,12 @@
 //! AR processes" against "one": a change of level, of spread or of dynamics, judged against the
 //! series' own autocorrelation (a random walk or an AR(1) is one process, not many steps).
 
+use crate::error::Result;
+use crate::interrupt::Checker;
+
+/// Samples between two interrupt checks while prefix sums are built (a few ms of work).
+pub(crate) const CHECK_EVERY: usize = 1 << 16;
+
 /// Prefix sums of the outer products of `z_t = (1, x_{t-1}, …, x_{t-p}, x_t)` over residual
 /// times, so that any segment's normal equations cost O(p²) to read.
 #[derive(Debug, Clone)]
@@ -22,14 +28,24 @@ pub(crate) struct ArCost {
 }
 
 impl ArCost {
-    /// Prefix sums of `x` for AR order `order` (≥ 0). O(n·p²) time and memory.
+    /// [`ArCost::checked`] without interruption (tests).
+    #[cfg(test)]
     pub(crate) fn new(x: &[f64], order: usize) -> Self {
+        Self::checked(x, order, &mut Checker::default()).expect("no interrupt hook in tests")
+    }
+
+    /// Prefix sums of `x` for AR order `order` (≥ 0). O(n·p²) time and memory; `interrupt`
+    /// is checked every [`CHECK_EVERY`] samples.
+    pub(crate) fn checked(x: &[f64], order: usize, interrupt: &mut Checker) -> Result<Self> {
         let n = x.len();
         let k = order + 2;
         let width = k * (k + 1) / 2;
         let mut sums = vec![0.0; (n + 1) * width];
         let mut z = vec![0.0; k];
         for t in 0..n {
+            if t % CHECK_EVERY == 0 {
+                interrupt.check()?;
+            }
             let (head, tail) = sums.split_at_mut((t + 1) * width);
             let prev = &head[t * width..];
             let row = &mut tail[..width];
@@ -55,12 +71,12 @@ impl ArCost {
         } else {
             0.0
         };
-        ArCost {
+        Ok(ArCost {
             order,
             width,
             sums,
             floor: (1e-12 * mean_sq_diff).max(1e-300),
-        }
+        })
     }
 
     /// Cost of the segment `[a, b)` (`a < b ≤ n`): `m · ln σ̂²`; 0 for a segment with no

@@ -11,6 +11,7 @@
 
 use super::ar_cost::ArCost;
 use crate::error::Result;
+use crate::interrupt::Checker;
 use crate::peaks::{transitions_unchecked, PeakParams};
 use crate::rsst::{self, RsstParams};
 
@@ -30,6 +31,7 @@ pub(crate) fn propose(
     window: usize,
     columns: usize,
     min_size: usize,
+    interrupt: &mut Checker,
 ) -> Result<(Vec<f64>, Vec<Candidate>)> {
     let n = x.len();
     let mut score = vec![0.0; n];
@@ -41,7 +43,6 @@ pub(crate) fn propose(
     };
     let mut level = standardised(x);
     let mut scale = 1usize;
-    let mut interrupt = crate::interrupt::Checker::default();
     while level.len() >= 8 * window && level.len() >= params.min_len() {
         interrupt.check()?;
         let s = level_score(&level, &params, window)?;
@@ -56,6 +57,7 @@ pub(crate) fn propose(
                 }
             }
             for p in transitions_unchecked(&s, &peaks) {
+                interrupt.check()?;
                 if let Some(at) = best_split(cost, p * scale, scale * window, scale, min_size, n) {
                     out.push(Candidate { at, scale });
                 }

@@ -9,7 +9,9 @@
 //! correlation alone (same marginals) changes `det Σ̂` and is seen; the per-channel sum of costs
 //! is blind to it.
 
-use super::ar_cost::cholesky_forward;
+use super::ar_cost::{cholesky_forward, CHECK_EVERY};
+use crate::error::Result;
+use crate::interrupt::Checker;
 
 /// Prefix sums of `z_{i,t} z_{j,t}ᵀ` for every pair of channels `i ≤ j`, where
 /// `z_{i,t} = (1, x_{i,t-1}, …, x_{i,t-p}, x_{i,t})`.
@@ -30,9 +32,15 @@ fn pair(i: usize, j: usize, d: usize) -> usize {
 }
 
 impl FullCost {
-    /// Prefix sums of the equal-length channels `x` (1 ..= 4 of them) for AR order `order`.
-    /// O(n·d²·p²) time and memory.
+    /// [`FullCost::checked`] without interruption (tests).
+    #[cfg(test)]
     pub(crate) fn new(x: &[Vec<f64>], order: usize) -> Self {
+        Self::checked(x, order, &mut Checker::default()).expect("no interrupt hook in tests")
+    }
+
+    /// Prefix sums of the equal-length channels `x` (1 ..= 4 of them) for AR order `order`.
+    /// O(n·d²·p²) time and memory; `interrupt` is checked every [`CHECK_EVERY`] samples.
+    pub(crate) fn checked(x: &[Vec<f64>], order: usize, interrupt: &mut Checker) -> Result<Self> {
         let d = x.len();
         let n = x.first().map_or(0, Vec::len);
         let k = order + 2;
@@ -41,6 +49,9 @@ impl FullCost {
         let mut sums = vec![0.0; (n + 1) * stride];
         let mut z = vec![0.0; d * k];
         for t in 0..n {
+            if t % CHECK_EVERY == 0 {
+                interrupt.check()?;
+            }
             let (head, tail) = sums.split_at_mut((t + 1) * stride);
             let prev = &head[t * stride..];
             let row = &mut tail[..stride];
@@ -81,13 +92,13 @@ impl FullCost {
                 (1e-12 * msd).max(1e-300)
             })
             .collect();
-        FullCost {
+        Ok(FullCost {
             d,
             order,
             stride,
             sums,
             floors,
-        }
+        })
     }
 
     /// Cost of the segment `[a, b)` (`a < b ≤ n`): `m · ln det Σ̂`; 0 for a segment with no

@@ -18,6 +18,7 @@ mod full_cost;
 mod select;
 
 use crate::error::{ensure_finite, Error, Result};
+use crate::interrupt::Checker;
 use ar_cost::{ArCost, MAX_ORDER};
 use full_cost::{FullCost, MAX_CHANNELS};
 
@@ -156,12 +157,24 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
         }
     }
     let min_size = params.min_size();
-    let costs: Vec<ArCost> = chans.iter().map(|c| ArCost::new(c, params.order)).collect();
+    // One throttled Ctrl-C check for the whole call: every phase below is O(n) or more.
+    let mut interrupt = Checker::default();
+    let costs: Vec<ArCost> = chans
+        .iter()
+        .map(|c| ArCost::checked(c, params.order, &mut interrupt))
+        .collect::<Result<_>>()?;
     let mut scores = Vec::with_capacity(d_in);
     let mut cands = Vec::with_capacity(chans.len());
     for (j, (x, c)) in chans.iter().zip(&costs).enumerate() {
         if n >= 2 * min_size && n >= 8 * params.window {
-            let (s, cs) = candidates::propose(x, c, params.window, params.columns(), min_size)?;
+            let (s, cs) = candidates::propose(
+                x,
+                c,
+                params.window,
+                params.columns(),
+                min_size,
+                &mut interrupt,
+            )?;
             if j < d_in {
                 scores.push(s);
             }
@@ -192,7 +205,7 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
     let change_points = if correlated {
         // The products only propose; the joint test is the full-covariance likelihood, whose
         // parameters are d·(p + 1) coefficients and d·(d + 1)/2 covariances.
-        let joint = FullCost::new(&chans[..d_in], params.order);
+        let joint = FullCost::checked(&chans[..d_in], params.order, &mut interrupt)?;
         let k = (d_in * (params.order + 1) + d_in * (d_in + 1) / 2) as f64;
         let pen = params.beta * k * (n as f64).ln();
         let mut add = [0.0; MAX_CHANNELS];
@@ -204,7 +217,8 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
             n,
             min_size,
             pen,
-        )
+            &mut interrupt,
+        )?
     } else {
         let all: Vec<&ArCost> = costs.iter().collect();
         select::segment(
@@ -214,7 +228,8 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
             n,
             min_size,
             penalty(all.len()),
-        )
+            &mut interrupt,
+        )?
     };
     // One channel alone is the joint test: the same segmentation, not computed twice.
     let per_channel = if chans.len() == 1 {
@@ -230,9 +245,10 @@ pub fn detect(columns: &[Vec<f64>], params: &DetectParams) -> Result<Detection> 
                     n,
                     min_size,
                     penalty(1),
+                    &mut interrupt,
                 )
             })
-            .collect()
+            .collect::<Result<_>>()?
     };
     Ok(Detection {
         change_points,

@@ -6,8 +6,10 @@
 //!    partitioning by dynamic programming, segments of at least `min_size` samples).
 //! 3. Each change point moved to the best split between its neighbours (O(n) in all).
 
-use super::ar_cost::ArCost;
+use super::ar_cost::{ArCost, CHECK_EVERY};
 use super::candidates::Candidate;
+use crate::error::Result;
+use crate::interrupt::Checker;
 
 /// The total cost of `[a, b)` over channels.
 pub(crate) fn cost(costs: &[&ArCost], a: usize, b: usize) -> f64 {
@@ -48,7 +50,8 @@ pub(crate) fn segment(
     n: usize,
     min_size: usize,
     penalty: f64,
-) -> Vec<usize> {
+    interrupt: &mut Checker,
+) -> Result<Vec<usize>> {
     let mut pts = vec![0usize];
     pts.extend(
         positions
@@ -62,6 +65,7 @@ pub(crate) fn segment(
     let mut back = vec![0usize; k];
     best[0] = -penalty;
     for j in 1..k {
+        interrupt.check()?;
         for i in 0..j {
             if pts[j] - pts[i] < min_size || !best[i].is_finite() {
                 continue;
@@ -82,7 +86,7 @@ pub(crate) fn segment(
         }
     }
     cps.reverse();
-    refine(place, &cps, n, min_size)
+    refine(place, &cps, n, min_size, interrupt)
 }
 
 /// Each change point moved to the cheapest split between its (already refined) left
@@ -92,15 +96,25 @@ pub(crate) fn segment(
 /// the channel's own (a conjugate prior's shrinkage of small variances): under the plain
 /// likelihood a quiet segment's tiny variance makes any trace of a fading motion very costly
 /// in it, so the end of a gradual motion is put where the last trace has died out, late.
-fn refine(cost: &dyn Fn(usize, usize) -> f64, cps: &[usize], n: usize, min_size: usize) -> Vec<usize> {
+fn refine(
+    cost: &dyn Fn(usize, usize) -> f64,
+    cps: &[usize],
+    n: usize,
+    min_size: usize,
+    interrupt: &mut Checker,
+) -> Result<Vec<usize>> {
     let mut out: Vec<usize> = Vec::with_capacity(cps.len());
     for (i, &c) in cps.iter().enumerate() {
+        interrupt.check()?;
         let a = out.last().copied().unwrap_or(0);
         let b = cps.get(i + 1).copied().unwrap_or(n);
         let lo = a + min_size;
         let hi = b.saturating_sub(min_size);
         let mut bestc = (f64::INFINITY, c);
         for t in lo..=hi {
+            if (t - lo) % CHECK_EVERY == CHECK_EVERY - 1 {
+                interrupt.check()?;
+            }
             let v = cost(a, t) + cost(t, b);
             if v < bestc.0 {
                 bestc = (v, t);
@@ -108,5 +122,5 @@ fn refine(cost: &dyn Fn(usize, usize) -> f64, cps: &[usize], n: usize, min_size:
         }
         out.push(bestc.1);
     }
-    out
+    Ok(out)
 }
