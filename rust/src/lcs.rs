@@ -148,15 +148,16 @@ pub fn select_reference(seqs: &[&[u32]]) -> Result<(usize, Vec<usize>)> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::lcs_matrix::MultiWord;
 
-    fn dp_len(a: &[u32], b: &[u32]) -> usize {
+    /// |LCS| by the plain dynamic programme: the reference every LCS kernel is tested against.
+    pub(crate) fn dp_len<T: PartialEq>(a: &[T], b: &[T]) -> usize {
         let mut prev = vec![0usize; b.len() + 1];
-        for &x in a {
+        for x in a {
             let mut cur = vec![0usize; b.len() + 1];
-            for (j, &y) in b.iter().enumerate() {
+            for (j, y) in b.iter().enumerate() {
                 cur[j + 1] = if x == y {
                     prev[j] + 1
                 } else {
@@ -168,7 +169,8 @@ mod tests {
         prev[b.len()]
     }
 
-    fn lcg(seed: &mut u64) -> u64 {
+    /// A 31-bit linear congruential generator for test inputs.
+    pub(crate) fn lcg(seed: &mut u64) -> u64 {
         *seed = seed
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
