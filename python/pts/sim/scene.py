@@ -17,6 +17,9 @@ import numpy as np
 
 from . import control, model as model_mod, presets, sensors
 
+#: MuJoCo's flag that skips the sensors on a step no one records.
+_NO_SENSORS = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+
 #: Physics steps per 200 Hz sample.
 STEPS_PER_SAMPLE = int(round(1.0 / (sensors.RATE_HZ * model_mod.TIMESTEP)))
 
@@ -189,7 +192,7 @@ class Scene:
         rest phase, which nothing records (the reset's ``mj_forward`` computes them after it)."""
         m, d = self.model, self.data
         flags = m.opt.disableflags
-        m.opt.disableflags = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        m.opt.disableflags = flags | _NO_SENSORS
         try:
             mujoco.mj_step(m, d, steps)
         finally:
@@ -230,17 +233,17 @@ class Scene:
         n_samples = int(round(duration * sensors.RATE_HZ))
         warn = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
         n_steps = n_samples * STEPS_PER_SAMPLE
-        refs = None
+        traj = None
         if self.traj is not None:  # all servo references of this call in one evaluation
-            refs, vs, accs = self.traj.sample(d.time - self.traj_t0 + np.arange(n_steps) * m.opt.timestep)
+            traj = self.traj.sample(d.time - self.traj_t0 + np.arange(n_steps) * m.opt.timestep)
         if before_step is None:
-            self._run_open_loop(n_samples, (refs, vs, accs) if refs is not None else None, warn, recorder, on_sample)
+            self._run_open_loop(n_samples, traj, warn, recorder, on_sample)
             return
         k = 0
         for _ in range(n_samples):
             for _ in range(STEPS_PER_SAMPLE):
-                if refs is not None:
-                    self.ref, self._ref_v, self._ref_a = refs[k], vs[k], accs[k]
+                if traj is not None:
+                    self.ref, self._ref_v, self._ref_a = traj[0][k], traj[1][k], traj[2][k]
                 d.ctrl[:] = self.ref
                 before_step(d)
                 mujoco.mj_step(m, d)
@@ -260,7 +263,7 @@ class Scene:
         refs = traj[0] if traj is not None else None
         step, ctrl, opt = mujoco.mj_step, d.ctrl, m.opt
         flags = opt.disableflags
-        quiet = flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        quiet = flags | _NO_SENSORS
         inner = STEPS_PER_SAMPLE - 1
         k = 0
         try:

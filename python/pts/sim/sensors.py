@@ -62,12 +62,9 @@ def noise_std(names: tuple[str, ...]) -> np.ndarray:
     return out
 
 
-def euler_ypr(quat: np.ndarray, scratch: np.ndarray | None = None) -> np.ndarray:
-    """(roll, pitch, yaw) in rad of R = Ry(pitch) Rx(roll) Rz(yaw) for a (w, x, y, z) quaternion.
-
-    ``scratch``: an optional float64 array of 9 to hold the rotation matrix.
-    """
-    flat = np.empty(9) if scratch is None else scratch
+def euler_ypr(quat: np.ndarray) -> np.ndarray:
+    """(roll, pitch, yaw) in rad of R = Ry(pitch) Rx(roll) Rz(yaw) for a (w, x, y, z) quaternion."""
+    flat = np.empty(9)
     mujoco.mju_quat2Mat(flat, quat)
     r = flat.reshape(3, 3)
     roll = np.arcsin(np.clip(-r[1, 2], -1.0, 1.0))
@@ -78,32 +75,23 @@ def euler_ypr(quat: np.ndarray, scratch: np.ndarray | None = None) -> np.ndarray
 
 def read(robot: Robot, data: mujoco.MjData, out: np.ndarray) -> None:
     """Write one noise-free sample of all channels into ``out`` (shape (n_channels,))."""
-    _Reader(robot)(data, out)
+    sd, adr = data.sensordata, robot.sensor_adr
+    k = 0
+    for ft in FT_SENSORS:
+        a = adr[f"{ft}_force"]
+        out[k : k + 3] = sd[a : a + 3]
+        k += 3
+    nj = robot.n_joints
+    out[k : k + nj] = np.rad2deg(data.qpos[robot.qadr])
+    k += nj
+    q = adr["head_imu_quat"]
+    out[k : k + 3] = np.rad2deg(euler_ypr(sd[q : q + 4]))
+    g = adr["head_gyro"]
+    out[k + 3 : k + 6] = np.rad2deg(sd[g : g + 3])
 
 
 #: the entries of the row-major rotation matrix that euler_ypr reads: r[1,2], r[0,2], r[2,2], r[1,0], r[1,1]
 _ROT = np.array([5, 2, 8, 3, 4])
-
-
-class _Reader:
-    """:func:`read` with the sensor addresses looked up once (a recorder reads every 5 ms)."""
-
-    def __init__(self, robot: Robot):
-        adr = robot.sensor_adr
-        self.ft = np.array([adr[f"{ft}_force"] + i for ft in FT_SENSORS for i in range(3)])
-        self.qadr = robot.qadr
-        self.nj = robot.n_joints
-        self.quat = adr["head_imu_quat"]
-        self.gyro = adr["head_gyro"]
-        self._flat = np.empty(9)
-
-    def __call__(self, data: mujoco.MjData, out: np.ndarray) -> None:
-        sd, k, nj = data.sensordata, len(self.ft), self.nj
-        out[:k] = sd[self.ft]
-        out[k : k + nj] = np.rad2deg(data.qpos[self.qadr])
-        k += nj
-        out[k : k + 3] = np.rad2deg(euler_ypr(sd[self.quat : self.quat + 4], self._flat))
-        out[k + 3 : k + 6] = np.rad2deg(sd[self.gyro : self.gyro + 3])
 
 
 class Recorder:
@@ -127,10 +115,11 @@ class Recorder:
         self.rng = rng
         self.noise = noise
         self._std = noise_std(self.names)
-        r = _Reader(robot)
-        self._sd_idx = np.concatenate([r.ft, r.gyro + np.arange(3)])  # F/T forces, then the gyro
-        self._qadr, self._quat, self._flat = r.qadr, r.quat, r._flat
-        self._nft, self._nj = len(r.ft), r.nj
+        adr = robot.sensor_adr
+        ft = [adr[f"{name}_force"] + i for name in FT_SENSORS for i in range(3)]
+        self._sd_idx = np.array(ft + [adr["head_gyro"] + i for i in range(3)])  # F/T forces, then the gyro
+        self._qadr, self._quat, self._flat = robot.qadr, adr["head_imu_quat"], np.empty(9)
+        self._nft, self._nj = len(ft), robot.n_joints
         width = len(self._sd_idx) + self._nj + len(_ROT)
         self._raw = np.zeros((capacity, width))
         self._z = np.zeros((capacity, len(self.names)))
