@@ -78,11 +78,12 @@ def timing(t_start: float, demo_seconds: dict[str, float], t_runs: float, runs: 
     out = {"wall_s": time.perf_counter() - t_start, "demonstrations_s": sum(demo_seconds.values()),
            "runs_wall_s": t_runs}
     episodes = sum(r["episodes"] for rs in runs.values() for r in rs)
+    physics = summed("env")
     if per_episode:
         out["episodes (all runs)"] = float(episodes)
-    out["physics_s (summed over runs)"] = summed("env")
+    out["physics_s (summed over runs)"] = physics
     if per_episode:
-        out["physics_s per episode"] = summed("env") / episodes if episodes else 0.0
+        out["physics_s per episode"] = physics / episodes if episodes else 0.0
     out["subgoal_rewards_s (summed over runs)"] = summed("subgoal")
     out["q_updates_s (summed over runs)"] = summed("learn")
     return out | stages
